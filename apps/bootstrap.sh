@@ -1,0 +1,223 @@
+#!/usr/bin/env bash
+# netcatch bootstrap: from a fresh clone on Debian 12 to a built, tested netcatch.
+#
+#   bash apps/bootstrap.sh run    install what is missing, build, run the default net shot
+#   bash apps/bootstrap.sh test   install what is missing, build, run the whole ctest suite, then
+#                                 build a sanitizer tree (ASan + UBSan) and run its unit tests
+#
+# Phases: Debian packages (the install line of the project notes STACK.md; only the missing ones, apt
+# is skipped entirely when all are present) -> Python packages (numpy, pybind11, pytest for the
+# python3 on PATH, only if one is missing) -> configure (Ninja, Release, tests + python + bench) ->
+# build -> run | test. Every phase is idempotent: re-running only redoes what is out of date.
+#
+# Environment (all optional):
+#   NETCATCH_BUILD_DIR       build tree (default: build)
+#   NETCATCH_ASAN_BUILD_DIR  sanitizer build tree of `test` (default: build-asan)
+#   NETCATCH_OUT_DIR         output folder of `run` (default: out/net_default)
+#   NETCATCH_JOBS            parallel build/test jobs (default: nproc)
+#   NETCATCH_SKIP_ASAN=1     `test` without the sanitizer tree
+# Relative paths are relative to the repository root.
+set -euo pipefail
+
+# The whole script is one { ... } block: bash parses it completely before running anything, so
+# editing or updating this file (git pull) while it runs cannot change what the running copy does.
+{
+usage() {
+  echo "usage: bash apps/bootstrap.sh run|test" >&2
+  exit 2
+}
+[[ $# -eq 1 ]] || usage
+MODE="$1"
+[[ "$MODE" == run || "$MODE" == test ]] || usage
+
+REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$REPO"
+
+BUILD_DIR="${NETCATCH_BUILD_DIR:-build}"
+ASAN_DIR="${NETCATCH_ASAN_BUILD_DIR:-build-asan}"
+OUT_DIR="${NETCATCH_OUT_DIR:-out/net_default}"
+JOBS="${NETCATCH_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+
+T0=$SECONDS
+phase_start=$SECONDS
+phase() {
+  phase_start=$SECONDS
+  printf '\n==> [bootstrap %s] %s\n' "$MODE" "$*"
+}
+phase_done() {
+  printf '    done in %ds\n' "$((SECONDS - phase_start))"
+}
+die() {
+  printf '\nbootstrap: error: %s\n' "$*" >&2
+  exit 1
+}
+
+# ------------------------------------------------------------------------------------------------
+# 1. Debian packages: exactly the install line of STACK.md.
+DEB_PACKAGES=(build-essential cmake ninja-build pkg-config git libeigen3-dev libsundials-dev
+  libsuitesparse-dev libfcl-dev libccd-dev liboctomap-dev libbullet-dev libassimp-dev libopencv-dev
+  libosmesa6-dev libgl-dev libegl-dev libopengl-dev libgtest-dev libgmock-dev libbenchmark-dev
+  nlohmann-json3-dev libcli11-dev libyaml-cpp-dev)
+
+phase "Debian packages (${#DEB_PACKAGES[@]} of the Debian 12 stack)"
+command -v dpkg-query >/dev/null || die "dpkg-query not found: this script expects Debian 12 (bookworm)"
+missing=()
+for p in "${DEB_PACKAGES[@]}"; do
+  status="$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)"
+  [[ "$status" == "install ok installed" ]] || missing+=("$p")
+done
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "    all ${#DEB_PACKAGES[@]} packages are installed: skipping apt-get"
+else
+  echo "    missing (${#missing[@]}): ${missing[*]}"
+  SUDO=()
+  if [[ $(id -u) -ne 0 ]]; then
+    command -v sudo >/dev/null || die "not root and no sudo: install as root: apt-get install -y ${missing[*]}"
+    SUDO=(sudo)
+  fi
+  if [[ ${#missing[@]} -gt 4 ]]; then
+    echo "    a large install (SUNDIALS pulls MPI/PETSc, OpenCV pulls Qt5/VTK): expect several minutes"
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${SUDO[@]}" apt-get update
+  "${SUDO[@]}" apt-get install -y "${missing[@]}" </dev/null
+fi
+phase_done
+
+# ------------------------------------------------------------------------------------------------
+# 2. Python: the python3 on PATH (pyenv CPython 3.11 on the reference machine).
+phase "Python packages (numpy, pybind11, pytest)"
+command -v python3 >/dev/null || die "python3 not found on PATH (need CPython >= 3.11)"
+PYTHON="$(python3 -c 'import sys; print(sys.executable)')"
+[[ -n "$PYTHON" && -x "$PYTHON" ]] || die "python3 does not report a usable sys.executable"
+python3 -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else 1)' ||
+  die "$PYTHON is Python $(python3 -c 'import platform; print(platform.python_version())'); netcatch needs >= 3.11"
+echo "    interpreter: $PYTHON ($(python3 -c 'import platform; print(platform.python_version())'))"
+if python3 -c 'import numpy, pybind11, pytest' 2>/dev/null; then
+  echo "    numpy, pybind11 and pytest are importable: skipping pip"
+else
+  echo "    installing with pip: numpy pybind11 pytest"
+  python3 -m pip install numpy pybind11 pytest </dev/null ||
+    die "pip install failed for $PYTHON (an externally-managed system python? use a pyenv/venv python3 on PATH)"
+  python3 -c 'import numpy, pybind11, pytest' || die "numpy/pybind11/pytest still not importable after pip install"
+fi
+PYBIND11_DIR="$(python3 -m pybind11 --cmakedir)"
+echo "    pybind11 CMake folder: $PYBIND11_DIR"
+phase_done
+
+# ------------------------------------------------------------------------------------------------
+# 3. Configure and build.
+# A tree configured with another generator cannot be reconfigured with Ninja: refuse, do not wipe.
+check_generator() {
+  local dir="$1" gen
+  if [[ -f "$dir/CMakeCache.txt" ]]; then
+    gen="$(sed -n 's/^CMAKE_GENERATOR:INTERNAL=//p' "$dir/CMakeCache.txt")"
+    [[ -z "$gen" || "$gen" == Ninja ]] ||
+      die "$dir was configured with the '$gen' generator; remove it (rm -rf $dir) or set NETCATCH_BUILD_DIR"
+  fi
+}
+
+phase "configure $BUILD_DIR (Ninja, Release, tests + python + bench)"
+check_generator "$BUILD_DIR"
+cmake -S . -B "$BUILD_DIR" -G Ninja \
+  -DCMAKE_BUILD_TYPE=Release \
+  -DNETCATCH_BUILD_TESTS=ON -DNETCATCH_BUILD_PYTHON=ON -DNETCATCH_BUILD_BENCH=ON \
+  -DNETCATCH_SANITIZE=OFF \
+  -DPython_EXECUTABLE="$PYTHON" -Dpybind11_DIR="$PYBIND11_DIR"
+phase_done
+
+phase "build $BUILD_DIR (-j$JOBS)"
+cmake --build "$BUILD_DIR" -j"$JOBS"
+phase_done
+
+# ------------------------------------------------------------------------------------------------
+# 4a. run: the default shot.
+if [[ "$MODE" == run ]]; then
+  phase "run the default net shot (data/scenarios/net_default.yaml) -> $OUT_DIR"
+  echo "    (the integrator is the scenario's solver.method; with --set solver.method=bdf-klu the 1 s"
+  echo "    flight takes several minutes of CVODE BDF + KLU)"
+  OUT_ABS="$(realpath -m "$OUT_DIR")"
+  rc=0
+  "$BUILD_DIR/apps/netcatch" net --out "$OUT_DIR" || rc=$?
+  phase_done
+  case $rc in
+    0) echo
+       echo "bootstrap run: complete in $((SECONDS - T0))s. Outputs in $OUT_ABS/:"
+       echo "    config.resolved.yaml  the full config of the run (re-run it: $BUILD_DIR/apps/netcatch net $OUT_DIR/config.resolved.yaml)"
+       echo "    corners.csv           t and the 4 corner-mass positions (m, world), one row per output time"
+       echo "    nodes.npz             t, positions (T,N,3), masses (N,), threads (M,2)"
+       echo "    stats.json            status, solver statistics, wall time" ;;
+    3) echo
+       echo "bootstrap run: the shot ended early (exit 3); partial outputs and the status are in $OUT_ABS/ (stats.json)" ;;
+    *) echo
+       echo "bootstrap run: netcatch net failed (exit $rc)" >&2 ;;
+  esac
+  exit "$rc"
+fi
+
+# ------------------------------------------------------------------------------------------------
+# 4b. test: the whole suite, then the sanitizer unit tests.
+summary_of() {  # the summary line ctest printed into log $1
+  grep -E '[0-9]+% tests passed' "$1" | tail -n 1 || echo "(no ctest summary line: see the log above)"
+}
+LOG_DIR="$(mktemp -d "${TMPDIR:-/tmp}/netcatch-bootstrap.XXXXXX")"
+trap 'rm -rf "$LOG_DIR"' EXIT
+
+phase "ctest: the whole suite in $BUILD_DIR (-j$JOBS)"
+main_rc=0
+ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j"$JOBS" --timeout 900 2>&1 |
+  tee "$LOG_DIR/main.log" || main_rc=$?
+phase_done
+
+asan_rc=0
+asan_summary="skipped (NETCATCH_SKIP_ASAN=1)"
+if [[ "${NETCATCH_SKIP_ASAN:-0}" != 1 ]]; then
+  phase "configure $ASAN_DIR (RelWithDebInfo, ASan + UBSan, python off)"
+  check_generator "$ASAN_DIR"
+  cmake -S . -B "$ASAN_DIR" -G Ninja \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DNETCATCH_SANITIZE=ON \
+    -DNETCATCH_BUILD_TESTS=ON -DNETCATCH_BUILD_PYTHON=OFF -DNETCATCH_BUILD_BENCH=OFF \
+    -DPython_EXECUTABLE="$PYTHON" || asan_rc=$?
+  phase_done
+
+  if [[ $asan_rc -eq 0 ]]; then
+    phase "build $ASAN_DIR (-j$JOBS)"
+    cmake --build "$ASAN_DIR" -j"$JOBS" || asan_rc=$?
+    phase_done
+  fi
+
+  if [[ $asan_rc -eq 0 ]]; then
+    phase "ctest -L unit in $ASAN_DIR (ASan + UBSan)"
+    export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1:strict_string_checks=1}"
+    export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+    ctest --test-dir "$ASAN_DIR" -L unit --output-on-failure --no-tests=error -j"$JOBS" --timeout 900 2>&1 |
+      tee "$LOG_DIR/asan.log" || asan_rc=$?
+    asan_summary="$(summary_of "$LOG_DIR/asan.log")"
+    phase_done
+  else
+    asan_summary="not run: configuring or building $ASAN_DIR failed (exit $asan_rc, see above)"
+  fi
+fi
+
+echo
+echo "==> [bootstrap test] summary ($((SECONDS - T0))s)"
+main_line="    whole suite ($BUILD_DIR, ctest):"
+asan_line="    sanitizer unit tests ($ASAN_DIR, ctest -L unit):"
+if [[ $main_rc -ne 0 || $asan_rc -ne 0 ]]; then
+  echo "bootstrap test: FAILED (whole suite: exit $main_rc, sanitizer unit tests: exit $asan_rc)" >&2
+fi
+# The last line is ctest's own summary line: the whole suite's, or the sanitizer run's when only
+# that one failed.
+if [[ $asan_rc -ne 0 && $main_rc -eq 0 ]]; then
+  echo "$main_line $(summary_of "$LOG_DIR/main.log")"
+  echo "$asan_line"
+  echo "$asan_summary"
+else
+  echo "$asan_line $asan_summary"
+  echo "$main_line"
+  summary_of "$LOG_DIR/main.log"
+fi
+[[ $main_rc -eq 0 && $asan_rc -eq 0 ]] || exit 1
+exit 0
+}

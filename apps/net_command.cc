@@ -1,0 +1,82 @@
+// `netcatch net`: load and check the scenario, run the shot, write the outputs, print a summary.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "netcatch/core/config.h"
+#include "netcatch/net/net_shot.h"
+
+namespace netcatch::apps {
+namespace fs = std::filesystem;
+
+int RunNetCommand(const NetCommandArgs& a) {
+  const std::string path = a.config.empty() ? (fs::path(DataDir()) / "scenarios" / "net_default.yaml").string() : a.config;
+  NetShotConfig cfg;
+  try {
+    cfg = LoadConfig<NetShotConfig>(path, a.overrides);
+  } catch (const ConfigError& e) {
+    // Bad input: say which key, what was given and what was expected; write nothing.
+    std::cerr << "netcatch net: config error: " << e.what() << "\n";
+    return 2;
+  }
+  const std::string out = a.out.empty() ? (fs::path("out") / fs::path(path).stem()).string() : a.out;
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    std::cerr << "netcatch net: config error: --out: '" << out << "' exists and is not a folder\n";
+    return 2;
+  }
+  if (!a.quiet) {
+    std::cout << "netcatch net: " << path << "\n";
+    const auto diff = DiffFromDefaults(cfg);
+    if (diff.empty()) std::cout << "  (every key at its default)\n";
+    for (const auto& [f, def] : diff)
+      std::cout << "  " << f.key << ": " << f.value << (f.unit.empty() || f.unit == "-" ? "" : " " + f.unit)
+                << "   (default " << def << ")\n";
+    std::cout << std::flush;
+  }
+  const bool tty = isatty(STDERR_FILENO) && !a.quiet;
+  int last_pct = -1;
+  ProgressFn progress = [&](double frac) {
+    const int pct = static_cast<int>(std::floor(frac * 100));
+    if (tty && pct != last_pct && pct % 2 == 0) {
+      std::fprintf(stderr, "\r  integrating [%-50s] %3d%%", std::string(pct / 2, '#').c_str(), pct);
+      last_pct = pct;
+    }
+    return true;
+  };
+  NetShotResult r;
+  try {
+    r = SimulateNet(cfg, progress);
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch net: config error: " << e.what() << "\n";
+    return 2;
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  WriteNetShot(out, cfg, ToYaml(cfg), r);
+  if (!a.quiet) {
+    const std::size_t last = r.trajectory.t.size() - 1;
+    const auto c = CornerRow(r, last);
+    auto dist = [&](int p, int q) {
+      return std::sqrt(std::pow(c[3 * p] - c[3 * q], 2) + std::pow(c[3 * p + 1] - c[3 * q + 1], 2) +
+                       std::pow(c[3 * p + 2] - c[3 * q + 2], 2));
+    };
+    double cx = 0, cz = 0;
+    for (int k = 0; k < 4; ++k) { cx += c[3 * k] / 4; cz += c[3 * k + 2] / 4; }
+    std::printf("  net: %d nodes, %d threads, %.4f kg; method %s\n", r.model.num_nodes, r.model.num_threads(),
+                r.model.total_mass(), r.stats.method.c_str());
+    std::printf("  status: %s at t = %.4f s%s%s\n", r.status.name().c_str(), r.status.t_reached,
+                r.status.message.empty() ? "" : " — ", r.status.message.c_str());
+    std::printf("  wall %.3f s; %ld steps, %ld RHS evals, %ld Jacobian evals\n", r.wall_seconds, r.stats.steps,
+                r.stats.rhs_evals, r.stats.jac_evals);
+    std::printf("  at t = %.3f s: corner centroid x = %.3f m, z = %.3f m; diagonals %.3f / %.3f m\n",
+                r.trajectory.t[last], cx, cz, dist(0, 2), dist(1, 3));
+    std::printf("  outputs: %s/{config.resolved.yaml, corners.csv%s, stats.json}\n", out.c_str(),
+                cfg.output.nodes ? ", nodes.npz" : "");
+  }
+  return r.status.ok() ? 0 : 3;
+}
+
+}  // namespace netcatch::apps

@@ -1,0 +1,51 @@
+# bindings: the pybind11 module `netcatch` (target netcatch_python, file netcatch.<abi>.so), so that
+# `PYTHONPATH=<build>/bindings python3 -c "import netcatch"` works. Depends on net (and core).
+#
+# STACK.md: find Python (the real interpreter, not a pyenv shim) BEFORE pybind11, and use PyPI's
+# pybind11 3.x (Debian's 2.10 segfaults with numpy 2). pybind11_DIR may be passed in; if not, ask
+# the interpreter where its pybind11 package keeps its CMake files.
+find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
+if(NOT pybind11_DIR AND NOT pybind11_ROOT)
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -m pybind11 --cmakedir
+    OUTPUT_VARIABLE _netcatch_pybind11_dir
+    OUTPUT_STRIP_TRAILING_WHITESPACE
+    RESULT_VARIABLE _netcatch_pybind11_rc
+    ERROR_QUIET)
+  if(_netcatch_pybind11_rc EQUAL 0 AND EXISTS "${_netcatch_pybind11_dir}")
+    set(pybind11_DIR "${_netcatch_pybind11_dir}" CACHE PATH "pybind11 CMake package folder" FORCE)
+  endif()
+endif()
+find_package(pybind11 3 CONFIG REQUIRED)
+
+# pybind11's defaults are kept: LTO (-flto=auto) and stripping in Release. STACK.md records that the
+# LTO link step can raise an Eigen -Wmaybe-uninitialized warning (the optimiser re-diagnoses
+# third-party code after inlining across translation units). It is silenced on the link step only:
+# every compile step of our sources still runs with -Wall -Wextra -Werror, so a real
+# maybe-uninitialized in our code fails the build there. (With the current sources the link is
+# clean; the bindings instantiate no Eigen code.)
+pybind11_add_module(netcatch_python MODULE
+  netcatch_py.cc
+  net_shot_py.cc
+  py_config.cc)
+target_link_options(netcatch_python PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+set_target_properties(netcatch_python PROPERTIES
+  OUTPUT_NAME netcatch
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(netcatch_python PRIVATE NETCATCH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(netcatch_python PRIVATE netcatch::net netcatch_warnings)
+
+# Installed into <prefix>/lib/python3.X/site-packages unless told otherwise; an RPATH reaches the
+# netcatch libraries in <prefix>/lib should they be built shared.
+set(NETCATCH_PYTHON_INSTALL_DIR
+  "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages"
+  CACHE STRING "Install folder of the netcatch Python module (relative to the prefix, or absolute)")
+if(IS_ABSOLUTE "${NETCATCH_PYTHON_INSTALL_DIR}")
+  set(_netcatch_py_abs "${NETCATCH_PYTHON_INSTALL_DIR}")
+else()
+  set(_netcatch_py_abs "${CMAKE_INSTALL_PREFIX}/${NETCATCH_PYTHON_INSTALL_DIR}")
+endif()
+file(RELATIVE_PATH _netcatch_py_to_lib "${_netcatch_py_abs}" "${CMAKE_INSTALL_FULL_LIBDIR}")
+set_target_properties(netcatch_python PROPERTIES INSTALL_RPATH "$ORIGIN/${_netcatch_py_to_lib}")
+install(TARGETS netcatch_python LIBRARY DESTINATION "${NETCATCH_PYTHON_INSTALL_DIR}")

@@ -1,0 +1,25 @@
+# core: config schema, RNG streams, run status, output writers, the CVODE wrapper.
+# Knows nothing of nets or drones.
+add_library(netcatch_core
+  src/config.cc
+  src/rng.cc
+  src/output.cc
+  src/cvode_integrator.cc
+  src/fast_nvector.cc)
+add_library(netcatch::core ALIAS netcatch_core)
+set_target_properties(netcatch_core PROPERTIES EXPORT_NAME core OUTPUT_NAME netcatch_core)
+target_include_directories(netcatch_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(netcatch_core
+  PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsolklu SUNDIALS::sunlinsoldense
+          SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixsparse SUNDIALS::sunmatrixdense
+          SUNDIALS::sunnonlinsolfixedpoint
+  $<BUILD_INTERFACE:netcatch_warnings>)
+target_compile_definitions(netcatch_core PRIVATE
+  NETCATCH_SOURCE_DATA_DIR="${NETCATCH_SOURCE_DATA_DIR}"
+  NETCATCH_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/netcatch")
+install(TARGETS netcatch_core EXPORT netcatchTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,306 @@
+// Config schema machinery: parsing, checking and formatting of single fields, include files and
+// `--set` overrides. See config.h for the story.
+#include "netcatch/core/config.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace netcatch {
+namespace fs = std::filesystem;
+
+ConfigError::ConfigError(std::string key, std::string value, std::string expected)
+    : std::runtime_error(key + ": " + value + " " + expected),
+      key_(std::move(key)), value_(std::move(value)), expected_(std::move(expected)) {}
+
+std::string JoinKey(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+std::string FormatValue(double v) {
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
+  // Keep a decimal point or exponent so the text reads back as a float.
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return s;
+}
+std::string FormatValue(int v) { return std::to_string(v); }
+std::string FormatValue(bool v) { return v ? "true" : "false"; }
+std::string FormatValue(std::uint64_t v) { return std::to_string(v); }
+std::string FormatValue(const std::string& v) { return v; }
+std::string FormatValue(const Vec3d& v) {
+  std::string s = "[";
+  for (int i = 0; i < 3; ++i) {
+    if (i) s += ", ";
+    s += FormatValue(v[i]);
+  }
+  s += "]";
+  return s;
+}
+std::string FormatValue(const AutoDouble& v) { return v.is_auto ? "auto" : FormatValue(v.value); }
+
+YAML::Node ToNode(double v) { return YAML::Node(FormatValue(v)); }
+YAML::Node ToNode(int v) { return YAML::Node(v); }
+YAML::Node ToNode(bool v) { return YAML::Node(v); }
+YAML::Node ToNode(std::uint64_t v) { return YAML::Node(v); }
+YAML::Node ToNode(const std::string& v) { return YAML::Node(v); }
+YAML::Node ToNode(const Vec3d& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (double x : v) n.push_back(ToNode(x));
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+YAML::Node ToNode(const AutoDouble& v) { return YAML::Node(FormatValue(v)); }
+
+namespace {
+std::string WithUnit(const std::string& what, const Field& f) {
+  return f.unit.empty() || f.unit == "-" ? what : what + " (" + f.unit + ")";
+}
+}  // namespace
+
+void CheckField(const std::string& key, double v, const Field& f) {
+  const std::string text = FormatValue(v);
+  if (!std::isfinite(v)) throw ConfigError(key, text, WithUnit("must be a finite number", f));
+  switch (f.bound) {
+    case Field::Bound::kPositive:
+      if (!(v > 0)) throw ConfigError(key, text, WithUnit("must be > 0", f));
+      break;
+    case Field::Bound::kNonNegative:
+      if (!(v >= 0)) throw ConfigError(key, text, WithUnit("must be >= 0", f));
+      break;
+    case Field::Bound::kRange:
+    case Field::Bound::kMinInt:
+      if (v < f.lo || v > f.hi)
+        throw ConfigError(key, text,
+                          WithUnit("must be in [" + FormatValue(f.lo) + ", " + FormatValue(f.hi) + "]", f));
+      break;
+    case Field::Bound::kNone:
+      break;
+  }
+}
+
+void CheckField(const std::string& key, int v, const Field& f) {
+  if (f.bound == Field::Bound::kMinInt && v < f.lo)
+    throw ConfigError(key, std::to_string(v),
+                      WithUnit("must be an integer >= " + std::to_string(static_cast<long>(f.lo)), f));
+  if (f.bound == Field::Bound::kPositive && v <= 0)
+    throw ConfigError(key, std::to_string(v), WithUnit("must be an integer > 0", f));
+  if (f.bound == Field::Bound::kNonNegative && v < 0)
+    throw ConfigError(key, std::to_string(v), WithUnit("must be an integer >= 0", f));
+  if (f.bound == Field::Bound::kRange && (v < f.lo || v > f.hi))
+    throw ConfigError(key, std::to_string(v),
+                      WithUnit("must be an integer in [" + FormatValue(f.lo) + ", " + FormatValue(f.hi) + "]", f));
+}
+
+void CheckField(const std::string& key, const std::string& v, const Field& f) {
+  if (f.choices.empty()) return;
+  for (const auto& c : f.choices)
+    if (c == v) return;
+  std::string list;
+  for (const auto& c : f.choices) {
+    if (!list.empty()) list += " | ";
+    list += c;
+  }
+  throw ConfigError(key, "'" + v + "'", "is not one of: " + list);
+}
+
+void CheckField(const std::string& key, const Vec3d& v, const Field& f) {
+  for (double x : v)
+    if (!std::isfinite(x)) throw ConfigError(key, FormatValue(v), WithUnit("must be 3 finite numbers", f));
+  if (f.nonzero_vector && v[0] == 0 && v[1] == 0 && v[2] == 0)
+    throw ConfigError(key, FormatValue(v), "must not be the zero vector");
+}
+
+void CheckField(const std::string& key, const AutoDouble& v, const Field& f) {
+  if (!v.is_auto) CheckField(key, v.value, f);
+}
+
+std::string YamlReader::Dump(const YAML::Node& n) {
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+namespace {
+bool ScalarToDouble(const YAML::Node& n, double& out) {
+  if (!n.IsScalar()) return false;
+  const std::string s = n.Scalar();
+  if (s == ".nan" || s == ".NaN") { out = std::nan(""); return true; }
+  if (s == ".inf" || s == "+.inf") { out = INFINITY; return true; }
+  if (s == "-.inf") { out = -INFINITY; return true; }
+  const char* b = s.data();
+  const char* e = b + s.size();
+  if (b != e && *b == '+') ++b;
+  auto r = std::from_chars(b, e, out);
+  return r.ec == std::errc() && r.ptr == e && b != e;
+}
+}  // namespace
+
+void Parse(const std::string& key, const YAML::Node& n, double& out, const Field& f) {
+  if (!ScalarToDouble(n, out)) throw ConfigError(key, YamlReader::Dump(n), WithUnit("must be a number", f));
+}
+
+void Parse(const std::string& key, const YAML::Node& n, int& out, const Field& f) {
+  double d = 0;
+  if (!ScalarToDouble(n, d) || d != std::floor(d) || std::fabs(d) > 2e9)
+    throw ConfigError(key, YamlReader::Dump(n), WithUnit("must be an integer", f));
+  out = static_cast<int>(d);
+}
+
+void Parse(const std::string& key, const YAML::Node& n, std::uint64_t& out, const Field& f) {
+  const std::string s = n.IsScalar() ? n.Scalar() : std::string();
+  auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
+    throw ConfigError(key, YamlReader::Dump(n), WithUnit("must be a non-negative integer", f));
+}
+
+void Parse(const std::string& key, const YAML::Node& n, bool& out, const Field&) {
+  const std::string s = n.IsScalar() ? n.Scalar() : std::string();
+  if (s == "true" || s == "True" || s == "yes") out = true;
+  else if (s == "false" || s == "False" || s == "no") out = false;
+  else throw ConfigError(key, YamlReader::Dump(n), "must be true or false");
+}
+
+void Parse(const std::string& key, const YAML::Node& n, std::string& out, const Field&) {
+  if (!n.IsScalar()) throw ConfigError(key, YamlReader::Dump(n), "must be a single word or string");
+  out = n.Scalar();
+}
+
+void Parse(const std::string& key, const YAML::Node& n, Vec3d& out, const Field& f) {
+  if (!n.IsSequence() || n.size() != 3)
+    throw ConfigError(key, YamlReader::Dump(n), WithUnit("must be a list of 3 numbers [x, y, z]", f));
+  for (std::size_t i = 0; i < 3; ++i)
+    if (!ScalarToDouble(n[i], out[i]))
+      throw ConfigError(key, YamlReader::Dump(n), WithUnit("must be a list of 3 numbers [x, y, z]", f));
+}
+
+void Parse(const std::string& key, const YAML::Node& n, AutoDouble& out, const Field& f) {
+  if (n.IsScalar() && n.Scalar() == "auto") { out = AutoDouble::Auto(); return; }
+  double d = 0;
+  if (!ScalarToDouble(n, d)) throw ConfigError(key, YamlReader::Dump(n), WithUnit("must be a number or 'auto'", f));
+  out = AutoDouble::Of(d);
+}
+
+void YamlReader::RejectUnknown() const {
+  if (!node_ || !node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.Scalar();
+    bool known = false;
+    for (const auto& s : seen_) known = known || (s == k);
+    if (!known) {
+      std::string list;
+      for (const auto& s : seen_) {
+        if (!list.empty()) list += ", ";
+        list += s;
+      }
+      throw ConfigError(JoinKey(prefix_, k), Dump(kv.second), "is not a known key; expected one of: " + list);
+    }
+  }
+}
+
+std::string DataDir() {
+  if (const char* env = std::getenv("NETCATCH_DATA_DIR"); env && *env) return env;
+#ifdef NETCATCH_SOURCE_DATA_DIR
+  if (fs::exists(NETCATCH_SOURCE_DATA_DIR)) return NETCATCH_SOURCE_DATA_DIR;
+#endif
+#ifdef NETCATCH_INSTALL_DATA_DIR
+  return NETCATCH_INSTALL_DATA_DIR;
+#else
+  return "data";
+#endif
+}
+
+namespace {
+// Recursive merge: keys of `over` win; maps merge key by key.
+YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
+  if (!base || !base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string k = kv.first.Scalar();
+    out[k] = out[k] ? Merge(out[k], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+YAML::Node LoadFile(const std::string& path, const std::string& key, int depth) {
+  if (depth > 8) throw ConfigError(key, "'" + path + "'", "includes nest too deeply (a cycle?)");
+  if (!fs::exists(path)) throw ConfigError(key, "'" + path + "'", "must be an existing YAML file (not found)");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(key, "'" + path + "'", std::string("must be valid YAML: ") + e.what());
+  }
+  if (!root || root.IsNull()) return YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError(key, "'" + path + "'", "must hold a YAML map of keys at top level");
+  YAML::Node inc = root["includes"];
+  if (!inc) return root;
+  if (!inc.IsSequence()) throw ConfigError("includes", YamlReader::Dump(inc), "must be a list of YAML file paths");
+  YAML::Node merged(YAML::NodeType::Map);
+  for (const auto& item : inc) {
+    if (!item.IsScalar()) throw ConfigError("includes", YamlReader::Dump(item), "must be a file path");
+    fs::path p = item.Scalar();
+    if (p.is_relative()) {
+      const fs::path local = fs::path(path).parent_path() / p;
+      const fs::path data = fs::path(DataDir()) / p;
+      if (!fs::exists(local) && !fs::exists(data))
+        throw ConfigError("includes", "'" + item.Scalar() + "'",
+                          "must be an existing YAML file (looked in " + local.parent_path().string() + " and " +
+                              data.parent_path().string() + ")");
+      p = fs::exists(local) ? local : data;
+    }
+    merged = Merge(merged, LoadFile(p.string(), "includes", depth + 1));
+  }
+  root.remove("includes");
+  return Merge(merged, root);
+}
+}  // namespace
+
+YAML::Node LoadYamlWithIncludes(const std::string& path) { return LoadFile(path, "config file", 0); }
+
+void ApplyOverrides(YAML::Node& root, const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError("--set", "'" + o + "'", "must have the form key.path=value");
+    const std::string key = o.substr(0, eq);
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.substr(eq + 1));
+    } catch (const YAML::Exception&) {
+      throw ConfigError(key, "'" + o.substr(eq + 1) + "'", "is not a valid YAML value");
+    }
+    // Walk the dotted path, creating maps as needed. yaml-cpp nodes are handles: we rebuild
+    // the chain from the leaf up so the assignment lands in `root`.
+    std::vector<std::string> parts;
+    std::stringstream ss(key);
+    for (std::string p; std::getline(ss, p, '.');) {
+      if (p.empty()) throw ConfigError("--set", "'" + o + "'", "has an empty component in its key path");
+      parts.push_back(p);
+    }
+    std::vector<YAML::Node> chain{root};
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+      YAML::Node next = chain.back()[parts[i]];
+      if (next && !next.IsMap()) {
+        std::string sub;
+        for (std::size_t j = 0; j <= i; ++j) {
+          if (j) sub += ".";
+          sub += parts[j];
+        }
+        throw ConfigError(sub, YamlReader::Dump(next), "is a value, not a section, so '" + key + "' cannot be set");
+      }
+      if (!next) next = YAML::Node(YAML::NodeType::Map);
+      chain.push_back(next);
+    }
+    chain.back()[parts.back()] = value;
+    for (std::size_t i = chain.size() - 1; i > 0; --i) chain[i - 1][parts[i - 1]] = chain[i];
+  }
+}
+
+}  // namespace netcatch

@@ -1,0 +1,76 @@
+// netcatch/net/net_shot.h — one free-flight net shot: build the model, launch it, integrate with the
+// chosen method (CVODE BDF+KLU / BDF+dense / BDF+SPGMR / Adams, a fixed-step explicit scheme, or
+// the Bullet soft-body peer), record every node at the output times, and end with a RunStatus.
+// A failure keeps the partial trajectory.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "netcatch/core/cvode_integrator.h"
+#include "netcatch/core/status.h"
+#include "netcatch/net/net_config.h"
+#include "netcatch/net/net_model.h"
+
+namespace netcatch {
+
+/// Node positions at the output times.
+struct NetTrajectory {
+  int num_nodes = 0;
+  std::vector<double> t;          // s, output times (t = 0 first)
+  std::vector<double> positions;  // m, world, [t.size()][num_nodes][3]
+  const double* at(std::size_t k) const { return positions.data() + k * 3 * num_nodes; }
+  void Append(double time, const double* r) {
+    t.push_back(time);
+    positions.insert(positions.end(), r, r + 3 * num_nodes);
+  }
+};
+
+/// Integrator statistics. CVODE fields are 0 where a method has no such thing.
+struct SolverStats {
+  std::string method;
+  CvodeStats cvode;
+  long steps = 0;      // time steps taken
+  long rhs_evals = 0;  // right-hand-side evaluations (incl. difference quotients)
+  long jac_evals = 0;
+  double fixed_step = 0;  // s, explicit / bullet
+  nlohmann::json ToJson() const;
+};
+
+struct NetShotResult {
+  NetModel model;
+  NetTrajectory trajectory;
+  SolverStats stats;
+  RunStatus status;
+  double wall_seconds = 0;  // integration only
+};
+
+/// Output times 0, 1/rate, ..., up to duration (duration itself included).
+std::vector<double> OutputTimes(double duration, double rate_hz);
+
+/// Called after each output time with the fraction done; return false to stop (status timeout).
+using ProgressFn = std::function<bool(double fraction)>;
+
+/// Runs the shot. Never throws for run failures (they become the status); throws ConfigError for
+/// combinations the chosen method cannot represent.
+NetShotResult SimulateNet(const NetShotConfig& cfg, const ProgressFn& progress = {});
+
+/// Same, from an explicit initial state s0 = [r; v] (6N) of the configured net.
+NetShotResult SimulateNetFrom(const NetShotConfig& cfg, const std::vector<double>& s0,
+                              const ProgressFn& progress = {});
+
+/// Corner-mass positions at output k as 12 numbers (c0 xyz, ..., c3 xyz).
+std::vector<double> CornerRow(const NetShotResult& r, std::size_t k);
+
+/// Writes config.resolved.yaml, corners.csv, nodes.npz (if cfg.output.nodes) and stats.json into
+/// dir (created if needed).
+void WriteNetShot(const std::string& dir, const NetShotConfig& cfg, const std::string& resolved_yaml,
+                  const NetShotResult& r);
+
+/// Largest corner distance (m) between two runs over their common output times t <= t_max.
+double MaxCornerDistance(const NetShotResult& a, const NetShotResult& b, double t_max = 1e300);
+
+}  // namespace netcatch

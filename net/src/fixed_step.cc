@@ -1,0 +1,84 @@
+// Explicit fixed-step schemes for the net. See fixed_step.h.
+#include "netcatch/net/fixed_step.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace netcatch {
+
+double AutoFixedStep(const NetModel& m, const std::string& scheme) {
+  const double w = MaxAngularFrequencyBound(m);
+  return (scheme == "rk4" ? 2.78 : 2.0) / w;
+}
+
+namespace {
+bool Finite(const std::vector<double>& s) {
+  for (double x : s)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+}  // namespace
+
+RunStatus IntegrateFixedStep(NetDynamics& dyn, const std::string& scheme, double h_max,
+                             const std::vector<double>& times, std::vector<double>& s,
+                             const StateRecorder& record, long* steps, double* h_used) {
+  RunStatus st;
+  const std::size_t n = s.size();
+  const std::size_t n3 = n / 2;
+  const bool rk4 = scheme == "rk4";
+  std::vector<double> acc(n3), k1, k2, k3, k4, tmp;
+  if (rk4) {
+    k1.resize(n); k2.resize(n); k3.resize(n); k4.resize(n); tmp.resize(n);
+  }
+  *steps = 0;
+  *h_used = h_max;
+  st.t_reached = times.front();
+  if (!record(times.front(), s.data())) {
+    st.code = RunStatus::Code::kTimeout;
+    return st;
+  }
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    const double span = times[k] - times[k - 1];
+    const long sub = std::max(1L, static_cast<long>(std::ceil(span / h_max - 1e-9)));
+    const double h = span / sub;
+    *h_used = h;
+    for (long q = 0; q < sub; ++q) {
+      if (!rk4) {
+        // Symplectic Euler: v_{n+1} = v_n + h a(r_n, v_n); r_{n+1} = r_n + h v_{n+1}.
+        dyn.Acceleration(s.data(), s.data() + n3, acc.data());
+        double* r = s.data();
+        double* v = s.data() + n3;
+        for (std::size_t i = 0; i < n3; ++i) {
+          v[i] += h * acc[i];
+          r[i] += h * v[i];
+        }
+      } else {
+        const double t0 = times[k - 1] + q * h;
+        dyn.Rhs(t0, s.data(), k1.data());
+        for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + 0.5 * h * k1[i];
+        dyn.Rhs(t0 + 0.5 * h, tmp.data(), k2.data());
+        for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + 0.5 * h * k2[i];
+        dyn.Rhs(t0 + 0.5 * h, tmp.data(), k3.data());
+        for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + h * k3[i];
+        dyn.Rhs(t0 + h, tmp.data(), k4.data());
+        for (std::size_t i = 0; i < n; ++i) s[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+      }
+      ++*steps;
+    }
+    if (!Finite(s)) {
+      st.code = RunStatus::Code::kNonFinite;
+      st.message = "non-finite state after step " + std::to_string(*steps) + " (h = " + std::to_string(h) +
+                   " s; the step is above the stability limit?)";
+      return st;
+    }
+    st.t_reached = times[k];
+    if (!record(times[k], s.data())) {
+      st.code = RunStatus::Code::kTimeout;
+      st.message = "stopped at t = " + std::to_string(times[k]) + " s";
+      return st;
+    }
+  }
+  return st;
+}
+
+}  // namespace netcatch

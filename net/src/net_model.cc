@@ -1,0 +1,140 @@
+#include "netcatch/net/net_model.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace netcatch {
+
+double NetModel::total_mass() const {
+  double s = 0;
+  for (double x : mass) s += x;
+  return s;
+}
+
+void NetShotConfig::Validate() const {
+  if (!(output.rate_hz * duration <= 1e7))
+    throw ConfigError("output.rate_hz", FormatValue(output.rate_hz),
+                      "gives more than 1e7 output rows for duration " + FormatValue(duration) + " s; lower it");
+  const double n = std::sqrt(launch.direction[0] * launch.direction[0] + launch.direction[1] * launch.direction[1] +
+                             launch.direction[2] * launch.direction[2]);
+  if (!(n > 1e-12)) throw ConfigError("launch.direction", FormatValue(launch.direction), "must not be the zero vector");
+  if (solver.method == "bullet" && net.drag_model == "paper" && net.drag_coefficient != 0)
+    throw ConfigError("net.drag_model", "paper",
+                      "cannot be represented by the Bullet backend (relative-velocity drag between nodes); "
+                      "use drag_model air or none, or drag_coefficient 0, with solver.method bullet");
+}
+
+NetModel BuildNetModel(const NetParams& p, const Vec3d& gravity) {
+  NetModel m;
+  const int ns = p.nodes_per_side;
+  m.ns = ns;
+  m.num_knots = ns * ns;
+  m.num_nodes = ns * ns + 4;
+  m.grid_l0 = p.side_length / (ns - 1);
+  m.thread_radius = p.thread_radius;
+  const double area = std::numbers::pi * p.thread_radius * p.thread_radius;  // m^2
+  m.omega_n1 = p.first_natural_frequency.is_auto
+                   ? (std::numbers::pi / m.grid_l0) * std::sqrt(p.young_modulus / p.thread_density)
+                   : p.first_natural_frequency.value;
+  m.gravity = gravity;
+
+  auto add_thread = [&](int i, int j, double rest) {
+    m.ti.push_back(i);
+    m.tj.push_back(j);
+    m.l0.push_back(rest);
+    const double k = p.young_modulus * area / rest;  // eq. (3): k_j = E pi r^2 / l0_j
+    m.k.push_back(k);
+    m.c.push_back(2.0 * p.damping_ratio * k / m.omega_n1);  // eq. (3): c_j = 2 xi k_j / omega_n1
+    m.thread_mass.push_back(p.thread_density * area * rest);
+  };
+  for (int a = 0; a < ns; ++a)
+    for (int b = 0; b < ns; ++b) {
+      if (b + 1 < ns) add_thread(m.knot(a, b), m.knot(a, b + 1), m.grid_l0);
+      if (a + 1 < ns) add_thread(m.knot(a, b), m.knot(a + 1, b), m.grid_l0);
+    }
+  m.num_grid_threads = m.num_threads();
+  m.grid_corner = {m.knot(0, 0), m.knot(0, ns - 1), m.knot(ns - 1, ns - 1), m.knot(ns - 1, 0)};
+  for (int c = 0; c < 4; ++c) {
+    m.corner_node[c] = m.num_knots + c;
+    add_thread(m.grid_corner[c], m.corner_node[c], p.corner_thread_length);
+  }
+
+  // eq. (1): half of every adjacent thread's mass, plus the knot or the corner mass.
+  const double m_knot = p.knot_density * area * p.knot_length;
+  m.mass.assign(m.num_nodes, 0.0);
+  for (int n = 0; n < m.num_knots; ++n) m.mass[n] = m_knot;
+  for (int c = 0; c < 4; ++c) m.mass[m.corner_node[c]] = p.corner_mass;
+  for (int t = 0; t < m.num_threads(); ++t) {
+    m.mass[m.ti[t]] += 0.5 * m.thread_mass[t];
+    m.mass[m.tj[t]] += 0.5 * m.thread_mass[t];
+  }
+  m.inv_mass.resize(m.num_nodes);
+  for (int n = 0; n < m.num_nodes; ++n) m.inv_mass[n] = 1.0 / m.mass[n];
+
+  m.drag = p.drag_model == "air" ? DragModel::kAir : p.drag_model == "none" ? DragModel::kNone : DragModel::kPaper;
+  m.drag_coefficient = p.drag_coefficient;
+  m.air_density = p.air_density;
+  m.wind = p.wind;
+  m.corner_drag_factor =
+      0.5 * p.air_density * p.corner_drag_coefficient * std::numbers::pi * p.corner_radius * p.corner_radius;
+  return m;
+}
+
+namespace {
+Vec3d Normalised(const Vec3d& v) {
+  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  return {v[0] / n, v[1] / n, v[2] / n};
+}
+Vec3d Cross(const Vec3d& a, const Vec3d& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+}  // namespace
+
+std::vector<double> FoldedLaunchState(const NetModel& m, const NetParams& p, const LaunchParams& l) {
+  const int N = m.num_nodes;
+  const int ns = m.ns;
+  std::vector<double> s(6 * N, 0.0);
+  double* r = s.data();
+  double* v = s.data() + 3 * N;
+  const Vec3d axis = Normalised(l.direction);
+  // u = normalise(up x axis), w = axis x u; up = z, or x when the axis is nearly vertical.
+  const Vec3d up = std::fabs(axis[2]) > 0.99 ? Vec3d{1, 0, 0} : Vec3d{0, 0, 1};
+  const Vec3d u = Normalised(Cross(up, axis));
+  const Vec3d w = Cross(axis, u);
+  const double half = 0.5 * l.fold_scale * p.side_length;
+  auto spacing = [&](int idx) { return -half + 2.0 * half * idx / (ns - 1); };
+  for (int a = 0; a < ns; ++a)
+    for (int b = 0; b < ns; ++b) {
+      const int n = m.knot(a, b);
+      for (int d = 0; d < 3; ++d) {
+        r[3 * n + d] = l.muzzle_position[d] + spacing(b) * u[d] + spacing(a) * w[d];
+        v[3 * n + d] = l.speed * axis[d] + l.shooter_velocity[d];
+      }
+    }
+  const double spread = l.spread_angle_deg * std::numbers::pi / 180.0;
+  for (int c = 0; c < 4; ++c) {
+    const int g = m.grid_corner[c];
+    const int n = m.corner_node[c];
+    Vec3d radial{};
+    for (int d = 0; d < 3; ++d) radial[d] = r[3 * g + d] - l.muzzle_position[d];
+    radial = Normalised(radial);
+    for (int d = 0; d < 3; ++d) {
+      r[3 * n + d] = r[3 * g + d] + l.fold_scale * p.corner_thread_length * radial[d];
+      v[3 * n + d] = l.corner_speed * (std::cos(spread) * axis[d] + std::sin(spread) * radial[d]) + l.shooter_velocity[d];
+    }
+  }
+  return s;
+}
+
+double MaxAngularFrequencyBound(const NetModel& m) {
+  std::vector<double> ksum(m.num_nodes, 0.0);
+  for (int t = 0; t < m.num_threads(); ++t) {
+    ksum[m.ti[t]] += m.k[t];
+    ksum[m.tj[t]] += m.k[t];
+  }
+  double lam = 0;
+  for (int n = 0; n < m.num_nodes; ++n) lam = std::max(lam, 2.0 * ksum[n] * m.inv_mass[n]);
+  return std::sqrt(lam);
+}
+
+}  // namespace netcatch

@@ -1,0 +1,12 @@
+# Tests: ctest labels unit, validation, regression, python (as SUNDIALS labels them).
+#   test/unit/      C++ GoogleTest: Jacobian vs finite differences, mass bookkeeping, conservation
+#                   laws, convergence, integrator agreement (labels unit / validation)
+#   test/cli/       the `netcatch` program: bad-config table, golden regression, install + consumer
+#   test/python/    pytest of the pybind11 module (label python)
+find_package(GTest REQUIRED)
+find_package(Python 3.11 REQUIRED COMPONENTS Interpreter)
+add_subdirectory(unit)
+add_subdirectory(cli)
+if(NETCATCH_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

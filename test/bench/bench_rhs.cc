@@ -1,0 +1,64 @@
+// Micro-benchmarks (google-benchmark) of the net's right-hand side and Jacobian on the default
+// 365-node net in a stretched state (most threads taut). Figures only; nothing is asserted.
+//   build/test/bench/bench_rhs [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include "netcatch/core/config.h"
+#include "netcatch/net/net_dynamics.h"
+
+namespace {
+
+struct Fixture {
+  netcatch::NetModel model;
+  std::vector<double> y, ydot, jac;
+  explicit Fixture(const std::string& drag) {
+    YAML::Node root(YAML::NodeType::Map);
+    netcatch::ApplyOverrides(root, {"net.drag_model=" + drag, "net.drag_coefficient=1.2"});
+    const auto cfg = netcatch::ReadConfig<netcatch::NetShotConfig>(root);
+    model = netcatch::BuildNetModel(cfg.net, cfg.gravity);
+    y = netcatch::FoldedLaunchState(model, cfg.net, cfg.launch);
+    for (int i = 0; i < 3 * model.num_nodes; ++i) y[i] *= 10.5;  // opened: grid threads taut
+    ydot.resize(y.size());
+  }
+};
+
+const char* kDrag[] = {"none", "paper", "air"};
+
+void BM_Rhs(benchmark::State& st) {
+  Fixture f(kDrag[st.range(0)]);
+  netcatch::NetDynamics dyn(f.model);
+  for (auto _ : st) {
+    dyn.Rhs(0, f.y.data(), f.ydot.data());
+    benchmark::DoNotOptimize(f.ydot.data());
+  }
+  st.SetLabel(kDrag[st.range(0)]);
+}
+BENCHMARK(BM_Rhs)->DenseRange(0, 2);
+
+void BM_RhsReference(benchmark::State& st) {
+  Fixture f(kDrag[st.range(0)]);
+  netcatch::NetDynamics dyn(f.model);
+  const int n3 = 3 * f.model.num_nodes;
+  for (auto _ : st) {
+    dyn.AccelerationReference(f.y.data(), f.y.data() + n3, f.ydot.data() + n3);
+    benchmark::DoNotOptimize(f.ydot.data());
+  }
+  st.SetLabel(kDrag[st.range(0)]);
+}
+BENCHMARK(BM_RhsReference)->DenseRange(0, 2);
+
+void BM_Jacobian(benchmark::State& st) {
+  Fixture f(kDrag[st.range(0)]);
+  netcatch::NetDynamics dyn(f.model);
+  f.jac.resize(dyn.JacobianNnz());
+  for (auto _ : st) {
+    dyn.JacobianValues(0, f.y.data(), f.jac.data());
+    benchmark::DoNotOptimize(f.jac.data());
+  }
+  st.SetLabel(kDrag[st.range(0)]);
+}
+BENCHMARK(BM_Jacobian)->DenseRange(0, 2);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,48 @@
+# CLI tests (label regression): the `netcatch` program end to end, and the install tree as a
+# CMake package.
+#
+#   cli.bad_config        the bad-input table: exit 2, message naming the key path, no output folder
+#   cli.good_run          a short good shot: the 4 outputs, their formats, reproducibility
+#   cli.timeout           solver.timeout: exit 3, status timeout, partial trajectory kept
+#   cli.golden            corners.csv against test/cli/golden/ (regenerate: NETCATCH_REGEN_GOLDEN=1,
+#                         see the top of test_cli.py)
+#   cli.install_consumer  cmake --install into a temporary prefix, then build and run test/consumer
+#                         against it with find_package(netcatch)
+#
+# Each cli.<group> ctest runs the functions test_<group>_* of test_cli.py (pytest exits non-zero
+# when a selection collects nothing, so a renamed group fails loudly).
+
+set(_cli_test_py "${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py")
+foreach(group bad_config good_run timeout golden)
+  add_test(NAME cli.${group}
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -c "${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
+            --rootdir "${CMAKE_CURRENT_SOURCE_DIR}"
+            --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
+            -k "test_${group}_" "${_cli_test_py}"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(cli.${group} PROPERTIES
+    LABELS regression
+    TIMEOUT 600
+    ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
+endforeach()
+
+# The consumer links the installed static libraries: a sanitizer build needs the sanitizer
+# runtime in the consumer too.
+set(_consumer_flags "")
+if(NETCATCH_SANITIZE)
+  set(_consumer_flags "-fsanitize=address,undefined")
+endif()
+add_test(NAME cli.install_consumer
+  COMMAND ${CMAKE_COMMAND}
+          -DNETCATCH_BUILD_DIR=${CMAKE_BINARY_DIR}
+          -DCONSUMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}/test/consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+          -DGENERATOR=${CMAKE_GENERATOR}
+          -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+          -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+          -DBUILD_TYPE=$<IF:$<BOOL:${CMAKE_BUILD_TYPE}>,${CMAKE_BUILD_TYPE},Release>
+          "-DCXX_FLAGS=${_consumer_flags}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
+set_tests_properties(cli.install_consumer PROPERTIES
+  LABELS regression
+  TIMEOUT 600)

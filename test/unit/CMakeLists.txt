@@ -1,0 +1,13 @@
+# C++ unit and validation tests (GoogleTest).
+function(netcatch_gtest name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE netcatch_net GTest::gtest_main netcatch_warnings)
+  include(GoogleTest)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+netcatch_gtest(core_test unit core_test.cc)
+netcatch_gtest(jacobian_test unit jacobian_test.cc)
+netcatch_gtest(net_physics_test unit net_physics_test.cc)
+netcatch_gtest(alloc_test unit alloc_test.cc)
+netcatch_gtest(integrators_test validation integrators_test.cc)

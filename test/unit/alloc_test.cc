@@ -1,0 +1,54 @@
+// The net right-hand side and Jacobian allocate nothing per call (STYLE.md: model/data split).
+// This binary replaces the global operator new to count heap allocations.
+#include <gtest/gtest.h>
+
+// Our replacement operator new uses malloc, so free() in operator delete is the matching call.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "test_util.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace netcatch {
+namespace {
+
+TEST(Allocation, RhsJacobianAndPreconditionerAllocateNothing) {
+  for (const std::string drag : {"none", "paper", "air"}) {
+    const NetShotConfig cfg = test::Config({"net.drag_model=" + drag, "net.drag_coefficient=0.5"});
+    const NetModel m = BuildNetModel(cfg.net, cfg.gravity);
+    NetDynamics dyn(m);
+    std::vector<double> y = FoldedLaunchState(m, cfg.net, cfg.launch), ydot(y.size()), jac(dyn.JacobianNnz()),
+                        z(y.size());
+    // Stretch the net so that threads are taut.
+    for (int n = 0; n < m.num_nodes; ++n)
+      for (int d = 0; d < 3; ++d) y[3 * n + d] *= 12.0;
+    const long before = g_allocations.load();
+    for (int k = 0; k < 10; ++k) {
+      dyn.Rhs(0, y.data(), ydot.data());
+      dyn.JacobianValues(0, y.data(), jac.data());
+      dyn.PrecSetup(0, y.data(), 1e-5);
+      dyn.PrecSolve(ydot.data(), z.data());
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << drag;
+    double amax = 0;
+    for (double a : jac) amax = std::max(amax, std::fabs(a));
+    EXPECT_GT(amax, 1.0) << "the stretched state should have taut threads";
+  }
+}
+
+}  // namespace
+}  // namespace netcatch

@@ -1,0 +1,95 @@
+// core: the config schema (defaults, round trip, overrides, errors), RNG streams, NPZ writer.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "netcatch/core/output.h"
+#include "netcatch/core/rng.h"
+#include "test_util.h"
+
+namespace netcatch {
+namespace {
+
+TEST(ConfigSchema, DefaultNetFileEqualsInClassDefaults) {
+  // data/nets/default.yaml documents the default parameter set; it must not drift from the code.
+  const NetShotConfig c = ReadConfig<NetShotConfig>(LoadYamlWithIncludes(DataDir() + "/nets/default.yaml"));
+  EXPECT_TRUE(DiffFromDefaults(c).empty());
+  const NetShotConfig d = ReadConfig<NetShotConfig>(LoadYamlWithIncludes(DataDir() + "/scenarios/net_default.yaml"));
+  EXPECT_TRUE(DiffFromDefaults(d).empty()) << "the default scenario should be the defaults";
+}
+
+TEST(ConfigSchema, ResolvedYamlRoundTrips) {
+  const NetShotConfig c = test::Config({"net.nodes_per_side=11", "launch.direction=[1, 0.5, 0.25]",
+                                        "solver.atol_velocity=1e-5", "net.first_natural_frequency=1234.5",
+                                        "seed=42", "solver.rtol=3.3e-7"});
+  const NetShotConfig back = ReadConfig<NetShotConfig>(YAML::Load(ToYaml(c)));
+  EXPECT_EQ(ToYaml(back), ToYaml(c));
+  const auto diff = DiffFromDefaults(back);
+  EXPECT_EQ(diff.size(), 6u);
+  EXPECT_EQ(back.net.nodes_per_side, 11);
+  EXPECT_EQ(back.solver.rtol, 3.3e-7);
+  EXPECT_FALSE(back.net.first_natural_frequency.is_auto);
+  EXPECT_EQ(back.seed, 42u);
+}
+
+void ExpectError(const std::vector<std::string>& sets, const std::string& key, const std::string& fragment) {
+  try {
+    test::Config(sets);
+    ADD_FAILURE() << "no error for " << sets.front();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(ConfigSchema, ErrorsNameKeyValueAndExpectation) {
+  ExpectError({"net.thread_radius=-0.001"}, "net.thread_radius", "-0.001 must be > 0 (m)");
+  ExpectError({"net.nodes_per_side=1"}, "net.nodes_per_side", ">= 2");
+  ExpectError({"net.nodes_per_side=2.5"}, "net.nodes_per_side", "integer");
+  ExpectError({"net.bogus=1"}, "net.bogus", "not a known key");
+  ExpectError({"bogus=1"}, "bogus", "not a known key");
+  ExpectError({"launch.direction=[0, 0, 0]"}, "launch.direction", "zero vector");
+  ExpectError({"launch.direction=[1, 0]"}, "launch.direction", "3 numbers");
+  ExpectError({"solver.rtol=tight"}, "solver.rtol", "must be a number");
+  ExpectError({"solver.method=rk45"}, "solver.method", "bdf-klu");
+  ExpectError({"net=3"}, "net", "map");
+  ExpectError({"net.thread_radius.x=1"}, "net.thread_radius", "must be a number");
+  ExpectError({"duration=-1"}, "duration", "> 0");
+  ExpectError({"output.nodes=maybe"}, "output.nodes", "true or false");
+  ExpectError({"solver.method=bullet", "net.drag_coefficient=0.1"}, "net.drag_model", "Bullet");
+}
+
+TEST(ConfigSchema, MissingFileIsAConfigError) {
+  EXPECT_THROW(LoadYamlWithIncludes("/nonexistent/x.yaml"), ConfigError);
+}
+
+TEST(Rng, StreamsAreSeededAndIndependentOfEachOther) {
+  auto a = RngStreams(5).Stream("targets");
+  auto b = RngStreams(5).Stream("targets");
+  auto c = RngStreams(5).Stream("noise");
+  auto d = RngStreams(6).Stream("targets");
+  const auto x = a();
+  EXPECT_EQ(x, b());
+  EXPECT_NE(x, c());
+  EXPECT_NE(x, d());
+}
+
+TEST(Npz, WritesNumpyReadableHeaderAndData) {
+  const std::string path = (std::filesystem::temp_directory_path() / "netcatch_test.npz").string();
+  WriteNpz(path, {{"a", {2, 3}, {1, 2, 3, 4, 5, 6}, {}, false}, {"b", {2}, {}, {7, 8}, true}});
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(bytes.substr(0, 4), std::string("PK\x03\x04", 4));
+  EXPECT_NE(bytes.find("a.npy"), std::string::npos);
+  EXPECT_NE(bytes.find("'shape': (2, 3)"), std::string::npos);
+  EXPECT_NE(bytes.find("'descr': '<i4'"), std::string::npos);
+  // The .npy header (magic + length + dict) is padded to a multiple of 64 bytes.
+  const auto magic = bytes.find("\x93NUMPY");
+  const unsigned hl = static_cast<unsigned char>(bytes[magic + 8]) | (static_cast<unsigned char>(bytes[magic + 9]) << 8);
+  EXPECT_EQ((10 + hl) % 64, 0u);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace netcatch

@@ -1,0 +1,256 @@
+// Physics of the full net against closed-form references: mass bookkeeping of eq. (1), the
+// one-sided Kelvin-Voigt thread of eq. (3), the ballistic centre of mass, conservation of
+// momentum and of energy.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "netcatch/net/fixed_step.h"
+#include "test_util.h"
+
+namespace netcatch {
+namespace {
+
+TEST(NetMass, MatchesEquationOneNodeByNode) {
+  const NetShotConfig cfg = test::Config({"net.nodes_per_side=6", "net.corner_mass=0.07", "net.knot_length=0.004"});
+  const NetParams& p = cfg.net;
+  const NetModel m = BuildNetModel(p, cfg.gravity);
+  const int ns = 6;
+  ASSERT_EQ(m.num_nodes, ns * ns + 4);
+  ASSERT_EQ(m.num_threads(), 2 * ns * (ns - 1) + 4);
+  const double area = std::numbers::pi * p.thread_radius * p.thread_radius;
+  const double l0 = p.side_length / (ns - 1);
+  const double m_line = p.thread_density * area * l0;
+  const double m_corner_line = p.thread_density * area * p.corner_thread_length;
+  const double m_knot = p.knot_density * area * p.knot_length;
+  for (int a = 0; a < ns; ++a)
+    for (int b = 0; b < ns; ++b) {
+      const int grid_threads = (a > 0) + (a < ns - 1) + (b > 0) + (b < ns - 1);
+      const bool grid_corner = (a == 0 || a == ns - 1) && (b == 0 || b == ns - 1);
+      const double expected = grid_threads * m_line / 2 + (grid_corner ? m_corner_line / 2 : 0) + m_knot;
+      EXPECT_NEAR(m.mass[m.knot(a, b)], expected, 1e-15) << "knot (" << a << "," << b << ")";
+    }
+  for (int c = 0; c < 4; ++c) EXPECT_NEAR(m.mass[m.corner_node[c]], m_corner_line / 2 + p.corner_mass, 1e-15);
+  const double total = 2 * ns * (ns - 1) * m_line + 4 * m_corner_line + ns * ns * m_knot + 4 * p.corner_mass;
+  EXPECT_NEAR(m.total_mass(), total, 1e-14);
+}
+
+TEST(NetModelTest, StiffnessDampingAndDefaultFrequency) {
+  const NetShotConfig cfg = test::Config({});
+  const NetModel m = BuildNetModel(cfg.net, cfg.gravity);
+  const double area = std::numbers::pi * 0.0005 * 0.0005;
+  const double l0 = 2.0 / 18;
+  const double w1 = std::numbers::pi / l0 * std::sqrt(2.5e9 / 1140);
+  EXPECT_NEAR(m.omega_n1, w1, 1e-9 * w1);
+  EXPECT_NEAR(m.k[0], 2.5e9 * area / l0, 1e-9);
+  EXPECT_NEAR(m.c[0], 2 * 0.1 * m.k[0] / w1, 1e-15);
+  EXPECT_NEAR(m.k.back(), 2.5e9 * area / 0.3, 1e-9);  // corner thread: its own rest length
+  EXPECT_EQ(m.num_nodes, 365);
+}
+
+// Two-knot net pieces: put every node on top of its neighbours (all threads slack) except the
+// thread under test, so any force on its end nodes comes from that thread alone.
+struct OneThread {
+  NetModel m;
+  std::vector<double> s;
+  int t = 0;  // thread under test: knot 0 -- knot 1
+  explicit OneThread(const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> sets = {"net.nodes_per_side=2", "net.drag_model=none"};
+    sets.insert(sets.end(), extra.begin(), extra.end());
+    const NetShotConfig cfg = test::Config(sets);
+    m = BuildNetModel(cfg.net, cfg.gravity);
+    s.assign(6 * m.num_nodes, 0.0);
+    for (int i = 0; i < m.num_threads(); ++i)
+      if ((m.ti[i] == 0 && m.tj[i] == 1) || (m.ti[i] == 1 && m.tj[i] == 0)) t = i;
+  }
+  void Place(double length, double rate) {  // knot 1 at (length, 0, 0), closing/opening at rate
+    const int N = m.num_nodes;
+    std::fill(s.begin(), s.end(), 0.0);
+    s[3 * 1] = length;
+    s[3 * N + 3 * 1] = rate;
+    // Knot 1's corner mass (grid corner c1 = knot (0, Ns-1) = 1) rides on knot 1; knots 2, 3 and
+    // their corner masses sit half-way, so every other thread is shorter than its rest length.
+    s[3 * m.corner_node[1]] = length;
+    s[3 * N + 3 * m.corner_node[1]] = rate;
+    for (int n : {2, 3, m.corner_node[2], m.corner_node[3]}) s[3 * n] = 0.5 * length;
+  }
+  std::vector<double> Acc() {
+    NetDynamics dyn(m);
+    std::vector<double> a(3 * m.num_nodes);
+    dyn.Acceleration(s.data(), s.data() + 3 * m.num_nodes, a.data());
+    return a;
+  }
+};
+
+TEST(KelvinVoigt, SlackThreadPullsNothing) {
+  OneThread f;
+  const double l0 = f.m.l0[f.t];
+  f.Place(0.9 * l0, -3.0);  // shorter than l0 and closing
+  const auto a = f.Acc();
+  for (int n = 0; n < f.m.num_nodes; ++n) {
+    EXPECT_EQ(a[3 * n], 0.0);
+    EXPECT_EQ(a[3 * n + 1], 0.0);
+    EXPECT_DOUBLE_EQ(a[3 * n + 2], -9.81);
+  }
+  f.Place(0.9 * l0, +50.0);  // slack but opening fast: still no force (l <= l0)
+  const auto b = f.Acc();
+  EXPECT_EQ(b[0], 0.0);
+  EXPECT_EQ(b[3], 0.0);
+}
+
+TEST(KelvinVoigt, TautThreadWithNegativeTensionPullsNothing) {
+  OneThread f({"net.damping_ratio=0.5"});
+  const double l0 = f.m.l0[f.t], k = f.m.k[f.t], c = f.m.c[f.t];
+  const double stretch = 1e-4 * l0;
+  const double rate = -2.0 * k * stretch / c;  // k (l - l0) + c rate = -k stretch < 0
+  f.Place(l0 + stretch, rate);
+  const auto a = f.Acc();
+  EXPECT_EQ(a[0], 0.0);
+  EXPECT_EQ(a[3], 0.0);
+  // Same stretch, opening: the signed rate adds tension (a norm would add it when closing too).
+  f.Place(l0 + stretch, -rate);
+  const auto b = f.Acc();
+  const double T = k * stretch + c * (-rate);
+  EXPECT_NEAR(b[0] * f.m.mass[0], T, 1e-9 * T);   // knot 0 pulled towards +x
+  EXPECT_NEAR(b[3] * f.m.mass[1], -T, 1e-9 * T);  // knot 1 pulled back
+  // Closing with the same stretch and a small rate: tension reduced by damping, not increased.
+  f.Place(l0 + stretch, -0.1 * k * stretch / c);
+  const auto d = f.Acc();
+  EXPECT_NEAR(d[0] * f.m.mass[0], 0.9 * k * stretch, 1e-9 * k * stretch);
+}
+
+// Free flight without drag: the internal forces cancel, so the centre of mass is ballistic.
+class FreeFlight : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FreeFlight, CentreOfMassIsBallistic) {
+  std::vector<std::string> sets = {"net.nodes_per_side=7", "net.drag_model=none", "duration=0.15",
+                                   "output.rate_hz=200", "launch.direction=[1, 0.2, 0.4]",
+                                   "launch.shooter_velocity=[2, -1, 0.5]"};
+  const std::string method = GetParam();
+  sets.push_back(method == "rk4" ? "solver.method=explicit" : "solver.method=" + method);
+  if (method == "rk4") sets.push_back("solver.explicit_scheme=rk4");
+  const bool cvode = method == "bdf-klu" || method == "adams";
+  if (cvode) {
+    sets.push_back("solver.rtol=1e-10");
+    sets.push_back("solver.atol=1e-12");
+  }
+  const NetShotConfig cfg = test::Config(sets);
+  const NetShotResult r = SimulateNet(cfg);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const NetModel& m = r.model;
+  const std::vector<double> s0 = FoldedLaunchState(m, cfg.net, cfg.launch);
+  const auto c0 = test::CentreOfMass(m, s0.data());
+  const auto p0 = test::Momentum(m, s0.data());
+  const double M = m.total_mass();
+  double worst = 0;
+  for (std::size_t k = 0; k < r.trajectory.t.size(); ++k) {
+    const double t = r.trajectory.t[k];
+    // Symplectic Euler (ours and Bullet's: v += h a; x += h v) puts a constant acceleration on the
+    // discrete parabola x0 + v0 t + g (t^2 + h t) / 2; RK4 and CVODE on the exact one.
+    const double h = method == "explicit" || method == "bullet" ? r.stats.fixed_step : 0.0;
+    const auto c = test::CentreOfMass(m, r.trajectory.at(k));
+    for (int d = 0; d < 3; ++d)
+      worst = std::max(worst, std::fabs(c[d] - (c0[d] + p0[d] / M * t + 0.5 * cfg.gravity[d] * (t * t + h * t))));
+  }
+  // Explicit schemes and Bullet keep the linear invariant to round-off; CVODE to its nonlinear
+  // solver tolerance (a linear multistep method keeps linear invariants of exactly solved steps).
+  const double bound = cvode ? 1e-8 : 1e-10;
+  EXPECT_LT(worst, bound) << "centre of mass off the parabola by " << worst << " m";
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, FreeFlight, ::testing::Values("explicit", "rk4", "bdf-klu", "adams", "bullet"));
+
+TEST(Conservation, MomentumWithoutGravityAndExternalForces) {
+  // The paper's drag acts between neighbours (relative velocities): internal, so momentum is
+  // conserved with it too; air drag (external) would not conserve it.
+  for (const std::string drag : {"none", "paper"}) {
+    const NetShotConfig cfg = test::Config({"net.nodes_per_side=7", "net.drag_model=" + drag,
+                                            "net.drag_coefficient=0.05", "gravity=[0, 0, 0]", "duration=0.15",
+                                            "output.rate_hz=100", "solver.method=explicit"});
+    const NetShotResult r = SimulateNet(cfg);
+    ASSERT_TRUE(r.status.ok());
+    const NetModel& m = r.model;
+    const std::vector<double> s0 = FoldedLaunchState(m, cfg.net, cfg.launch);
+    const auto p0 = test::Momentum(m, s0.data());
+    // Velocities are not recorded: the centre of mass moves on a line at p0 / M.
+    const double M = m.total_mass();
+    const auto c0 = test::CentreOfMass(m, s0.data());
+    for (std::size_t k = 0; k < r.trajectory.t.size(); ++k) {
+      const auto c = test::CentreOfMass(m, r.trajectory.at(k));
+      for (int d = 0; d < 3; ++d) EXPECT_NEAR(c[d], c0[d] + p0[d] / M * r.trajectory.t[k], 1e-9) << drag;
+    }
+  }
+}
+
+TEST(Conservation, AirDragRemovesMomentum) {
+  const NetShotConfig cfg = test::Config({"net.nodes_per_side=7", "net.drag_model=air", "net.drag_coefficient=1.2",
+                                          "gravity=[0, 0, 0]", "duration=0.1", "solver.method=explicit"});
+  const NetShotResult r = SimulateNet(cfg);
+  const auto c0 = test::CentreOfMass(r.model, r.trajectory.at(0));
+  const auto c1 = test::CentreOfMass(r.model, r.trajectory.at(r.trajectory.t.size() - 1));
+  const std::vector<double> s0 = FoldedLaunchState(r.model, cfg.net, cfg.launch);
+  const double vx = test::Momentum(r.model, s0.data())[0] / r.model.total_mass();
+  EXPECT_LT(c1[0] - c0[0], 0.99 * vx * 0.1);  // slowed by the air
+}
+
+// With damping 0 and no drag, kinetic + elastic energy is conserved; CVODE's drift shrinks with rtol.
+TEST(Conservation, EnergyDriftTightensWithTolerance) {
+  std::vector<double> drift;
+  for (const char* rtol : {"1e-4", "1e-6", "1e-8"}) {
+    const NetShotConfig cfg = test::Config({"net.nodes_per_side=5", "net.drag_model=none", "net.damping_ratio=0",
+                                            "gravity=[0, 0, 0]", "duration=0.1", "output.rate_hz=100",
+                                            "solver.method=bdf-klu", std::string("solver.rtol=") + rtol,
+                                            "solver.atol=1e-12"});
+    const NetModel m = BuildNetModel(cfg.net, cfg.gravity);
+    NetDynamics dyn(m);
+    const std::vector<double> s0 = FoldedLaunchState(m, cfg.net, cfg.launch);
+    CvodeOptions o;
+    o.rtol = cfg.solver.rtol;
+    o.atol = {cfg.solver.atol};
+    CvodeIntegrator cv(dyn, o, 0.0, s0.data());
+    const double e0 = test::MechanicalEnergy(m, s0.data());
+    double worst = 0, t = 0;
+    for (int k = 1; k <= 10; ++k) {
+      ASSERT_GE(cv.AdvanceTo(0.01 * k, &t), 0);
+      worst = std::max(worst, std::fabs(test::MechanicalEnergy(m, cv.state()) - e0) / e0);
+    }
+    drift.push_back(worst);
+  }
+  EXPECT_LT(drift[1], drift[0]);
+  EXPECT_LT(drift[2], drift[1]);
+  EXPECT_LT(drift[2], 1e-5) << "relative energy drift at rtol 1e-8";
+}
+
+TEST(Conservation, SymplecticEulerEnergyBounded) {
+  // Symplectic Euler has no secular energy drift for a conservative system below its stability
+  // limit: the energy error stays bounded and shrinks with the step.
+  std::vector<double> err;
+  for (double f : {0.5, 0.25}) {
+    const NetShotConfig cfg0 = test::Config({"net.nodes_per_side=5"});
+    const NetModel m0 = BuildNetModel(cfg0.net, cfg0.gravity);
+    const double h = f * AutoFixedStep(m0, "symplectic-euler");
+    const NetShotConfig cfg = test::Config({"net.nodes_per_side=5", "net.drag_model=none", "net.damping_ratio=0",
+                                            "gravity=[0, 0, 0]", "solver.method=explicit"});
+    const NetModel m = BuildNetModel(cfg.net, cfg.gravity);
+    NetDynamics dyn(m);
+    std::vector<double> s = FoldedLaunchState(m, cfg.net, cfg.launch);
+    const double e0 = test::MechanicalEnergy(m, s.data());
+    double worst = 0;
+    long steps = 0;
+    double hu = 0;
+    std::vector<double> times;
+    for (int k = 0; k <= 100; ++k) times.push_back(0.002 * k);
+    IntegrateFixedStep(dyn, "symplectic-euler", h, times, s,
+                       [&](double, const double* y) {
+                         worst = std::max(worst, std::fabs(test::MechanicalEnergy(m, y) - e0) / e0);
+                         return true;
+                       },
+                       &steps, &hu);
+    err.push_back(worst);
+  }
+  EXPECT_LT(err[1], err[0]);
+  EXPECT_LT(err[0], 0.05);
+}
+
+}  // namespace
+}  // namespace netcatch
