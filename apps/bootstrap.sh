@@ -86,20 +86,21 @@ phase_done
 
 # ------------------------------------------------------------------------------------------------
 # 2. Python: the python3 on PATH (pyenv CPython 3.11 on the reference machine).
-phase "Python packages (numpy, pybind11, pytest)"
+phase "Python packages (numpy, pybind11, pytest, matplotlib)"
 command -v python3 >/dev/null || die "python3 not found on PATH (need CPython >= 3.11)"
 PYTHON="$(python3 -c 'import sys; print(sys.executable)')"
 [[ -n "$PYTHON" && -x "$PYTHON" ]] || die "python3 does not report a usable sys.executable"
 python3 -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else 1)' ||
   die "$PYTHON is Python $(python3 -c 'import platform; print(platform.python_version())'); netcatch needs >= 3.11"
 echo "    interpreter: $PYTHON ($(python3 -c 'import platform; print(platform.python_version())'))"
-if python3 -c 'import numpy, pybind11, pytest' 2>/dev/null; then
-  echo "    numpy, pybind11 and pytest are importable: skipping pip"
+if python3 -c 'import numpy, pybind11, pytest, matplotlib' 2>/dev/null; then
+  echo "    numpy, pybind11, pytest and matplotlib are importable: skipping pip"
 else
-  echo "    installing with pip: numpy pybind11 pytest"
-  python3 -m pip install numpy pybind11 pytest </dev/null ||
+  echo "    installing with pip: numpy pybind11 pytest matplotlib"
+  python3 -m pip install numpy pybind11 pytest matplotlib </dev/null ||
     die "pip install failed for $PYTHON (an externally-managed system python? use a pyenv/venv python3 on PATH)"
-  python3 -c 'import numpy, pybind11, pytest' || die "numpy/pybind11/pytest still not importable after pip install"
+  python3 -c 'import numpy, pybind11, pytest, matplotlib' ||
+    die "numpy/pybind11/pytest/matplotlib still not importable after pip install"
 fi
 PYBIND11_DIR="$(python3 -m pybind11 --cmakedir)"
 echo "    pybind11 CMake folder: $PYBIND11_DIR"
@@ -134,11 +135,12 @@ phase_done
 # 4a. run: the default shot.
 if [[ "$MODE" == run ]]; then
   phase "run the default net shot (data/scenarios/net_default.yaml) -> $OUT_DIR"
-  echo "    (the integrator is the scenario's solver.method; with --set solver.method=bdf-klu the 1 s"
+
   echo "    flight takes several minutes of CVODE BDF + KLU)"
   OUT_ABS="$(realpath -m "$OUT_DIR")"
   rc=0
   "$BUILD_DIR/apps/netcatch" net --out "$OUT_DIR" || rc=$?
+  [[ $rc == 0 ]] && python3 apps/plot_net.py "$OUT_DIR" || true
   phase_done
   case $rc in
     0) echo
@@ -146,7 +148,8 @@ if [[ "$MODE" == run ]]; then
        echo "    config.resolved.yaml  the full config of the run (re-run it: $BUILD_DIR/apps/netcatch net $OUT_DIR/config.resolved.yaml)"
        echo "    corners.csv           t and the 4 corner-mass positions (m, world), one row per output time"
        echo "    nodes.npz             t, positions (T,N,3), masses (N,), threads (M,2)"
-       echo "    stats.json            status, solver statistics, wall time" ;;
+       echo "    stats.json            status, solver statistics, wall time"
+       echo "    net.png               the net at 0, 0.05, 0.1, 0.2, 0.4 s (side and front views)" ;;
     3) echo
        echo "bootstrap run: the shot ended early (exit 3); partial outputs and the status are in $OUT_ABS/ (stats.json)" ;;
     *) echo

@@ -279,37 +279,17 @@ RunStatus IntegrateBullet(const NetModel& m, const NetShotConfig& cfg, const std
   BulletNet net;
   Build(m, s0, iterations, net);
   std::vector<double> s(s0.size());
-  Export(*net.body, s);
-  if (!record(times.front(), s.data())) {
-    st.code = RunStatus::Code::kTimeout;
-    return st;
-  }
-  for (std::size_t k = 1; k < times.size(); ++k) {
-    // Equal substeps of at most h that end exactly on the output time.
-    const double span = times[k] - times[k - 1];
-    const long sub = std::max(1L, static_cast<long>(std::ceil(span / h - 1e-9)));
-    const double hk = span / static_cast<double>(sub);
-    info->step = hk;
-    for (long q = 0; q < sub; ++q) {
-      Step(m, net, hk);
-      ++info->steps;
-      if (!Finite(*net.body)) {
-        st.code = RunStatus::Code::kNonFinite;
-        const double t = times[k - 1] + static_cast<double>(q + 1) * hk;
-        st.message = "non-finite state after Bullet step " + std::to_string(info->steps) + " at t = " +
-                     std::to_string(t) + " s (h = " + std::to_string(hk) + " s)";
-        return st;
-      }
-    }
+  FixedStepper stepper;
+  stepper.step = [&](double hk) {
+    Step(m, net, hk);
+    return Finite(*net.body);  // Bullet can blow up within a step: checked every step
+  };
+  stepper.finite = [] { return true; };
+  stepper.state = [&]() -> const double* {
     Export(*net.body, s);
-    st.t_reached = times[k];
-    if (!record(times[k], s.data())) {
-      st.code = RunStatus::Code::kTimeout;
-      st.message = "stopped at t = " + std::to_string(times[k]) + " s";
-      return st;
-    }
-  }
-  return st;
+    return s.data();
+  };
+  return DriveFixedSteps(times, h, stepper, record, &info->steps, &info->step);
 }
 
 }  // namespace netcatch

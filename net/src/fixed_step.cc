@@ -2,6 +2,7 @@
 #include "netcatch/net/fixed_step.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 
 namespace netcatch {
@@ -19,10 +20,46 @@ bool Finite(const std::vector<double>& s) {
 }
 }  // namespace
 
+RunStatus DriveFixedSteps(const std::vector<double>& times, double h_max, const FixedStepper& stepper,
+                          const StateRecorder& record, long* steps, double* h_used) {
+  RunStatus st;
+  *steps = 0;
+  *h_used = h_max;
+  st.t_reached = times.front();
+  auto non_finite = [&](double t, double h) {
+    st.code = RunStatus::Code::kNonFinite;
+    st.message = "non-finite state after step " + std::to_string(*steps) + " at t = " + std::to_string(t) +
+                 " s (h = " + std::to_string(h) + " s; above the stability limit?)";
+    return st;
+  };
+  if (!record(times.front(), stepper.state())) {
+    st.code = RunStatus::Code::kTimeout;
+    st.message = "stopped at t = " + std::to_string(times.front()) + " s";
+    return st;
+  }
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    const double span = times[k] - times[k - 1];
+    const long sub = std::max(1L, static_cast<long>(std::ceil(span / h_max - 1e-9)));
+    const double h = span / static_cast<double>(sub);
+    *h_used = h;
+    for (long q = 0; q < sub; ++q) {
+      ++*steps;
+      if (!stepper.step(h)) return non_finite(times[k - 1] + static_cast<double>(q + 1) * h, h);
+    }
+    if (!stepper.finite()) return non_finite(times[k], h);
+    st.t_reached = times[k];
+    if (!record(times[k], stepper.state())) {
+      st.code = RunStatus::Code::kTimeout;
+      st.message = "stopped at t = " + std::to_string(times[k]) + " s";
+      return st;
+    }
+  }
+  return st;
+}
+
 RunStatus IntegrateFixedStep(NetDynamics& dyn, const std::string& scheme, double h_max,
                              const std::vector<double>& times, std::vector<double>& s,
                              const StateRecorder& record, long* steps, double* h_used) {
-  RunStatus st;
   const std::size_t n = s.size();
   const std::size_t n3 = n / 2;
   const bool rk4 = scheme == "rk4";
@@ -30,55 +67,33 @@ RunStatus IntegrateFixedStep(NetDynamics& dyn, const std::string& scheme, double
   if (rk4) {
     k1.resize(n); k2.resize(n); k3.resize(n); k4.resize(n); tmp.resize(n);
   }
-  *steps = 0;
-  *h_used = h_max;
-  st.t_reached = times.front();
-  if (!record(times.front(), s.data())) {
-    st.code = RunStatus::Code::kTimeout;
-    return st;
-  }
-  for (std::size_t k = 1; k < times.size(); ++k) {
-    const double span = times[k] - times[k - 1];
-    const long sub = std::max(1L, static_cast<long>(std::ceil(span / h_max - 1e-9)));
-    const double h = span / sub;
-    *h_used = h;
-    for (long q = 0; q < sub; ++q) {
-      if (!rk4) {
-        // Symplectic Euler: v_{n+1} = v_n + h a(r_n, v_n); r_{n+1} = r_n + h v_{n+1}.
-        dyn.Acceleration(s.data(), s.data() + n3, acc.data());
-        double* r = s.data();
-        double* v = s.data() + n3;
-        for (std::size_t i = 0; i < n3; ++i) {
-          v[i] += h * acc[i];
-          r[i] += h * v[i];
-        }
-      } else {
-        const double t0 = times[k - 1] + q * h;
-        dyn.Rhs(t0, s.data(), k1.data());
-        for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + 0.5 * h * k1[i];
-        dyn.Rhs(t0 + 0.5 * h, tmp.data(), k2.data());
-        for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + 0.5 * h * k2[i];
-        dyn.Rhs(t0 + 0.5 * h, tmp.data(), k3.data());
-        for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + h * k3[i];
-        dyn.Rhs(t0 + h, tmp.data(), k4.data());
-        for (std::size_t i = 0; i < n; ++i) s[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  FixedStepper stepper;
+  stepper.step = [&](double h) {
+    if (!rk4) {
+      // Symplectic Euler: v_{n+1} = v_n + h a(r_n, v_n); r_{n+1} = r_n + h v_{n+1}.
+      dyn.Acceleration(s.data(), s.data() + n3, acc.data());
+      double* r = s.data();
+      double* v = s.data() + n3;
+      for (std::size_t i = 0; i < n3; ++i) {
+        v[i] += h * acc[i];
+        r[i] += h * v[i];
       }
-      ++*steps;
+    } else {
+      // Classical RK4 (the right-hand side does not depend on t).
+      dyn.Rhs(0, s.data(), k1.data());
+      for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + 0.5 * h * k1[i];
+      dyn.Rhs(0, tmp.data(), k2.data());
+      for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + 0.5 * h * k2[i];
+      dyn.Rhs(0, tmp.data(), k3.data());
+      for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + h * k3[i];
+      dyn.Rhs(0, tmp.data(), k4.data());
+      for (std::size_t i = 0; i < n; ++i) s[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
     }
-    if (!Finite(s)) {
-      st.code = RunStatus::Code::kNonFinite;
-      st.message = "non-finite state after step " + std::to_string(*steps) + " (h = " + std::to_string(h) +
-                   " s; the step is above the stability limit?)";
-      return st;
-    }
-    st.t_reached = times[k];
-    if (!record(times[k], s.data())) {
-      st.code = RunStatus::Code::kTimeout;
-      st.message = "stopped at t = " + std::to_string(times[k]) + " s";
-      return st;
-    }
-  }
-  return st;
+    return true;  // checked once per output interval: a blow-up does not recover
+  };
+  stepper.finite = [&] { return Finite(s); };
+  stepper.state = [&]() -> const double* { return s.data(); };
+  return DriveFixedSteps(times, h_max, stepper, record, steps, h_used);
 }
 
 }  // namespace netcatch

@@ -21,6 +21,7 @@ import json
 import math
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -341,3 +342,15 @@ def test_golden_corners(tmp_path, golden, overrides, rel, abs_):
                     f"(rel {rel:g}, abs {abs_:g} m); first out of tolerance at row {first[0]} "
                     f"(t = {gold[first[0]][0]}), column {first[1]}. If the change is intended, regenerate "
                     f"with NETCATCH_REGEN_GOLDEN=1 (see the top of {Path(__file__).name}).")
+
+
+def test_good_run_plot_script(good_run, tmp_path):
+    """apps/plot_net.py (the picture of `bootstrap.sh run`) draws a real run headless."""
+    pytest.importorskip("matplotlib")
+    _, out = good_run
+    png = tmp_path / "net.png"
+    r = subprocess.run([sys.executable, str(REPO / "apps" / "plot_net.py"), str(out), "--png", str(png)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    data = png.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000

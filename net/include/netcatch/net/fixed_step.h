@@ -15,6 +15,21 @@ namespace netcatch {
 /// Record callback: (t, state) at each output time; return false to stop (timeout).
 using StateRecorder = std::function<bool(double t, const double* s)>;
 
+/// A fixed-step integrator as the driver sees it.
+struct FixedStepper {
+  std::function<bool(double h)> step;     // advance by h; false: the state is no longer finite
+  std::function<bool()> finite;           // whole-state check, once per output interval
+  std::function<const double*()> state;   // s = [r; v] (6N) to record
+};
+
+/// The fixed-step driver shared by the explicit schemes and the Bullet backend: records at
+/// times.front(), then per output interval takes equal substeps of at most h_max that end exactly on
+/// the output time, and records the state at each output time. Ends with status non_finite (saying
+/// where) or timeout (record returned false); *steps and *h_used receive the step count and the
+/// last step.
+RunStatus DriveFixedSteps(const std::vector<double>& times, double h_max, const FixedStepper& stepper,
+                          const StateRecorder& record, long* steps, double* h_used);
+
 /// Integrates s (6N, in place) over the output times (first = start time), calling record at each.
 /// Returns the status (non_finite if the state blows up); *steps receives the number of steps.
 RunStatus IntegrateFixedStep(NetDynamics& dyn, const std::string& scheme, double h_max,
