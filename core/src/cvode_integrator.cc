@@ -121,6 +121,9 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& sys, const CvodeOptions& o, double t
   if (o.max_order > 0) Check(CVodeSetMaxOrd(m.mem, o.max_order), "CVodeSetMaxOrd");
   if (o.max_nonlin_iters > 0) Check(CVodeSetMaxNonlinIters(m.mem, o.max_nonlin_iters), "CVodeSetMaxNonlinIters");
 
+  if (o.lsetup_frequency > 0) Check(CVodeSetLSetupFrequency(m.mem, o.lsetup_frequency), "CVodeSetLSetupFrequency");
+  if (o.delta_gamma_max > 0) Check(CVodeSetDeltaGammaMaxLSetup(m.mem, o.delta_gamma_max), "CVodeSetDeltaGammaMaxLSetup");
+
   const bool needs_jac = o.linear == CvodeOptions::Linear::kKlu || o.linear == CvodeOptions::Linear::kDense;
   if (needs_jac && !sys.HasSparseJacobian())
     throw std::invalid_argument("the KLU and dense linear solvers need the system's analytic Jacobian");
@@ -129,6 +132,9 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& sys, const CvodeOptions& o, double t
     m.rowind.resize(sys.JacobianNnz());
     sys.JacobianPattern(m.colptr.data(), m.rowind.data());
   }
+  auto jac_frequency = [&] {
+    if (o.jac_eval_frequency > 0) Check(CVodeSetJacEvalFrequency(m.mem, o.jac_eval_frequency), "CVodeSetJacEvalFrequency");
+  };
   switch (o.linear) {
     case CvodeOptions::Linear::kKlu:
       m.A = CheckPtr(SUNSparseMatrix(m.n, m.n, sys.JacobianNnz(), CSC_MAT, m.ctx), "SUNSparseMatrix");
@@ -137,6 +143,7 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& sys, const CvodeOptions& o, double t
       Check(SUNLinSol_KLUSetOrdering(m.LS, o.klu_ordering), "SUNLinSol_KLUSetOrdering");
       Check(CVodeSetLinearSolver(m.mem, m.LS, m.A), "CVodeSetLinearSolver");
       Check(CVodeSetJacFn(m.mem, SparseJacCb), "CVodeSetJacFn");
+      jac_frequency();
       break;
     case CvodeOptions::Linear::kDense:
       m.jac_values.resize(sys.JacobianNnz());
@@ -144,6 +151,7 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& sys, const CvodeOptions& o, double t
       m.LS = CheckPtr(SUNLinSol_Dense(m.y, m.A, m.ctx), "SUNLinSol_Dense");
       Check(CVodeSetLinearSolver(m.mem, m.LS, m.A), "CVodeSetLinearSolver");
       Check(CVodeSetJacFn(m.mem, DenseJacCb), "CVodeSetJacFn");
+      jac_frequency();
       break;
     case CvodeOptions::Linear::kSpgmr: {
       const bool prec = o.spgmr_precondition && sys.HasPreconditioner();

@@ -53,6 +53,9 @@ CvodeOptions MakeCvodeOptions(const SolverParams& s, std::int64_t n) {
   o.max_order = s.max_order;
   o.max_num_steps = s.max_num_steps;
   o.max_nonlin_iters = s.max_nonlin_iters;
+  o.lsetup_frequency = s.lsetup_frequency;
+  o.jac_eval_frequency = s.jac_eval_frequency;
+  o.delta_gamma_max = s.delta_gamma_max;
   o.fixed_point_accel = s.anderson_depth;
   o.klu_ordering = s.klu_ordering == "colamd" ? 1 : s.klu_ordering == "natural" ? 2 : 0;
   if (s.method == "adams") {

@@ -58,6 +58,9 @@ struct CvodeOptions {
   bool spgmr_precondition = false;
   int fixed_point_accel = 0; // Anderson acceleration vectors for fixed-point
   int max_nonlin_iters = 0;  // 0 = CVODE default (3)
+  long lsetup_frequency = 0;  // steps between linear-solver setups (0 = CVODE default 20)
+  long jac_eval_frequency = 0; // steps between Jacobian evaluations (0 = CVODE default 51)
+  double delta_gamma_max = 0;  // relative gamma change forcing a setup (0 = CVODE default 0.3)
   bool fast_kernels = true;  // optimised vector/matrix kernels (Debian's libsundials is -O0)
 };
 

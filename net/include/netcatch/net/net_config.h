@@ -89,6 +89,9 @@ struct SolverParams {
   int max_num_steps = 100000000;       // CVODE steps allowed per output interval... and overall
   int max_nonlin_iters = 0;            // CVODE nonlinear iterations per step (0 = default 3)
   int anderson_depth = 0;              // Adams fixed-point: Anderson acceleration vectors (0 = none)
+  int lsetup_frequency = 0;            // steps between linear-solver setups (0 = CVODE default 20)
+  int jac_eval_frequency = 0;          // steps between Jacobian evaluations (0 = CVODE default 51)
+  double delta_gamma_max = 0;          // relative gamma change that forces a setup (0 = default 0.3)
   std::string klu_ordering = "amd";    // amd | colamd | natural
   std::string preconditioner = "none"; // none | block-jacobi (bdf-spgmr)
   std::string explicit_scheme = "symplectic-euler";  // symplectic-euler | rk4
@@ -107,6 +110,9 @@ struct SolverParams {
     v("max_num_steps", max_num_steps, Field{"-", "CVODE max steps per output interval"}.AtLeast(1));
     v("max_nonlin_iters", max_nonlin_iters, Field{"-", "CVODE nonlinear iterations per step, 0 = default"}.Range(0, 50));
     v("anderson_depth", anderson_depth, Field{"-", "Anderson acceleration depth (adams)"}.Range(0, 10));
+    v("lsetup_frequency", lsetup_frequency, Field{"-", "CVODE steps between linear-solver setups, 0 = default"}.Range(0, 100000));
+    v("jac_eval_frequency", jac_eval_frequency, Field{"-", "CVODE steps between Jacobian evaluations, 0 = default"}.Range(0, 100000));
+    v("delta_gamma_max", delta_gamma_max, Field{"-", "CVODE gamma change forcing a setup, 0 = default"}.NonNegative());
     v("klu_ordering", klu_ordering, Field{"-", "KLU fill-reducing ordering"}.OneOf({"amd", "colamd", "natural"}));
     v("preconditioner", preconditioner, Field{"-", "SPGMR preconditioner"}.OneOf({"none", "block-jacobi"}));
     v("explicit_scheme", explicit_scheme, Field{"-", "fixed-step scheme"}.OneOf({"symplectic-euler", "rk4"}));
