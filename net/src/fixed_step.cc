@@ -13,6 +13,18 @@ double AutoFixedStep(const NetModel& m, const std::string& scheme) {
 }
 
 namespace {
+// One symplectic Euler update of one coordinate in structure-of-arrays form:
+// v += h (f / m + g); x += h v.
+__attribute__((target_clones("avx2", "default"))) void EulerUpdate(int n, double h, double g,
+                                                                   const double* __restrict f,
+                                                                   const double* __restrict im, double* __restrict x,
+                                                                   double* __restrict v) {
+  for (int i = 0; i < n; ++i) {
+    v[i] += h * (f[i] * im[i] + g);
+    x[i] += h * v[i];
+  }
+}
+
 bool Finite(const std::vector<double>& s) {
   for (double x : s)
     if (!std::isfinite(x)) return false;
@@ -68,6 +80,36 @@ RunStatus IntegrateFixedStep(NetDynamics& dyn, const std::string& scheme, double
     k1.resize(n); k2.resize(n); k3.resize(n); k4.resize(n); tmp.resize(n);
   }
   FixedStepper stepper;
+  if (!rk4 && dyn.uses_grid_kernel()) {
+    // Symplectic Euler kept in structure-of-arrays form between outputs (the grid kernel's own
+    // layout): the same arithmetic as below, without converting the state at every step.
+    const int N = dyn.model().num_nodes;
+    std::vector<double> X(6 * static_cast<std::size_t>(N)), F(3 * static_cast<std::size_t>(N));
+    for (int n = 0; n < N; ++n)
+      for (int d = 0; d < 3; ++d) {
+        X[d * N + n] = s[3 * n + d];
+        X[(3 + d) * N + n] = s[n3 + 3 * n + d];
+      }
+    const double* Xc[6] = {&X[0], &X[N], &X[2 * N], &X[3 * N], &X[4 * N], &X[5 * N]};
+    double* Fp[3] = {&F[0], &F[N], &F[2 * N]};
+    const double* im = dyn.model().inv_mass.data();
+    const Vec3d g = dyn.model().gravity;
+    stepper.step = [&](double h) {
+      dyn.ForcesSoA(Xc, Fp);
+      for (int d = 0; d < 3; ++d) EulerUpdate(N, h, g[d], Fp[d], im, &X[d * N], &X[(3 + d) * N]);
+      return true;
+    };
+    stepper.finite = [&] { return Finite(X); };
+    stepper.state = [&]() -> const double* {
+      for (int n = 0; n < N; ++n)
+        for (int d = 0; d < 3; ++d) {
+          s[3 * n + d] = X[d * N + n];
+          s[n3 + 3 * n + d] = X[(3 + d) * N + n];
+        }
+      return s.data();
+    };
+    return DriveFixedSteps(times, h_max, stepper, record, steps, h_used);
+  }
   stepper.step = [&](double h) {
     if (!rk4) {
       // Symplectic Euler: v_{n+1} = v_n + h a(r_n, v_n); r_{n+1} = r_n + h v_{n+1}.

@@ -65,6 +65,7 @@ NetDynamics::NetDynamics(const NetModel& model) : m_(model), n_(model.num_nodes)
       regular = (d == 1 || d == ns) && m_.l0[t] == m_.l0[0] && m_.k[t] == m_.k[0] && m_.c[t] == m_.c[0];
     }
     grid_kernel_ = regular;
+    // X (6N) and F (3N) of AccelerationGrid, then the pair forces P, Q (3N each).
     soa_.assign(15 * static_cast<std::size_t>(N), 0.0);
     hmask_.assign(N, 0.0);
     for (int n = 0; n + 1 < m_.num_knots; ++n) hmask_[n] = (n % ns != ns - 1) ? 1.0 : 0.0;
@@ -89,10 +90,11 @@ namespace {
 // One thread t: f = internal force on its first node i (eq. (3) tension with the signed rate, and
 // the printed drag C_d |v_ij| v_ij), the second node j gets -f; fa = air drag on each of its two
 // ends (half the segment's drag each).
-void ThreadForce(const NetModel& m, int t, const double* r, const double* v, double f[3], double fa[3]) {
-  const int i = 3 * m.ti[t], j = 3 * m.tj[t];
-  const double dx = r[j] - r[i], dy = r[j + 1] - r[i + 1], dz = r[j + 2] - r[i + 2];
-  const double wx = v[j] - v[i], wy = v[j + 1] - v[i + 1], wz = v[j + 2] - v[i + 2];
+// ri, rj, vi, vj: positions and velocities (3 each) of the thread's end nodes i = ti[t], j = tj[t].
+void ThreadForce(const NetModel& m, int t, const double* ri, const double* rj, const double* vi, const double* vj,
+                 double f[3], double fa[3]) {
+  const double dx = rj[0] - ri[0], dy = rj[1] - ri[1], dz = rj[2] - ri[2];
+  const double wx = vj[0] - vi[0], wy = vj[1] - vi[1], wz = vj[2] - vi[2];
   const double l2 = dx * dx + dy * dy + dz * dz;
   const double l0 = m.l0[t];
   f[0] = f[1] = f[2] = 0;
@@ -120,9 +122,9 @@ void ThreadForce(const NetModel& m, int t, const double* r, const double* v, dou
     // Quadratic drag of the segment's velocity normal to it, relative to the wind, half to each end:
     // each end gets -0.5 * 0.5 rho C_d (2 r l) |v_n| v_n.
     const double inv_l = 1.0 / l;
-    const double ux = 0.5 * (v[i] + v[j]) - m.wind[0];
-    const double uy = 0.5 * (v[i + 1] + v[j + 1]) - m.wind[1];
-    const double uz = 0.5 * (v[i + 2] + v[j + 2]) - m.wind[2];
+    const double ux = 0.5 * (vi[0] + vj[0]) - m.wind[0];
+    const double uy = 0.5 * (vi[1] + vj[1]) - m.wind[1];
+    const double uz = 0.5 * (vi[2] + vj[2]) - m.wind[2];
     const double ue = (ux * dx + uy * dy + uz * dz) * inv_l * inv_l;  // (u . e) / l
     const double nx = ux - ue * dx, ny = uy - ue * dy, nz = uz - ue * dz;
     const double h = -0.5 * m.air_density * m.drag_coefficient * m.thread_radius * l *
@@ -134,11 +136,11 @@ void ThreadForce(const NetModel& m, int t, const double* r, const double* v, dou
 }
 
 // Sphere drag of corner mass c relative to the wind (air model), -0.5 rho C_d A |u| u.
-void CornerDragForce(const NetModel& m, int c, const double* v, double f[3]) {
+// vc: the corner mass's velocity (3).
+void CornerDragForce(const NetModel& m, const double* vc, double f[3]) {
   f[0] = f[1] = f[2] = 0;
   if (m.drag != DragModel::kAir || m.corner_drag_factor == 0) return;
-  const int i = 3 * m.corner_node[c];
-  const double ux = v[i] - m.wind[0], uy = v[i + 1] - m.wind[1], uz = v[i + 2] - m.wind[2];
+  const double ux = vc[0] - m.wind[0], uy = vc[1] - m.wind[1], uz = vc[2] - m.wind[2];
   const double q = -m.corner_drag_factor * std::sqrt(ux * ux + uy * uy + uz * uz);
   f[0] = q * ux;
   f[1] = q * uy;
@@ -147,8 +149,8 @@ void CornerDragForce(const NetModel& m, int c, const double* v, double f[3]) {
 
 // The grid threads between knots n and n + off, n in [0, count): off = 1 along rows (masked at
 // row ends), off = Ns along columns. The same physics as ThreadForce, written branch-free over
-// structure-of-arrays so that the compiler vectorises it. Writes the force on the first node of
-// each pair to t* (the second gets minus that) and the air drag on each end to a*.
+// structure-of-arrays so that the compiler vectorises it. Writes the total force on the first node
+// of each pair to p* (internal + air drag) and on the second node to q* (-internal + air drag).
 struct PairParams {
   double l0, k, c, cd_paper, air_factor, wx, wy, wz;
   bool paper, air;
@@ -158,8 +160,8 @@ template <bool kPaper, bool kAir>
 __attribute__((target_clones("avx2", "default"))) void PairForces(int count, int off, const double* __restrict mask, const double* __restrict x,
                 const double* __restrict y, const double* __restrict z, const double* __restrict vx,
                 const double* __restrict vy, const double* __restrict vz, const PairParams& p,
-                double* __restrict tx, double* __restrict ty, double* __restrict tz, double* __restrict ax,
-                double* __restrict ay, double* __restrict az) {
+                double* __restrict px, double* __restrict py, double* __restrict pz, double* __restrict qx,
+                double* __restrict qy, double* __restrict qz) {
   // Second nodes of the pairs, as arrays of their own. Outputs never alias inputs (__restrict), so
   // the loop vectorises without run-time alias checks.
   const double *x2 = x + off, *y2 = y + off, *z2 = z + off, *vx2 = vx + off, *vy2 = vy + off, *vz2 = vz + off;
@@ -174,78 +176,94 @@ __attribute__((target_clones("avx2", "default"))) void PairForces(int count, int
     const double Ta = (T > 0.0 ? T : 0.0) * taut;  // eq. (3), one-sided: l > l0 and T > 0
     const double s = Ta * inv_l * mask[n];
     const double q = kPaper ? p.cd_paper * std::sqrt(wx * wx + wy * wy + wz * wz) * mask[n] : 0.0;
-    tx[n] = s * dx + q * wx;
-    ty[n] = s * dy + q * wy;
-    tz[n] = s * dz + q * wz;
+    const double fx = s * dx + q * wx, fy = s * dy + q * wy, fz = s * dz + q * wz;
+    double ax = 0, ay = 0, az = 0;
     if constexpr (kAir) {
       const double ux = 0.5 * (vx[n] + vx2[n]) - p.wx, uy = 0.5 * (vy[n] + vy2[n]) - p.wy,
                    uz = 0.5 * (vz[n] + vz2[n]) - p.wz;
       const double ue = (ux * dx + uy * dy + uz * dz) * inv_l * inv_l;
       const double nx = ux - ue * dx, ny = uy - ue * dy, nz = uz - ue * dz;
       const double h = -0.5 * p.air_factor * l * std::sqrt(nx * nx + ny * ny + nz * nz) * mask[n];
-      ax[n] = h * nx;
-      ay[n] = h * ny;
-      az[n] = h * nz;
+      ax = h * nx;
+      ay = h * ny;
+      az = h * nz;
     }
+    px[n] = fx + ax;
+    py[n] = fy + ay;
+    pz[n] = fz + az;
+    qx[n] = ax - fx;
+    qy[n] = ay - fy;
+    qz[n] = az - fz;
   }
 }
 
-void Scatter(int count, int off, const double* t, const double* aa, bool air, double* F) {
-  for (int n = 0; n < count; ++n) F[n] += t[n];
-  for (int n = 0; n < count; ++n) F[n + off] -= t[n];
-  if (air) {
-    for (int n = 0; n < count; ++n) F[n] += aa[n];
-    for (int n = 0; n < count; ++n) F[n + off] += aa[n];
-  }
+// F[n] += p[n], then F[n + off] += q[n] (two passes: F[n + off] and F[n] overlap when off is small).
+__attribute__((target_clones("avx2", "default"))) void Scatter(int count, int off, const double* __restrict p,
+                                                               const double* __restrict q, double* __restrict F) {
+  for (int n = 0; n < count; ++n) F[n] += p[n];
+  double* __restrict G = F + off;
+  for (int n = 0; n < count; ++n) G[n] += q[n];
 }
 
 }  // namespace
 
-void NetDynamics::AccelerationGrid(const double* r, const double* v, double* a) const {
+void NetDynamics::ForcesSoA(const double* const X[6], double* const F[3]) const {
   const int N = n_;
   const int ns = m_.ns;
   const int K = m_.num_knots;
   double* S = soa_.data();
-  double *x = S, *y = S + N, *z = S + 2 * N, *vx = S + 3 * N, *vy = S + 4 * N, *vz = S + 5 * N;
-  double* F[3] = {S + 6 * N, S + 7 * N, S + 8 * N};
-  double* T[3] = {S + 9 * N, S + 10 * N, S + 11 * N};
-  double* A[3] = {S + 12 * N, S + 13 * N, S + 14 * N};
-  for (int n = 0; n < N; ++n) {
-    x[n] = r[3 * n];
-    y[n] = r[3 * n + 1];
-    z[n] = r[3 * n + 2];
-    vx[n] = v[3 * n];
-    vy[n] = v[3 * n + 1];
-    vz[n] = v[3 * n + 2];
-  }
-  std::fill(F[0], F[0] + 3 * N, 0.0);
+  double* P[3] = {S + 9 * N, S + 10 * N, S + 11 * N};
+  double* Q[3] = {S + 12 * N, S + 13 * N, S + 14 * N};
+  for (int d = 0; d < 3; ++d) std::fill(F[d], F[d] + N, 0.0);
   const PairParams p{m_.l0[0], m_.k[0], m_.c[0], m_.drag_coefficient,
                      m_.air_density * m_.drag_coefficient * m_.thread_radius, m_.wind[0], m_.wind[1], m_.wind[2],
                      m_.drag == DragModel::kPaper && m_.drag_coefficient > 0, m_.drag == DragModel::kAir};
+  auto* kernel = p.air ? (p.paper ? &PairForces<true, true> : &PairForces<false, true>)
+                       : (p.paper ? &PairForces<true, false> : &PairForces<false, false>);
   // Along rows: pairs (n, n+1), masked at row ends. Along columns: pairs (n, n+Ns), all threads.
   const int count[2] = {K - 1, K - ns};
   const int off[2] = {1, ns};
   const double* mask[2] = {hmask_.data(), cmask_.data()};
   for (int family = 0; family < 2; ++family) {
-    auto* kernel = p.air ? (p.paper ? &PairForces<true, true> : &PairForces<false, true>)
-                         : (p.paper ? &PairForces<true, false> : &PairForces<false, false>);
-    kernel(count[family], off[family], mask[family], x, y, z, vx, vy, vz, p, T[0], T[1], T[2], A[0], A[1], A[2]);
-    for (int d = 0; d < 3; ++d) Scatter(count[family], off[family], T[d], A[d], p.air, F[d]);
+    kernel(count[family], off[family], mask[family], X[0], X[1], X[2], X[3], X[4], X[5], p, P[0], P[1], P[2], Q[0],
+           Q[1], Q[2]);
+    for (int d = 0; d < 3; ++d) Scatter(count[family], off[family], P[d], Q[d], F[d]);
   }
   // Corner threads and corner masses: 4 of each, through the reference code.
+  auto gather = [&](int node, int first, double out[3]) {
+    for (int d = 0; d < 3; ++d) out[d] = X[first + d][node];
+  };
   for (int t = m_.num_grid_threads; t < m_.num_threads(); ++t) {
-    double f[3], fa[3];
-    ThreadForce(m_, t, r, v, f, fa);
+    double ri[3], rj[3], vi[3], vj[3], f[3], fa[3];
+    gather(m_.ti[t], 0, ri);
+    gather(m_.tj[t], 0, rj);
+    gather(m_.ti[t], 3, vi);
+    gather(m_.tj[t], 3, vj);
+    ThreadForce(m_, t, ri, rj, vi, vj, f, fa);
     for (int d = 0; d < 3; ++d) {
       F[d][m_.ti[t]] += f[d] + fa[d];
       F[d][m_.tj[t]] += fa[d] - f[d];
     }
   }
   for (int c = 0; c < 4; ++c) {
-    double f[3];
-    CornerDragForce(m_, c, v, f);
+    double vc[3], f[3];
+    gather(m_.corner_node[c], 3, vc);
+    CornerDragForce(m_, vc, f);
     for (int d = 0; d < 3; ++d) F[d][m_.corner_node[c]] += f[d];
   }
+}
+
+void NetDynamics::AccelerationGrid(const double* r, const double* v, double* a) const {
+  const int N = n_;
+  double* S = soa_.data();
+  const double* X[6] = {S, S + N, S + 2 * N, S + 3 * N, S + 4 * N, S + 5 * N};
+  double* F[3] = {S + 6 * N, S + 7 * N, S + 8 * N};
+  for (int n = 0; n < N; ++n)
+    for (int d = 0; d < 3; ++d) {
+      S[d * N + n] = r[3 * n + d];
+      S[(3 + d) * N + n] = v[3 * n + d];
+    }
+  ForcesSoA(X, F);
   const double* im = m_.inv_mass.data();
   for (int n = 0; n < N; ++n)
     for (int d = 0; d < 3; ++d) a[3 * n + d] = F[d][n] * im[n] + m_.gravity[d];
@@ -256,8 +274,8 @@ void NetDynamics::AccelerationReference(const double* r, const double* v, double
   std::memset(a, 0, sizeof(double) * 3 * N);
   for (int t = 0; t < m_.num_threads(); ++t) {
     double f[3], fa[3];
-    ThreadForce(m_, t, r, v, f, fa);
     const int i = 3 * m_.ti[t], j = 3 * m_.tj[t];
+    ThreadForce(m_, t, r + i, r + j, v + i, v + j, f, fa);
     for (int d = 0; d < 3; ++d) {
       a[i + d] += f[d] + fa[d];
       a[j + d] += fa[d] - f[d];
@@ -265,7 +283,7 @@ void NetDynamics::AccelerationReference(const double* r, const double* v, double
   }
   for (int c = 0; c < 4; ++c) {
     double f[3];
-    CornerDragForce(m_, c, v, f);
+    CornerDragForce(m_, v + 3 * m_.corner_node[c], f);
     for (int d = 0; d < 3; ++d) a[3 * m_.corner_node[c] + d] += f[d];
   }
   const double* im = m_.inv_mass.data();

@@ -37,6 +37,9 @@ class NetDynamics final : public OdeSystem {
   /// that the grid kernel is tested against.
   void AccelerationReference(const double* r, const double* v, double* a) const;
   bool uses_grid_kernel() const { return grid_kernel_; }
+  /// Forces T + F_ext (no gravity, not divided by mass) in structure-of-arrays form, for the grid
+  /// kernel only: X = {x, y, z, vx, vy, vz} (N each), F = {Fx, Fy, Fz} (N each, overwritten).
+  void ForcesSoA(const double* const X[6], double* const F[3]) const;
 
   bool HasSparseJacobian() const override { return true; }
   std::int64_t JacobianNnz() const override { return static_cast<std::int64_t>(rowind_.size()); }
@@ -69,6 +72,7 @@ class NetDynamics final : public OdeSystem {
   mutable std::vector<double> soa_;
   std::vector<double> hmask_, cmask_;
   void AccelerationGrid(const double* r, const double* v, double* a) const;
+
   long rhs_calls_ = 0, jac_calls_ = 0;
 };
 
