@@ -254,3 +254,37 @@ TEST(Conservation, SymplecticEulerEnergyBounded) {
 
 }  // namespace
 }  // namespace netcatch
+
+namespace netcatch {
+namespace {
+
+// A CVODE failure ends the run with status integrator_failure, CVODE's flag and message, and the
+// trajectory up to the last good output.
+TEST(RunStatusTest, IntegratorFailureKeepsPartialTrajectory) {
+  const NetShotConfig cfg = test::Config({"net.nodes_per_side=5", "solver.method=bdf-klu", "duration=0.05",
+                                          "output.rate_hz=1000", "solver.max_num_steps=3"});
+  const NetShotResult r = SimulateNet(cfg);
+  EXPECT_EQ(r.status.code, RunStatus::Code::kIntegratorFailure);
+  EXPECT_EQ(r.status.name(), "integrator_failure");
+  EXPECT_EQ(r.status.solver_flag, -1);  // CV_TOO_MUCH_WORK
+  EXPECT_NE(r.status.message.find("CV_TOO_MUCH_WORK"), std::string::npos) << r.status.message;
+  EXPECT_NE(r.status.message.find("mxstep"), std::string::npos) << "CVODE's own message: " << r.status.message;
+  ASSERT_GE(r.trajectory.t.size(), 1u);
+  EXPECT_LT(r.trajectory.t.size(), 51u);
+  EXPECT_EQ(r.trajectory.positions.size(), r.trajectory.t.size() * 3 * r.model.num_nodes);
+  EXPECT_LE(r.trajectory.t.back(), r.status.t_reached + 1e-12);
+}
+
+// An explicit step above the stability limit blows up: status non_finite, partial trajectory kept.
+TEST(RunStatusTest, UnstableExplicitStepIsNonFinite) {
+  const NetShotConfig cfg = test::Config({"net.nodes_per_side=7", "solver.method=explicit",
+                                          "solver.fixed_step=1e-3", "duration=0.2"});
+  const NetShotResult r = SimulateNet(cfg);
+  EXPECT_EQ(r.status.code, RunStatus::Code::kNonFinite) << r.status.message;
+  EXPECT_FALSE(r.trajectory.t.empty());
+  EXPECT_LT(r.trajectory.t.size(), 201u);
+  for (double x : r.trajectory.positions) ASSERT_TRUE(std::isfinite(x));
+}
+
+}  // namespace
+}  // namespace netcatch
