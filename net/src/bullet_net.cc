@@ -85,6 +85,8 @@
 // step the state is checked for non-finite values, and the run ends with status non_finite there.
 #include "netcatch/net/bullet_net.h"
 
+#include "netcatch/net/net_dynamics.h"
+
 #include <BulletSoftBody/btSoftBody.h>
 
 #include <algorithm>
@@ -105,6 +107,7 @@ namespace {
 // the struct is neither copied nor moved once built.
 struct BulletNet {
   btSoftBodyWorldInfo world;
+  std::vector<double> r, v, f;  // scratch of the air drag (3N each)
   std::unique_ptr<btSoftBody> body;
   std::vector<double> c0_on;  // per link: Bullet's constant (1/m_i + 1/m_j) / kLST, used when taut
   std::vector<double> l0_sq;  // per link: l0^2
@@ -157,6 +160,9 @@ void Build(const NetModel& m, const std::vector<double>& s0, int iterations, Bul
   b.updateConstants();
   b.m_bUpdateRtCst = false;
   net.c0_on.resize(nt);
+  net.r.assign(3 * static_cast<std::size_t>(m.num_nodes), 0.0);
+  net.v = net.r;
+  net.f = net.r;
   net.l0_sq.resize(nt);
   for (int t = 0; t < nt; ++t) {
     btSoftBody::Link& l = b.m_links[t];
@@ -167,34 +173,19 @@ void Build(const NetModel& m, const std::vector<double>& s0, int iterations, Bul
   }
 }
 
-// The netcatch air drag (NetDynamics::Acceleration, `air`) at the current state, added to the node
-// force accumulators that predictMotion integrates.
-void AddAirDrag(const NetModel& m, btSoftBody& b) {
-  const btVector3 wind(m.wind[0], m.wind[1], m.wind[2]);
-  const double air_factor = m.air_density * m.drag_coefficient * m.thread_radius;  // 0.5 rho C_d (2 r)
-  if (air_factor > 0) {
-    const int nt = m.num_threads();
-    for (int t = 0; t < nt; ++t) {
-      btSoftBody::Node& ni = b.m_nodes[m.ti[t]];
-      btSoftBody::Node& nj = b.m_nodes[m.tj[t]];
-      const btVector3 d = nj.m_x - ni.m_x;
-      const double l = d.length();
-      if (!(l > 0)) continue;
-      const btVector3 e = d / l;
-      const btVector3 u = 0.5 * (ni.m_v + nj.m_v) - wind;  // segment velocity relative to the wind
-      const btVector3 un = u - e * u.dot(e);               // its part normal to the thread
-      const btVector3 f = un * (-0.5 * air_factor * l * un.length());  // half of the segment's drag
-      ni.m_f += f;
-      nj.m_f += f;
+// The netcatch air drag (AddAirDragForces, the right-hand side's own formula) at the current
+// state, added to the node force accumulators that predictMotion integrates. r, v, f: scratch (3N).
+void AddAirDrag(const NetModel& m, btSoftBody& b, std::vector<double>& r, std::vector<double>& v,
+                std::vector<double>& f) {
+  const int N = m.num_nodes;
+  for (int n = 0; n < N; ++n)
+    for (int d = 0; d < 3; ++d) {
+      r[3 * n + d] = b.m_nodes[n].m_x[d];
+      v[3 * n + d] = b.m_nodes[n].m_v[d];
     }
-  }
-  if (m.corner_drag_factor > 0) {
-    for (int c = 0; c < 4; ++c) {
-      btSoftBody::Node& n = b.m_nodes[m.corner_node[c]];
-      const btVector3 u = n.m_v - wind;
-      n.m_f += u * (-m.corner_drag_factor * u.length());
-    }
-  }
+  std::fill(f.begin(), f.end(), 0.0);
+  AddAirDragForces(m, r.data(), v.data(), f.data());
+  for (int n = 0; n < N; ++n) b.m_nodes[n].m_f += btVector3(f[3 * n], f[3 * n + 1], f[3 * n + 2]);
 }
 
 // Switches every link on (taut: longer than l0) or off (slack) at the current positions.
@@ -211,7 +202,7 @@ void SwitchLinks(BulletNet& net) {
 // One step of h (see STEPPING).
 void Step(const NetModel& m, BulletNet& net, double h) {
   btSoftBody& b = *net.body;
-  if (m.drag == DragModel::kAir) AddAirDrag(m, b);
+  if (m.drag == DragModel::kAir) AddAirDrag(m, b, net.r, net.v, net.f);
   b.predictMotion(h);
   const int sweeps = b.m_cfg.piterations;
   for (int k = 0; k < sweeps; ++k) {

@@ -269,6 +269,24 @@ void NetDynamics::AccelerationGrid(const double* r, const double* v, double* a) 
     for (int d = 0; d < 3; ++d) a[3 * n + d] = F[d][n] * im[n] + m_.gravity[d];
 }
 
+void AddAirDragForces(const NetModel& m, const double* r, const double* v, double* F) {
+  if (m.drag != DragModel::kAir) return;
+  for (int t = 0; t < m.num_threads(); ++t) {
+    double f[3], fa[3];
+    const int i = 3 * m.ti[t], j = 3 * m.tj[t];
+    ThreadForce(m, t, r + i, r + j, v + i, v + j, f, fa);
+    for (int d = 0; d < 3; ++d) {
+      F[i + d] += fa[d];
+      F[j + d] += fa[d];
+    }
+  }
+  for (int c = 0; c < 4; ++c) {
+    double f[3];
+    CornerDragForce(m, v + 3 * m.corner_node[c], f);
+    for (int d = 0; d < 3; ++d) F[3 * m.corner_node[c] + d] += f[d];
+  }
+}
+
 void NetDynamics::AccelerationReference(const double* r, const double* v, double* a) const {
   const int N = n_;
   std::memset(a, 0, sizeof(double) * 3 * N);

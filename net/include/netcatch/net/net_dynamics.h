@@ -23,6 +23,11 @@
 
 namespace netcatch {
 
+/// Adds the `air` drag forces (N) of every thread segment and corner mass at positions r and
+/// velocities v (3N each, node-major) to F (3N): the same formula the right-hand side uses, for
+/// backends that apply drag as external forces (Bullet). No-op for the other drag models.
+void AddAirDragForces(const NetModel& m, const double* r, const double* v, double* F);
+
 class NetDynamics final : public OdeSystem {
  public:
   explicit NetDynamics(const NetModel& model);
