@@ -99,7 +99,19 @@ NetShotResult SimulateNetFrom(const NetShotConfig& cfg, const std::vector<double
   const auto start = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   auto over_time = [&] { return cfg.solver.timeout > 0 && elapsed() > cfg.solver.timeout; };
-  auto report = [&](std::size_t k) { return !progress || progress(static_cast<double>(k) / (times.size() - 1)); };
+  // Called at every output time after the first; false stops the run with status timeout.
+  bool stopped_by_caller = false;
+  auto keep_going = [&](std::size_t k) {
+    if (over_time()) return false;
+    stopped_by_caller = progress && !progress(static_cast<double>(k) / (times.size() - 1));
+    return !stopped_by_caller;
+  };
+  auto timeout_status = [&](double t) {
+    res.status.code = RunStatus::Code::kTimeout;
+    res.status.message = stopped_by_caller ? "stopped by the caller at t = " + std::to_string(t) + " s"
+                                           : "wall-time limit solver.timeout = " + std::to_string(cfg.solver.timeout) +
+                                                 " s reached at t = " + std::to_string(t) + " s";
+  };
 
   NetDynamics dyn(m);
   const std::string& method = cfg.solver.method;
@@ -107,8 +119,7 @@ NetShotResult SimulateNetFrom(const NetShotConfig& cfg, const std::vector<double
     std::size_t k = 0;
     StateRecorder rec = [&](double t, const double* s) {
       res.trajectory.Append(t, s);
-      if (over_time()) return false;
-      return report(k++);
+      return k++ == 0 || keep_going(k - 1);
     };
     if (method == "explicit") {
       const double h = cfg.solver.fixed_step.is_auto ? AutoFixedStep(m, cfg.solver.explicit_scheme)
@@ -125,11 +136,7 @@ NetShotResult SimulateNetFrom(const NetShotConfig& cfg, const std::vector<double
       res.stats.steps = info.steps;
       res.stats.fixed_step = info.step;
     }
-    if (res.status.code == RunStatus::Code::kTimeout && !over_time() && !res.status.message.empty())
-      res.status.message = "stopped by the caller at t = " + std::to_string(res.status.t_reached) + " s";
-    else if (res.status.code == RunStatus::Code::kTimeout)
-      res.status.message = "wall-time limit solver.timeout = " + std::to_string(cfg.solver.timeout) +
-                           " s reached at t = " + std::to_string(res.status.t_reached) + " s";
+    if (res.status.code == RunStatus::Code::kTimeout) timeout_status(res.status.t_reached);
     res.wall_seconds = elapsed();
     return res;
   }
@@ -153,15 +160,8 @@ NetShotResult SimulateNetFrom(const NetShotConfig& cfg, const std::vector<double
       break;
     }
     res.trajectory.Append(times[k], cv.state());
-    if (over_time()) {
-      res.status.code = RunStatus::Code::kTimeout;
-      res.status.message = "wall-time limit solver.timeout = " + std::to_string(cfg.solver.timeout) +
-                           " s reached at t = " + std::to_string(t) + " s";
-      break;
-    }
-    if (!report(k)) {
-      res.status.code = RunStatus::Code::kTimeout;
-      res.status.message = "stopped by the caller at t = " + std::to_string(t) + " s";
+    if (!keep_going(k)) {
+      timeout_status(t);
       break;
     }
   }
