@@ -8,8 +8,9 @@
 namespace netcatch::detail {
 namespace {
 
-// Hot loops get an AVX2 clone chosen at load time (same IEEE operations, no FMA contraction, so
-// the results do not depend on the machine).
+// Hot loops get an AVX2 clone chosen at load time (same IEEE operations, no FMA contraction: the
+// trajectories were checked bitwise identical to the SSE2 baseline; an AVX-512 clone was not, and
+// was no faster).
 #define NETCATCH_CLONES __attribute__((target_clones("avx2", "default")))
 
 inline sunindextype Len(N_Vector v) { return NV_LENGTH_S(v); }
