@@ -136,7 +136,6 @@ phase_done
 if [[ "$MODE" == run ]]; then
   phase "run the default net shot (data/scenarios/net_default.yaml) -> $OUT_DIR"
 
-  echo "    flight takes several minutes of CVODE BDF + KLU)"
   OUT_ABS="$(realpath -m "$OUT_DIR")"
   rc=0
   "$BUILD_DIR/apps/netcatch" net --out "$OUT_DIR" || rc=$?
