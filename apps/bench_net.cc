@@ -134,6 +134,7 @@ int RunBenchNet(const BenchNetArgs& a) {
       {"adams@1e-3,v3e-4", {"solver.method=adams", "solver.rtol=1e-3", "solver.atol=1e-6", "solver.atol_velocity=3e-4"}},
       {"bdf-klu@1e-4", {"solver.method=bdf-klu", "solver.rtol=1e-4", "solver.atol=1e-7"}},
       {"bdf-klu@1e-6", {"solver.method=bdf-klu"}},
+      {"bdf-klu@1e-3,v1e-3", {"solver.method=bdf-klu", "solver.rtol=1e-3", "solver.atol=1e-6", "solver.atol_velocity=1e-3"}},
       {"bdf-spgmr@1e-3", {"solver.method=bdf-spgmr", "solver.rtol=1e-3", "solver.atol=1e-6"}},
       {"bdf-spgmr-bj@1e-3", {"solver.method=bdf-spgmr", "solver.rtol=1e-3", "solver.atol=1e-6", "solver.preconditioner=block-jacobi"}},
       {"bdf-dense@1e-4", {"solver.method=bdf-dense", "solver.rtol=1e-4", "solver.atol=1e-7"}},
