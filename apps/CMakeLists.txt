@@ -3,3 +3,7 @@ add_executable(netcatch main.cc net_command.cc bench_net.cc)
 find_package(CLI11 REQUIRED)
 target_link_libraries(netcatch PRIVATE netcatch_net CLI11::CLI11 netcatch_warnings)
 install(TARGETS netcatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The generator of the shipped vehicle meshes (data/meshes/*.obj): netcatch_make_meshes data/meshes
+add_executable(netcatch_make_meshes make_meshes.cc)
+target_link_libraries(netcatch_make_meshes PRIVATE netcatch_core netcatch_warnings)

@@ -5,6 +5,8 @@ find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunlinsolklu sunl
   sunlinsoldense sunlinsolspgmr sunmatrixsparse sunmatrixdense sunmatrixband sunnonlinsolfixedpoint)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+# assimp 5.2.5 on Debian 12 reports itself as 5.2.4: ask for 5.2.
+find_package(assimp 5.2 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Debian's BulletConfig.cmake is broken; the double-precision pkg-config file is right.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)

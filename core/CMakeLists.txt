@@ -5,7 +5,8 @@ add_library(netcatch_core
   src/rng.cc
   src/output.cc
   src/cvode_integrator.cc
-  src/fast_nvector.cc)
+  src/fast_nvector.cc
+  src/mesh.cc)
 add_library(netcatch::core ALIAS netcatch_core)
 set_target_properties(netcatch_core PROPERTIES EXPORT_NAME core OUTPUT_NAME netcatch_core)
 target_include_directories(netcatch_core PUBLIC
@@ -15,7 +16,7 @@ target_link_libraries(netcatch_core
   PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsolklu SUNDIALS::sunlinsoldense
           SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixsparse SUNDIALS::sunmatrixdense
-          SUNDIALS::sunnonlinsolfixedpoint
+          SUNDIALS::sunnonlinsolfixedpoint assimp::assimp
   $<BUILD_INTERFACE:netcatch_warnings>)
 target_compile_definitions(netcatch_core PRIVATE
   NETCATCH_SOURCE_DATA_DIR="${NETCATCH_SOURCE_DATA_DIR}"

@@ -157,7 +157,8 @@ struct PairParams {
 };
 
 template <bool kPaper, bool kAir>
-__attribute__((target_clones("avx2", "default"))) void PairForces(int count, int off, const double* __restrict mask, const double* __restrict x,
+__attribute__((target_clones("avx2", "default")))  // AVX2 clone: bitwise the same results
+void PairForces(int count, int off, const double* __restrict mask, const double* __restrict x,
                 const double* __restrict y, const double* __restrict z, const double* __restrict vx,
                 const double* __restrict vy, const double* __restrict vz, const PairParams& p,
                 double* __restrict px, double* __restrict py, double* __restrict pz, double* __restrict qx,
