@@ -192,22 +192,25 @@ const double* CvodeIntegrator::state() const { return N_VGetArrayPointer(impl_->
 CvodeStats CvodeIntegrator::Stats() const {
   const Impl& m = *impl_;
   CvodeStats s;
-  long v = 0;
-  CVodeGetNumSteps(m.mem, &s.steps);
-  CVodeGetNumRhsEvals(m.mem, &s.rhs_evals);
-  CVodeGetNumLinSolvSetups(m.mem, &s.lin_setups);
-  CVodeGetNumErrTestFails(m.mem, &s.err_test_fails);
-  CVodeGetNumNonlinSolvIters(m.mem, &s.nonlin_iters);
-  CVodeGetNumNonlinSolvConvFails(m.mem, &s.nonlin_conv_fails);
-  CVodeGetLastOrder(m.mem, &s.last_order);
-  CVodeGetLastStep(m.mem, &s.last_step);
-  if (m.LS) {
-    if (CVodeGetNumJacEvals(m.mem, &v) == CV_SUCCESS) s.jac_evals = v;
-    if (CVodeGetNumLinIters(m.mem, &v) == CV_SUCCESS) s.lin_iters = v;
-    if (CVodeGetNumPrecEvals(m.mem, &v) == CV_SUCCESS) s.prec_evals = v;
-    if (CVodeGetNumPrecSolves(m.mem, &v) == CV_SUCCESS) s.prec_solves = v;
-    if (CVodeGetNumJtimesEvals(m.mem, &v) == CV_SUCCESS) s.jtimes_evals = v;
-    if (CVodeGetNumLinRhsEvals(m.mem, &v) == CV_SUCCESS) s.rhs_evals_ls = v;
+  // Every getter's flag is checked: a failure here is a programming error (wrong memory block).
+  auto get = [](int flag, const char* what) {
+    if (flag < 0) throw std::logic_error(std::string("CVODE ") + what + " failed: " + CVodeGetReturnFlagName(flag));
+  };
+  get(CVodeGetNumSteps(m.mem, &s.steps), "CVodeGetNumSteps");
+  get(CVodeGetNumRhsEvals(m.mem, &s.rhs_evals), "CVodeGetNumRhsEvals");
+  get(CVodeGetNumLinSolvSetups(m.mem, &s.lin_setups), "CVodeGetNumLinSolvSetups");
+  get(CVodeGetNumErrTestFails(m.mem, &s.err_test_fails), "CVodeGetNumErrTestFails");
+  get(CVodeGetNumNonlinSolvIters(m.mem, &s.nonlin_iters), "CVodeGetNumNonlinSolvIters");
+  get(CVodeGetNumNonlinSolvConvFails(m.mem, &s.nonlin_conv_fails), "CVodeGetNumNonlinSolvConvFails");
+  get(CVodeGetLastOrder(m.mem, &s.last_order), "CVodeGetLastOrder");
+  get(CVodeGetLastStep(m.mem, &s.last_step), "CVodeGetLastStep");
+  if (m.LS) {  // linear-solver counters exist only with a linear solver attached
+    get(CVodeGetNumJacEvals(m.mem, &s.jac_evals), "CVodeGetNumJacEvals");
+    get(CVodeGetNumLinIters(m.mem, &s.lin_iters), "CVodeGetNumLinIters");
+    get(CVodeGetNumPrecEvals(m.mem, &s.prec_evals), "CVodeGetNumPrecEvals");
+    get(CVodeGetNumPrecSolves(m.mem, &s.prec_solves), "CVodeGetNumPrecSolves");
+    get(CVodeGetNumJtimesEvals(m.mem, &s.jtimes_evals), "CVodeGetNumJtimesEvals");
+    get(CVodeGetNumLinRhsEvals(m.mem, &s.rhs_evals_ls), "CVodeGetNumLinRhsEvals");
   }
   return s;
 }
