@@ -6,7 +6,8 @@ add_library(netcatch_net
   src/net_dynamics.cc
   src/fixed_step.cc
   src/net_shot.cc
-  src/bullet_net.cc)
+  src/bullet_net.cc
+  src/envelope.cc)
 add_library(netcatch::net ALIAS netcatch_net)
 set_target_properties(netcatch_net PROPERTIES EXPORT_NAME net OUTPUT_NAME netcatch_net)
 target_include_directories(netcatch_net PUBLIC

@@ -3,6 +3,7 @@
 
 #include "fast_nvector.h"
 
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -37,9 +38,17 @@ struct CvodeIntegrator::Impl {
 
 namespace {
 
+// CVodeGetReturnFlagName returns a malloc'ed string that the caller must free.
+std::string FlagName(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string s = name ? name : "unknown flag";
+  std::free(name);
+  return s;
+}
+
 void Check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("CVODE setup failed in ") + what + ": flag " + std::to_string(flag) +
-                                         " (" + CVodeGetReturnFlagName(flag) + ")");
+                                         " (" + FlagName(flag) + ")");
 }
 template <class P>
 P CheckPtr(P p, const char* what) {
@@ -194,7 +203,7 @@ CvodeStats CvodeIntegrator::Stats() const {
   CvodeStats s;
   // Every getter's flag is checked: a failure here is a programming error (wrong memory block).
   auto get = [](int flag, const char* what) {
-    if (flag < 0) throw std::logic_error(std::string("CVODE ") + what + " failed: " + CVodeGetReturnFlagName(flag));
+    if (flag < 0) throw std::logic_error(std::string("CVODE ") + what + " failed: " + FlagName(flag));
   };
   get(CVodeGetNumSteps(m.mem, &s.steps), "CVodeGetNumSteps");
   get(CVodeGetNumRhsEvals(m.mem, &s.rhs_evals), "CVodeGetNumRhsEvals");
@@ -216,7 +225,7 @@ CvodeStats CvodeIntegrator::Stats() const {
 }
 
 std::string CvodeIntegrator::LastError(int flag) const {
-  std::string s = CVodeGetReturnFlagName(flag);
+  std::string s = FlagName(flag);
   if (!impl_->last_message.empty()) s += ": " + impl_->last_message;
   return s;
 }

@@ -15,3 +15,4 @@ netcatch_gtest(mesh_test unit mesh_test.cc)
 # mesh_test regenerates the shipped meshes with the generator and compares them byte for byte.
 target_compile_definitions(mesh_test PRIVATE NETCATCH_MAKE_MESHES_EXE="$<TARGET_FILE:netcatch_make_meshes>")
 add_dependencies(mesh_test netcatch_make_meshes)
+netcatch_gtest(envelope_test unit envelope_test.cc)

@@ -1,0 +1,99 @@
+// netcatch/net/envelope.h — the fast flying-envelope model of the paper (section V-D).
+//
+// Only the 4 corner masses are tracked. In the shooter frame S — inertial, fixed at the launch
+// instant: origin at the muzzle, x_S along the launch axis, y_S = u = normalise(up x axis),
+// z_S = w = axis x u (the folded-launch basis of DESIGN.md) — their trajectories c_i(t) sweep the
+// flying envelope surface: at each time the net spans the quadrilateral c0 c1 c2 c3.
+//
+// Static test (the paper's): the envelope is decomposed into two convex sets,
+//   A = convex hull of the corners over [0, t_close]   (the whole useful flight),
+//   B = convex hull of the muzzle and the corners over [0, t_open]   (the net not yet open),
+// and a target is capturable when it is inside A and outside B. t_open / t_close: the first and
+// the last time the quadrilateral's area is at least `open_fraction` of its largest area.
+//
+// Time-of-flight test (netcatch's variant): the target moves as p(t) = p0 + v t in S during the
+// flight; it is capturable when, within [t_open, t_close], the net's quadrilateral plane passes
+// the target (its signed distance changes sign) at a point inside the quadrilateral.
+//
+// Both are point-in-convex tests on precomputed data: no allocation, well under a microsecond.
+// The corner tracks come from the full net (CornerTrackFromShot); lookup tables over launch
+// conditions are built from them (issue 3).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "netcatch/net/net_config.h"
+#include "netcatch/net/net_shot.h"
+
+namespace netcatch {
+
+/// Corner-mass positions in the shooter frame S at times since launch.
+struct CornerTrack {
+  std::vector<double> t;                           // s since launch, increasing
+  std::vector<std::array<Eigen::Vector3d, 4>> c;   // m, in S; c0..c3 round the net
+};
+
+/// The rotation from S to world: columns x_S, y_S, z_S (the launch basis).
+Eigen::Matrix3d ShooterFrame(const LaunchParams& launch);
+
+/// Corner track of a full-net shot, in S (origin at launch.muzzle_position, inertial).
+CornerTrack CornerTrackFromShot(const NetShotResult& shot, const LaunchParams& launch);
+
+/// A convex polytope as halfspaces n . x <= d (n unit).
+class ConvexPolytope {
+ public:
+  /// Convex hull of points (at least 4, not coplanar). Throws std::invalid_argument otherwise.
+  static ConvexPolytope Hull(const std::vector<Eigen::Vector3d>& points);
+  bool Contains(const Eigen::Vector3d& p, double margin = 0) const;
+  std::size_t num_faces() const { return d_.size(); }
+
+ private:
+  std::vector<Eigen::Vector3d> n_;
+  std::vector<double> d_;
+};
+
+struct EnvelopeParams {
+  double open_fraction = 0.5;  // - , quadrilateral area / its maximum that counts as open
+  int hull_samples = 48;       // - , corner-track times used for each convex hull
+};
+
+class EnvelopeModel {
+ public:
+  EnvelopeModel(const CornerTrack& track, const EnvelopeParams& params = {});
+
+  /// The paper's static test: p (m, in S) inside A and outside B.
+  bool CapturableStatic(const Eigen::Vector3d& p_S) const;
+  /// Time-of-flight test: target at p0 (m, in S) at launch moving at v (m/s, in S).
+  /// Returns the flight time of the crossing (s) or a negative number when not capturable.
+  double CaptureTimeOfFlight(const Eigen::Vector3d& p0_S, const Eigen::Vector3d& v_S) const;
+
+  double t_open() const { return t_open_; }
+  double t_close() const { return t_close_; }
+  const ConvexPolytope& A() const { return A_; }
+  const ConvexPolytope& B() const { return B_; }
+
+ private:
+  CornerTrack track_;
+  std::size_t k_open_ = 0, k_close_ = 0;
+  double t_open_ = 0, t_close_ = 0;
+  ConvexPolytope A_, B_;
+};
+
+/// The dwell before firing: fire once the target has been capturable for `dwell` seconds
+/// without interruption (paper: 0.5 s).
+class FireDecision {
+ public:
+  explicit FireDecision(double dwell = 0.5) : dwell_(dwell) {}
+  /// Feeds the test result at time t (s, increasing); returns true when the net should be fired.
+  bool Update(double t, bool capturable);
+  void Reset() { since_ = -1; }
+
+ private:
+  double dwell_;
+  double since_ = -1;  // time capturability began, or -1
+};
+
+}  // namespace netcatch
