@@ -10,3 +10,5 @@ find_package(assimp 5.2 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Debian's BulletConfig.cmake is broken; the double-precision pkg-config file is right.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# FCL 0.7 (exports target `fcl`, no namespace; pulls in libccd and octomap).
+find_package(fcl 0.7 REQUIRED)

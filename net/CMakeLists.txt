@@ -7,7 +7,8 @@ add_library(netcatch_net
   src/fixed_step.cc
   src/net_shot.cc
   src/bullet_net.cc
-  src/envelope.cc)
+  src/envelope.cc
+  src/contact.cc)
 add_library(netcatch::net ALIAS netcatch_net)
 set_target_properties(netcatch_net PROPERTIES EXPORT_NAME net OUTPUT_NAME netcatch_net)
 target_include_directories(netcatch_net PUBLIC
@@ -20,6 +21,8 @@ target_compile_options(netcatch_net PRIVATE -fno-math-errno -fno-trapping-math)
 # Bullet (double precision) is PRIVATE: its BT_USE_DOUBLE_PRECISION define and headers never reach
 # consumers of netcatch::net (no public header includes Bullet). Its headers are SYSTEM.
 target_link_libraries(netcatch_net PRIVATE PkgConfig::BULLET)
+# FCL (net-target contact) is PRIVATE too: only src/contact.cc includes it.
+target_link_libraries(netcatch_net PRIVATE fcl)
 install(TARGETS netcatch_net EXPORT netcatchTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

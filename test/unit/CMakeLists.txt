@@ -12,6 +12,7 @@ netcatch_gtest(net_physics_test unit net_physics_test.cc)
 netcatch_gtest(alloc_test unit alloc_test.cc)
 netcatch_gtest(integrators_test validation integrators_test.cc)
 netcatch_gtest(mesh_test unit mesh_test.cc)
+netcatch_gtest(contact_test unit contact_test.cc)
 # mesh_test regenerates the shipped meshes with the generator and compares them byte for byte.
 target_compile_definitions(mesh_test PRIVATE NETCATCH_MAKE_MESHES_EXE="$<TARGET_FILE:netcatch_make_meshes>")
 add_dependencies(mesh_test netcatch_make_meshes)

@@ -1,0 +1,164 @@
+// netcatch/net/contact.h — penalty contact between the net (thread capsules, optionally node
+// spheres) and a rigid target given by its closed triangle mesh (DESIGN.md "Contact and capture").
+//
+// Primitives. Thread j is the capsule around the segment r_ti -> r_tj of radius
+// R = thread_radius + thickness; with node_spheres, node i is also the sphere of radius R about
+// r_i. `thickness` is a contact skin: it starts the force slightly before the thread's true
+// surface touches and, more importantly, gives the detector a band of depth R in which a
+// primitive's axis may sit inside the mesh and still be pushed out (see "Limits").
+//
+// Geometry, in the target body frame T (the mesh's own frame, origin at the centre of mass):
+//   phi   signed distance of the primitive's axis (point or segment) to the mesh surface, > 0
+//         outside; its nearest triangle, closest points s (on the axis) and q (on the mesh), the
+//         sign taken from that triangle's outward normal;
+//   d     = R - phi, the penetration depth (contact when d > 0);
+//   n     contact normal, unit, from the mesh into the net: (s - q)/|s - q| outside,
+//         (q - s)/|s - q| when the axis is inside, the face normal when the axis touches the face.
+//
+// Force on one contacting primitive (world frame):
+//   v_rel = v_net(s) - (v_WT + w_WT x (s - p_WT)),   v_n = v_rel . n,   v_t = v_rel - v_n n
+//   f_n   = k d + c max(0, -v_n)            (only compressive: no pull while separating; f_n > 0)
+//   f_t   = -mu f_n v_t / sqrt(|v_t|^2 + v_s^2)   (regularised Coulomb, |f_t| < mu f_n)
+//   f     = f_n n + f_t
+// A thread's force is split between its end nodes with linear weights (1 - t, t), t in [0, 1] the
+// contact point's position along the segment; v_net(s) = (1 - t) v_i + t v_j. For a thread lying
+// flat on a face (the closest point is not unique) t is the centroid of the penetration depth
+// sampled along the segment, so a thread pressed evenly loads both ends evenly.
+// The target receives -f applied at s (the point of the net's axis the force acts through), so
+// the pair conserves linear and angular momentum exactly: torque about the CoM (s - p_WT) x (-f).
+//
+// Detection: a broad phase (net AABB, then each primitive's bounding sphere against the target's
+// bounding sphere, then its box against the mesh box in the body frame) leaves only candidate
+// primitives; each goes to fcl::collide as an fcl::Capsuled / fcl::Sphered of radius R against the
+// mesh's OBBRSS BVH, which returns the triangles it overlaps (contact info is NOT requested from
+// FCL: its triangle contacts are unsigned, e.g. sphere-triangle flips the normal once the centre
+// crosses the face plane, which would push a node further in; and mesh-vs-shape distance() is
+// wrong for overlapping pairs, STACK.md). The exact signed geometry above is then computed on
+// those triangles only.
+// Candidate cache: each FCL query is made with the primitive inflated by `candidate_skin` and its
+// triangle list is kept, in the body frame, with the primitive's end points. While neither end
+// point has moved by more than the skin (relative to the target), the current primitive lies
+// inside the query one, so the list still holds every triangle it can touch: the result is the
+// same as with a fresh query, and FCL is called again only after such a move.
+//
+// Limits: the nearest-triangle sign assumes one closed outward shell near the contact; where
+// shells of a union overlap (an arm entering the body), an axis inside both may see an inner
+// face and be pushed the wrong way. A primitive whose axis goes deeper than R inside the mesh
+// is within R of no triangle and feels no force (tunnelling): stiffness and thickness must keep
+// penetrations below R (d <= 2R by construction). A thread
+// touching the mesh in several places gets one contact (at its nearest triangle). When node
+// spheres are on, a knot touching the mesh is pushed by its sphere and by its threads.
+//
+// Allocation: the BVH and the triangle tables are built once in the constructor; Compute reuses
+// its buffers (candidate lists, FCL result, contact list) and allocates only while they grow.
+// FCL itself allocates inside collide() (traversal node, its BV of the query shape).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "netcatch/core/config.h"
+#include "netcatch/core/mesh.h"
+#include "netcatch/net/net_model.h"
+
+namespace netcatch {
+
+/// Penalty contact between the net and a rigid target (schema struct, `contact.` keys).
+struct ContactParams {
+  double stiffness = 2000.0;          // N/m per metre of penetration, per contacting primitive
+  double damping = 0.2;               // N s/m on the approaching normal velocity only
+  double friction_coefficient = 0.3;  // mu, Coulomb
+  double friction_velocity = 0.01;    // m/s, v_s regularising Coulomb friction near zero slip
+  double thickness = 0.002;           // m, contact skin added to the thread radius
+  bool node_spheres = true;           // also test a sphere of the same radius at every node
+  double candidate_skin = 0.005;      // m, FCL queries inflated by this; their triangle lists are
+                                      // reused until a primitive moves this far (0 = query always)
+
+  template <class V>
+  void Visit(V& v) {
+    v("stiffness", stiffness, Field{"N/m", "penalty stiffness k per primitive"}.NonNegative());
+    v("damping", damping, Field{"N s/m", "penalty damping c (approach only)"}.NonNegative());
+    v("friction_coefficient", friction_coefficient, Field{"-", "Coulomb friction mu"}.NonNegative());
+    v("friction_velocity", friction_velocity, Field{"m/s", "slip speed regularising friction"}.Positive());
+    v("thickness", thickness, Field{"m", "contact skin added to the thread radius"}.NonNegative());
+    v("node_spheres", node_spheres, Field{"-", "test node spheres as well as thread capsules"});
+    v("candidate_skin", candidate_skin, Field{"m", "FCL candidate-list skin (performance only), 0 = off"}.NonNegative());
+  }
+};
+
+/// Pose and twist of the rigid target: body frame T (the mesh frame, origin at its centre of
+/// mass) in world W.
+struct RigidPose {
+  Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();      // m, CoM position, world
+  Eigen::Matrix3d R_WT = Eigen::Matrix3d::Identity();  // body-to-world rotation
+  Eigen::Vector3d v_WT = Eigen::Vector3d::Zero();      // m/s, CoM velocity, world
+  Eigen::Vector3d w_WT = Eigen::Vector3d::Zero();      // rad/s, angular velocity, world
+};
+
+/// One contacting primitive of the last Compute call (world frame).
+struct NetContact {
+  enum class Kind { kThread, kNode };
+  Kind kind = Kind::kThread;
+  int index = -1;           // thread index (kThread) or node index (kNode)
+  int node_i = -1;          // node receiving (1 - t) f (the node itself for kNode)
+  int node_j = -1;          // node receiving t f (-1 for kNode)
+  double t = 0;             // position of the contact point along the thread, [0, 1]
+  int triangle = -1;        // nearest mesh triangle
+  double depth = 0;         // m, penetration d = R - phi (> 0)
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();    // m, application point s on the net axis
+  Eigen::Vector3d surface_W = Eigen::Vector3d::Zero();  // m, closest point q on the mesh
+  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();   // unit, from the mesh into the net
+  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();    // N, on the net (the target gets -force_W)
+};
+
+/// Totals of one Compute call.
+struct ContactResult {
+  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();   // N, total force on the target, world
+  Eigen::Vector3d torque_W = Eigen::Vector3d::Zero();  // N m, total torque on the target about its CoM, world
+  int num_contacts = 0;           // contacting primitives (threads + node spheres)
+  double max_penetration = 0;     // m, largest d (0 without contact)
+  int broad_phase_candidates = 0; // primitives that passed the broad phase
+  int narrow_phase_tests = 0;     // fcl::collide calls made
+  int cache_hits = 0;             // candidates served from the triangle-list cache (no FCL call)
+};
+
+/// Net-target penalty contact. The model (net topology, mesh BVH, triangle tables) is built once;
+/// Compute is called once per right-hand-side evaluation. Not thread-safe (reuses buffers and the
+/// candidate cache; the cache never changes a result, only whether FCL is asked).
+class NetTargetContact {
+ public:
+  /// @param net          net topology and thread radius (kept by reference: must outlive this)
+  /// @param target_mesh  closed, outward-oriented mesh in the target body frame (m), copied
+  /// @param params       contact parameters (validated by the config reader)
+  /// @throws std::invalid_argument for a mesh without triangles or with a bad index
+  NetTargetContact(const NetModel& net, const TriangleMesh& target_mesh, const ContactParams& params);
+  ~NetTargetContact();
+  NetTargetContact(NetTargetContact&&) noexcept;
+  NetTargetContact& operator=(NetTargetContact&&) noexcept;
+  NetTargetContact(const NetTargetContact&) = delete;
+  NetTargetContact& operator=(const NetTargetContact&) = delete;
+
+  /// Contact forces for node positions r and velocities v (3N each, node-major xyz, world).
+  /// @param net_forces  3N, the forces on the nodes (N, world) are ADDED to it
+  /// @return the force and torque on the target (the negated sum over the contacts) and counters
+  ContactResult Compute(const double* r, const double* v, const RigidPose& target, double* net_forces);
+
+  /// The contacts of the last Compute call (valid until the next one).
+  const std::vector<NetContact>& contacts() const { return contacts_; }
+
+  /// Contact radius R = thread_radius + thickness (m).
+  double contact_radius() const { return radius_; }
+  const ContactParams& params() const { return params_; }
+
+ private:
+  struct Impl;
+  const NetModel* net_;
+  ContactParams params_;
+  double radius_ = 0;
+  std::unique_ptr<Impl> impl_;
+  std::vector<NetContact> contacts_;
+};
+
+}  // namespace netcatch

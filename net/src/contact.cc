@@ -1,0 +1,475 @@
+// Net-target penalty contact: broad phase, FCL mid/narrow phase (triangle candidates), exact
+// signed closest-point geometry and the force model documented in contact.h.
+//
+// This is the only translation unit that includes FCL (STACK.md: ~3.5 s of compile per TU);
+// only the headers actually used are included, not fcl/fcl.h.
+#include "netcatch/net/contact.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_request.h>
+#include <fcl/narrowphase/collision_result.h>
+
+namespace netcatch {
+namespace {
+
+using Eigen::Vector3d;
+// OBBRSS, not AABB: for non-oriented BVs fcl::collide copies the whole BVHModel on every call.
+using Bv = fcl::OBBRSSd;
+
+// Triangles FCL may report per primitive. A thread (at most a few decimetres) against a vehicle
+// mesh of ~1k triangles overlaps far fewer; if the cap is hit the nearest may be missed.
+constexpr int kMaxTrianglesPerPrimitive = 256;
+// Samples along a thread for the centroid of its penetration profile (see contact.h).
+constexpr int kThreadSamples = 17;
+
+double Clamp01(double x) { return x < 0 ? 0 : (x > 1 ? 1 : x); }
+
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Vector3d ClosestPointOnTriangle(const Vector3d& p, const Vector3d& a, const Vector3d& b,
+                                const Vector3d& c) {
+  const Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Closest points of segments p1-q1 (parameter s) and p2-q2 (parameter t) (Ericson 5.1.9).
+void ClosestSegmentSegment(const Vector3d& p1, const Vector3d& q1, const Vector3d& p2,
+                           const Vector3d& q2, double& s, double& t) {
+  constexpr double kEps = 1e-300;
+  const Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  if (a <= kEps && e <= kEps) {
+    s = t = 0;
+    return;
+  }
+  if (a <= kEps) {
+    s = 0;
+    t = Clamp01(f / e);
+    return;
+  }
+  const double c = d1.dot(r);
+  if (e <= kEps) {
+    t = 0;
+    s = Clamp01(-c / a);
+    return;
+  }
+  const double b = d1.dot(d2);
+  const double denom = a * e - b * b;
+  s = denom > 0 ? Clamp01((b * f - c * e) / denom) : 0;
+  t = (b * s + f) / e;
+  if (t < 0) {
+    t = 0;
+    s = Clamp01(-c / a);
+  } else if (t > 1) {
+    t = 1;
+    s = Clamp01((b - c) / a);
+  }
+}
+
+// Unsigned closest points between the segment a-b and one triangle.
+struct Closest {
+  double dist = std::numeric_limits<double>::infinity();
+  double t = 0;  // along the segment
+  Vector3d s, q; // on the segment, on the triangle
+};
+
+}  // namespace
+
+struct NetTargetContact::Impl {
+  // Triangle tables in the body frame.
+  std::vector<Vector3d> a, b, c, normal;  // normal: unit outward, zero for a degenerate triangle
+  Vector3d box_min, box_max;              // mesh bounds (m, body)
+  Vector3d sphere_center;                 // bounding sphere (m, body)
+  double sphere_radius = 0;
+
+  fcl::BVHModel<Bv> bvh;
+  fcl::Capsuled capsule{1, 1};
+  fcl::Sphered sphere{1};
+  fcl::CollisionRequestd request{kMaxTrianglesPerPrimitive, false};
+  fcl::CollisionResultd result;
+
+  // Reused per call.
+  std::vector<int> tris;  // candidate triangles of the current primitive
+  std::vector<Closest> closest;
+  std::vector<int> near;  // of `tris`, those within R of the thread's axis (for the sampling)
+
+  // Candidate cache per primitive (threads first, then nodes): the triangles FCL found for a
+  // query primitive inflated by the skin, and the body-frame end points it was made at. While
+  // neither end point has moved by more than the skin, the current primitive lies inside the
+  // query one, so its triangles are a subset of the cached list (exact, not a heuristic).
+  std::vector<std::vector<int>> cache_tris;
+  std::vector<Vector3d> cache_a, cache_b;
+  std::vector<char> cache_valid;
+
+  Closest PointTriangle(const Vector3d& p, int k) const {
+    Closest out;
+    out.q = ClosestPointOnTriangle(p, a[k], b[k], c[k]);
+    out.s = p;
+    out.t = 0;
+    out.dist = (p - out.q).norm();
+    return out;
+  }
+
+  Closest SegmentTriangle(const Vector3d& p0, const Vector3d& p1, int k) const {
+    const Vector3d& n = normal[k];
+    // Does the segment pierce the triangle?
+    const double s0 = (p0 - a[k]).dot(n), s1 = (p1 - a[k]).dot(n);
+    if ((s0 <= 0 && s1 >= 0) || (s0 >= 0 && s1 <= 0)) {
+      if (s0 != s1) {
+        const double t = s0 / (s0 - s1);
+        const Vector3d x = p0 + t * (p1 - p0);
+        if ((b[k] - a[k]).cross(x - a[k]).dot(n) >= 0 && (c[k] - b[k]).cross(x - b[k]).dot(n) >= 0 &&
+            (a[k] - c[k]).cross(x - c[k]).dot(n) >= 0) {
+          Closest out;
+          out.dist = 0;
+          out.t = t;
+          out.s = x;
+          out.q = x;
+          return out;
+        }
+      }
+    }
+    // Otherwise the closest pair involves an end point or a triangle edge.
+    Closest best = PointTriangle(p0, k);
+    Closest e1 = PointTriangle(p1, k);
+    e1.t = 1;
+    if (e1.dist < best.dist) best = e1;
+    const Vector3d* v[3] = {&a[k], &b[k], &c[k]};
+    for (int e = 0; e < 3; ++e) {
+      double s, u;
+      const Vector3d& ea = *v[e];
+      const Vector3d& eb = *v[(e + 1) % 3];
+      ClosestSegmentSegment(p0, p1, ea, eb, s, u);
+      const Vector3d ps = p0 + s * (p1 - p0), pq = ea + u * (eb - ea);
+      const double d = (ps - pq).norm();
+      if (d < best.dist) {
+        best.dist = d;
+        best.t = s;
+        best.s = ps;
+        best.q = pq;
+      }
+    }
+    return best;
+  }
+
+  // Picks the nearest of `closest` (one per entry of `tris`), ties going to the triangle whose
+  // face normal best explains the offset (closest point inside the face, not on a shared edge).
+  // Returns its position in `tris`, or -1 when there is none.
+  int Nearest() const {
+    int best = -1;
+    double best_dist = 0, best_align = 0;
+    for (std::size_t m = 0; m < closest.size(); ++m) {
+      const Closest& cl = closest[m];
+      const double align =
+          cl.dist > 0 ? std::abs((cl.s - cl.q).dot(normal[tris[m]])) / cl.dist : 1.0;
+      const double tol = 1e-12 * (1.0 + best_dist);
+      if (best < 0 || cl.dist < best_dist - tol ||
+          (cl.dist <= best_dist + tol && align > best_align)) {
+        best = static_cast<int>(m);
+        best_dist = cl.dist;
+        best_align = align;
+      }
+    }
+    return best;
+  }
+
+  // Signed distance phi (> 0 outside) and normal (mesh into net) from one closest pair.
+  void Signed(const Closest& cl, int k, double& phi, Vector3d& n) const {
+    const Vector3d dir = cl.s - cl.q;
+    if (cl.dist > 1e-14) {
+      const bool outside = dir.dot(normal[k]) >= 0;
+      phi = outside ? cl.dist : -cl.dist;
+      n = (outside ? 1.0 : -1.0) * dir / cl.dist;
+    } else {
+      phi = 0;
+      n = normal[k];
+    }
+  }
+
+  // Signed distance of point p to the triangles `near` (nearest one's sign).
+  double SignedDistanceToNear(const Vector3d& p) const {
+    double best = std::numeric_limits<double>::infinity(), best_align = 0, phi = best;
+    for (int k : near) {
+      const Closest cl = PointTriangle(p, k);
+      const double align =
+          cl.dist > 0 ? std::abs((cl.s - cl.q).dot(normal[k])) / cl.dist : 1.0;
+      const double tol = 1e-12 * (1.0 + (std::isfinite(best) ? best : 0.0));
+      if (cl.dist < best - tol || (cl.dist <= best + tol && align > best_align)) {
+        best = cl.dist;
+        best_align = align;
+        Vector3d n;
+        Signed(cl, k, phi, n);
+      }
+    }
+    return phi;
+  }
+
+  // Fills `tris` with the candidate triangles of primitive `prim` (body-frame axis a-b; a == b
+  // for a sphere): from the cache when it still covers the primitive, else from fcl::collide with
+  // the primitive inflated by `skin`. Returns true when FCL was called.
+  bool Candidates(int prim, const Vector3d& a_T, const Vector3d& b_T, double R, double skin) {
+    if (cache_valid[prim] && (a_T - cache_a[prim]).squaredNorm() <= skin * skin &&
+        (b_T - cache_b[prim]).squaredNorm() <= skin * skin) {
+      tris.assign(cache_tris[prim].begin(), cache_tris[prim].end());
+      return false;
+    }
+    const Vector3d d = b_T - a_T;
+    const double len = d.norm();
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    tf.translation() = 0.5 * (a_T + b_T);
+    result.clear();
+    if (len > 1e-12) {
+      tf.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), d / len).toRotationMatrix();
+      capsule.radius = R + skin;
+      capsule.lz = len;
+      capsule.computeLocalAABB();
+      fcl::collide(&bvh, fcl::Transform3d::Identity(), &capsule, tf, request, result);
+    } else {
+      sphere.radius = R + skin;
+      sphere.computeLocalAABB();
+      fcl::collide(&bvh, fcl::Transform3d::Identity(), &sphere, tf, request, result);
+    }
+    tris.clear();
+    for (std::size_t m = 0; m < result.numContacts(); ++m) {
+      const int k = static_cast<int>(result.getContact(m).b1);
+      if (k >= 0 && k < static_cast<int>(normal.size()) && normal[k].squaredNorm() > 0)
+        tris.push_back(k);
+    }
+    // A capped list may miss triangles: do not reuse it.
+    cache_valid[prim] = skin > 0 && result.numContacts() < request.num_max_contacts;
+    cache_a[prim] = a_T;
+    cache_b[prim] = b_T;
+    cache_tris[prim].assign(tris.begin(), tris.end());
+    return true;
+  }
+};
+
+NetTargetContact::NetTargetContact(const NetModel& net, const TriangleMesh& mesh,
+                                   const ContactParams& params)
+    : net_(&net), params_(params), radius_(net.thread_radius + params.thickness),
+      impl_(std::make_unique<Impl>()) {
+  if (mesh.triangles.empty()) throw std::invalid_argument("NetTargetContact: target mesh has no triangles");
+  const int nv = static_cast<int>(mesh.vertices.size());
+  Impl& im = *impl_;
+  std::vector<fcl::Vector3d> points(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    for (int i : t)
+      if (i < 0 || i >= nv)
+        throw std::invalid_argument("NetTargetContact: triangle index " + std::to_string(i) +
+                                    " out of range [0, " + std::to_string(nv) + ")");
+    const Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    Vector3d n = (b - a).cross(c - a);
+    const double len = n.norm();
+    n = len > 0 ? Vector3d(n / len) : Vector3d::Zero();
+    im.a.push_back(a);
+    im.b.push_back(b);
+    im.c.push_back(c);
+    im.normal.push_back(n);
+    triangles.emplace_back(t[0], t[1], t[2]);
+  }
+  const AxisAlignedBox box = Bounds(mesh);
+  im.box_min = box.min;
+  im.box_max = box.max;
+  im.sphere_center = 0.5 * (box.min + box.max);
+  for (const auto& t : mesh.triangles)
+    for (int i : t) im.sphere_radius = std::max(im.sphere_radius, (mesh.vertices[i] - im.sphere_center).norm());
+
+  im.bvh.beginModel(static_cast<int>(triangles.size()), nv);
+  im.bvh.addSubModel(points, triangles);
+  im.bvh.endModel();
+  im.bvh.computeLocalAABB();
+  im.tris.reserve(kMaxTrianglesPerPrimitive);
+  im.closest.reserve(kMaxTrianglesPerPrimitive);
+  im.near.reserve(kMaxTrianglesPerPrimitive);
+  const int num_prims = net.num_threads() + net.num_nodes;
+  im.cache_tris.resize(num_prims);
+  im.cache_a.assign(num_prims, Vector3d::Zero());
+  im.cache_b.assign(num_prims, Vector3d::Zero());
+  im.cache_valid.assign(num_prims, 0);
+  im.result.clear();
+}
+
+NetTargetContact::~NetTargetContact() = default;
+NetTargetContact::NetTargetContact(NetTargetContact&&) noexcept = default;
+NetTargetContact& NetTargetContact::operator=(NetTargetContact&&) noexcept = default;
+
+ContactResult NetTargetContact::Compute(const double* r, const double* v, const RigidPose& target,
+                                        double* net_forces) {
+  Impl& im = *impl_;
+  const NetModel& net = *net_;
+  const int n = net.num_nodes;
+  const double R = radius_;
+  const double skin = params_.candidate_skin;
+  ContactResult res;
+  contacts_.clear();
+
+  // Broad phase 1: the net's AABB against the target's bounding sphere (world).
+  const Vector3d center_W = target.p_WT + target.R_WT * im.sphere_center;
+  const double reach = im.sphere_radius + R;
+  Vector3d lo = Eigen::Map<const Vector3d>(r), hi = lo;
+  for (int i = 1; i < n; ++i) {
+    const Eigen::Map<const Vector3d> p(r + 3 * i);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vector3d gap = (lo - center_W).cwiseMax(center_W - hi).cwiseMax(0.0);
+  if (gap.squaredNorm() > reach * reach) return res;
+
+  const Eigen::Matrix3d R_TW = target.R_WT.transpose();
+  auto to_body = [&](int i) -> Vector3d {
+    return R_TW * (Eigen::Map<const Vector3d>(r + 3 * i) - target.p_WT);
+  };
+  auto outside_box = [&](const Vector3d& bmin, const Vector3d& bmax) {
+    return (bmin.array() > im.box_max.array() + R).any() || (bmax.array() < im.box_min.array() - R).any();
+  };
+
+  // Applies the force model to one contact whose geometry (body frame) is known.
+  auto apply = [&](NetContact& ct, const Vector3d& s_T, const Vector3d& q_T, const Vector3d& n_T,
+                   const Vector3d& v_net) {
+    ct.point_W = target.p_WT + target.R_WT * s_T;
+    ct.surface_W = target.p_WT + target.R_WT * q_T;
+    ct.normal_W = target.R_WT * n_T;
+    const Vector3d arm = ct.point_W - target.p_WT;
+    const Vector3d v_rel = v_net - (target.v_WT + target.w_WT.cross(arm));
+    const double vn = v_rel.dot(ct.normal_W);
+    const Vector3d vt = v_rel - vn * ct.normal_W;
+    const double fn = params_.stiffness * ct.depth + params_.damping * std::max(0.0, -vn);
+    const double vs = params_.friction_velocity;
+    const Vector3d ft = (-params_.friction_coefficient * fn / std::sqrt(vt.squaredNorm() + vs * vs)) * vt;
+    ct.force_W = fn * ct.normal_W + ft;
+    res.force_W -= ct.force_W;
+    res.torque_W -= arm.cross(ct.force_W);
+    res.max_penetration = std::max(res.max_penetration, ct.depth);
+    ++res.num_contacts;
+  };
+
+  // Threads.
+  const int nt = net.num_threads();
+  for (int j = 0; j < nt; ++j) {
+    const int i0 = net.ti[j], i1 = net.tj[j];
+    const Eigen::Map<const Vector3d> a_W(r + 3 * i0), b_W(r + 3 * i1);
+    // Broad phase 2: segment against the target's bounding sphere.
+    const Vector3d ab = b_W - a_W;
+    const double len2 = ab.squaredNorm();
+    const double u = len2 > 0 ? Clamp01((center_W - a_W).dot(ab) / len2) : 0.0;
+    if ((a_W + u * ab - center_W).squaredNorm() > reach * reach) continue;
+    // Broad phase 3: the segment's box against the mesh box (body frame).
+    const Vector3d a_T = to_body(i0), b_T = to_body(i1);
+    if (outside_box(a_T.cwiseMin(b_T), a_T.cwiseMax(b_T))) continue;
+    ++res.broad_phase_candidates;
+
+    const Vector3d d_T = b_T - a_T;
+    if (im.Candidates(j, a_T, b_T, R, skin)) ++res.narrow_phase_tests; else ++res.cache_hits;
+    if (im.tris.empty()) continue;
+
+    im.closest.clear();
+    im.near.clear();
+    for (int k : im.tris) {
+      im.closest.push_back(im.SegmentTriangle(a_T, b_T, k));
+      if (im.closest.back().dist < R) im.near.push_back(k);
+    }
+    if (im.near.empty()) continue;
+    const int m = im.Nearest();
+    const Closest& cl = im.closest[m];
+    double phi;
+    Vector3d n_T;
+    im.Signed(cl, im.tris[m], phi, n_T);
+    const double depth = R - phi;
+    if (depth <= 0) continue;
+
+    // Contact position: centroid of the sampled penetration profile (even loading of a thread
+    // lying flat), the exact closest point when no sample penetrates.
+    double t = cl.t, wsum = 0, wt = 0;
+    for (int q = 0; q < kThreadSamples; ++q) {
+      const double tq = static_cast<double>(q) / (kThreadSamples - 1);
+      const double dq = R - im.SignedDistanceToNear(a_T + tq * d_T);
+      if (dq > 0) {
+        wsum += dq;
+        wt += dq * tq;
+      }
+    }
+    if (wsum > 0) t = wt / wsum;
+
+    NetContact ct;
+    ct.kind = NetContact::Kind::kThread;
+    ct.index = j;
+    ct.node_i = i0;
+    ct.node_j = i1;
+    ct.t = t;
+    ct.triangle = im.tris[m];
+    ct.depth = depth;
+    const Vector3d s_T = a_T + t * d_T;
+    // The application point moves along the axis; keep the normal offset of the nearest pair.
+    const Vector3d q_T = cl.q + (s_T - cl.s);
+    const Vector3d v_net = (1 - t) * Eigen::Map<const Vector3d>(v + 3 * i0) + t * Eigen::Map<const Vector3d>(v + 3 * i1);
+    apply(ct, s_T, q_T, n_T, v_net);
+    for (int x = 0; x < 3; ++x) {
+      net_forces[3 * i0 + x] += (1 - t) * ct.force_W[x];
+      net_forces[3 * i1 + x] += t * ct.force_W[x];
+    }
+    contacts_.push_back(ct);
+  }
+
+  // Node spheres.
+  if (params_.node_spheres) {
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Map<const Vector3d> p_W(r + 3 * i);
+      if ((p_W - center_W).squaredNorm() > reach * reach) continue;
+      const Vector3d p_T = to_body(i);
+      if (outside_box(p_T, p_T)) continue;
+      ++res.broad_phase_candidates;
+      if (im.Candidates(nt + i, p_T, p_T, R, skin)) ++res.narrow_phase_tests; else ++res.cache_hits;
+      if (im.tris.empty()) continue;
+      im.closest.clear();
+      for (int k : im.tris) im.closest.push_back(im.PointTriangle(p_T, k));
+      const int m = im.Nearest();
+      const Closest& cl = im.closest[m];
+      if (cl.dist >= R) continue;  // also when inside: deeper than R is out of reach (contact.h)
+      double phi;
+      Vector3d n_T;
+      im.Signed(cl, im.tris[m], phi, n_T);
+      const double depth = R - phi;
+      if (depth <= 0) continue;
+      NetContact ct;
+      ct.kind = NetContact::Kind::kNode;
+      ct.index = i;
+      ct.node_i = i;
+      ct.triangle = im.tris[m];
+      ct.depth = depth;
+      apply(ct, p_T, cl.q, n_T, Eigen::Map<const Vector3d>(v + 3 * i));
+      for (int x = 0; x < 3; ++x) net_forces[3 * i + x] += ct.force_W[x];
+      contacts_.push_back(ct);
+    }
+  }
+  return res;
+}
+
+}  // namespace netcatch
