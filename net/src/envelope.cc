@@ -133,6 +133,14 @@ EnvelopeModel::EnvelopeModel(const CornerTrack& track, const EnvelopeParams& par
   std::vector<Eigen::Vector3d> b = Sample(track_, 0, k_open_, params.hull_samples);
   b.push_back(Eigen::Vector3d::Zero());  // the muzzle
   B_ = ConvexPolytope::Hull(b);
+  // The net's plane at each sample: normal along the diagonals' cross product, oriented along +x_S.
+  for (const auto& c : track_.c) {
+    Eigen::Vector3d nrm = (c[2] - c[0]).cross(c[3] - c[1]);
+    if (nrm.x() < 0) nrm = -nrm;
+    nrm = nrm.norm() > 0 ? Eigen::Vector3d(nrm.normalized()) : Eigen::Vector3d::UnitX();
+    normal_.push_back(nrm);
+    offset_.push_back(nrm.dot(0.25 * (c[0] + c[1] + c[2] + c[3])));
+  }
 }
 
 bool EnvelopeModel::CapturableStatic(const Eigen::Vector3d& p) const { return A_.Contains(p) && !B_.Contains(p); }
@@ -140,19 +148,10 @@ bool EnvelopeModel::CapturableStatic(const Eigen::Vector3d& p) const { return A_
 double EnvelopeModel::CaptureTimeOfFlight(const Eigen::Vector3d& p0, const Eigen::Vector3d& v) const {
   // Signed distance of the target from the net's plane (positive ahead of the net, along the
   // plane normal oriented along +x_S), sampled at the track times of the capture window.
-  auto plane = [&](std::size_t k, Eigen::Vector3d* centre) {
-    const auto& c = track_.c[k];
-    Eigen::Vector3d nrm = (c[2] - c[0]).cross(c[3] - c[1]);
-    if (nrm.x() < 0) nrm = -nrm;
-    *centre = 0.25 * (c[0] + c[1] + c[2] + c[3]);
-    return nrm.normalized();
-  };
-  Eigen::Vector3d ctr;
-  Eigen::Vector3d nrm = plane(k_open_, &ctr);
-  double prev = nrm.dot(p0 + v * track_.t[k_open_] - ctr);
+  // Planes precomputed at construction: distance = n . (p0 + v t) - n . centre.
+  double prev = normal_[k_open_].dot(p0 + v * track_.t[k_open_]) - offset_[k_open_];
   for (std::size_t k = k_open_ + 1; k <= k_close_; ++k) {
-    nrm = plane(k, &ctr);
-    const double cur = nrm.dot(p0 + v * track_.t[k] - ctr);
+    const double cur = normal_[k].dot(p0 + v * track_.t[k]) - offset_[k];
     if (prev > 0 && cur <= 0) {
       // Crossing between samples k-1 and k: interpolate the time, the quad and the target.
       const double a = prev / (prev - cur);

@@ -4,7 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include "netcatch/core/config.h"
+#include "netcatch/net/envelope.h"
 #include "netcatch/net/net_dynamics.h"
+#include "netcatch/net/net_shot.h"
 
 namespace {
 
@@ -58,6 +60,51 @@ void BM_Jacobian(benchmark::State& st) {
   st.SetLabel(kDrag[st.range(0)]);
 }
 BENCHMARK(BM_Jacobian)->DenseRange(0, 2);
+
+// The flying-envelope decision on the corner track of the default shot (no table interpolation
+// yet): the paper's static test and the time-of-flight test, on a fixed cycle of target states.
+const netcatch::EnvelopeModel& Envelope() {
+  static const netcatch::EnvelopeModel model = [] {
+    YAML::Node root(YAML::NodeType::Map);
+    netcatch::ApplyOverrides(root, {"duration=0.5", "solver.method=explicit"});
+    const auto cfg = netcatch::ReadConfig<netcatch::NetShotConfig>(root);
+    return netcatch::EnvelopeModel(netcatch::CornerTrackFromShot(netcatch::SimulateNet(cfg), cfg.launch));
+  }();
+  return model;
+}
+
+std::vector<Eigen::Vector3d> Targets() {
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i < 64; ++i) p.emplace_back(0.5 + 0.15 * i, 0.05 * ((i * 7) % 21 - 10), 0.05 * ((i * 11) % 21 - 10));
+  return p;
+}
+
+void BM_EnvelopeStatic(benchmark::State& st) {
+  const auto& m = Envelope();
+  const auto p = Targets();
+  std::size_t i = 0;
+  int hits = 0;
+  for (auto _ : st) {
+    hits += m.CapturableStatic(p[i++ & 63]);
+    benchmark::DoNotOptimize(hits);
+  }
+  st.counters["A_faces"] = static_cast<double>(m.A().num_faces());
+  st.counters["B_faces"] = static_cast<double>(m.B().num_faces());
+}
+BENCHMARK(BM_EnvelopeStatic);
+
+void BM_EnvelopeTimeOfFlight(benchmark::State& st) {
+  const auto& m = Envelope();
+  const auto p = Targets();
+  std::size_t i = 0;
+  double acc = 0;
+  for (auto _ : st) {
+    acc += m.CaptureTimeOfFlight(p[i & 63], Eigen::Vector3d(-2.0 + 0.1 * (i & 15), 1.0, 0.0));
+    ++i;
+    benchmark::DoNotOptimize(acc);
+  }
+}
+BENCHMARK(BM_EnvelopeTimeOfFlight);
 
 }  // namespace
 

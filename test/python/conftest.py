@@ -1,7 +1,7 @@
 """Shared helpers for the pytest suite of the `netcatch` module.
 
 Runs stay short: a 7-10 knots-per-side net, <= 0.1 s of flight, the explicit method where speed
-matters (the default bdf-klu method on the default 19 x 19 net takes far longer).
+matters (the CVODE methods on the default 19 x 19 net take far longer).
 """
 import math
 

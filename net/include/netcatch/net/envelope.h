@@ -80,6 +80,8 @@ class EnvelopeModel {
   std::size_t k_open_ = 0, k_close_ = 0;
   double t_open_ = 0, t_close_ = 0;
   ConvexPolytope A_, B_;
+  std::vector<Eigen::Vector3d> normal_;  // the net's plane at each sample: unit normal (+x_S) ...
+  std::vector<double> offset_;           // ... and n . centre
 };
 
 /// The dwell before firing: fire once the target has been capturable for `dwell` seconds
