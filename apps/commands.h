@@ -16,6 +16,14 @@ struct NetCommandArgs {
 };
 int RunNetCommand(const NetCommandArgs& a);
 
+struct ShootCommandArgs {
+  std::string config;                  // empty = data/scenarios/shoot_default.yaml
+  std::vector<std::string> overrides;  // key.path=value
+  std::string out;                     // empty = out/<scenario name>
+  bool quiet = false;
+};
+int RunShootCommand(const ShootCommandArgs& a);
+
 struct BenchNetArgs {
   std::string json;        // write figures here too
   bool quick = false;      // fewer repeats and a shorter flight (for smoke tests)

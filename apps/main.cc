@@ -1,6 +1,7 @@
 // netcatch — command-line entry point.
 //
 //   netcatch net [CONFIG.yaml] [--set key=value ...] [--out DIR]   one full-net shot
+//   netcatch shoot [CONFIG.yaml] [--set key=value ...] [--out DIR] a shot at a target + verdict
 //   netcatch bench net [--json FILE] [--quick]                      integrator benchmark
 #include <iostream>
 
@@ -20,6 +21,14 @@ int main(int argc, char** argv) {
   cnet->add_option("--out", net.out, "output folder (default: out/<scenario name>)");
   cnet->add_flag("--quiet", net.quiet, "print only errors");
 
+  netcatch::apps::ShootCommandArgs shoot;
+  auto* cshoot = app.add_subcommand("shoot", "a net shot at a rigid target: full net + contact + capture verdict");
+  cshoot->add_option("config", shoot.config, "scenario YAML (default: data/scenarios/shoot_default.yaml)");
+  cshoot->add_option("--set", shoot.overrides, "override a config key: key.path=value (repeatable)")
+      ->allow_extra_args(false);
+  cshoot->add_option("--out", shoot.out, "output folder (default: out/<scenario name>)");
+  cshoot->add_flag("--quiet", shoot.quiet, "print only errors");
+
   auto* cbench = app.add_subcommand("bench", "benchmarks (figures printed, never asserted)");
   cbench->require_subcommand(1);
   netcatch::apps::BenchNetArgs bnet;
@@ -38,6 +47,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (cnet->parsed()) return netcatch::apps::RunNetCommand(net);
+    if (cshoot->parsed()) return netcatch::apps::RunShootCommand(shoot);
     if (cbnet->parsed()) return netcatch::apps::RunBenchNet(bnet);
   } catch (const std::exception& e) {
     std::cerr << "netcatch: internal error: " << e.what() << "\n";

@@ -1,11 +1,10 @@
 // `netcatch net`: load and check the scenario, run the shot, write the outputs, print a summary.
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
+#include "cli_util.h"
 #include "commands.h"
 #include "netcatch/core/config.h"
 #include "netcatch/net/net_shot.h"
@@ -30,21 +29,11 @@ int RunNetCommand(const NetCommandArgs& a) {
   }
   if (!a.quiet) {
     std::cout << "netcatch net: " << path << "\n";
-    const auto diff = DiffFromDefaults(cfg);
-    if (diff.empty()) std::cout << "  (every key at its default)\n";
-    for (const auto& [f, def] : diff)
-      std::cout << "  " << f.key << ": " << f.value << (f.unit.empty() || f.unit == "-" ? "" : " " + f.unit)
-                << "   (default " << def << ")\n";
-    std::cout << std::flush;
+    PrintDiffFromDefaults(cfg);
   }
-  const bool tty = isatty(STDERR_FILENO) && !a.quiet;
-  int last_pct = -1;
+  ProgressBar bar("integrating", a.quiet);
   ProgressFn progress = [&](double frac) {
-    const int pct = static_cast<int>(std::floor(frac * 100));
-    if (tty && pct != last_pct && pct % 2 == 0) {
-      std::fprintf(stderr, "\r  integrating [%-50s] %3d%%", std::string(pct / 2, '#').c_str(), pct);
-      last_pct = pct;
-    }
+    bar.Update(frac);
     return true;
   };
   NetShotResult r;
@@ -54,7 +43,7 @@ int RunNetCommand(const NetCommandArgs& a) {
     std::cerr << "netcatch net: config error: " << e.what() << "\n";
     return 2;
   }
-  if (tty) std::fprintf(stderr, "\n");
+  bar.Done();
   WriteNetShot(out, cfg, ToYaml(cfg), r);
   if (!a.quiet) {
     const std::size_t last = r.trajectory.t.size() - 1;

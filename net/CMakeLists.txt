@@ -8,7 +8,9 @@ add_library(netcatch_net
   src/net_shot.cc
   src/bullet_net.cc
   src/envelope.cc
-  src/contact.cc)
+  src/contact.cc
+  src/capture.cc
+  src/shoot.cc)
 add_library(netcatch::net ALIAS netcatch_net)
 set_target_properties(netcatch_net PROPERTIES EXPORT_NAME net OUTPUT_NAME netcatch_net)
 target_include_directories(netcatch_net PUBLIC

@@ -127,6 +127,54 @@ struct NetTargetContact::Impl {
   std::vector<Vector3d> cache_a, cache_b;
   std::vector<char> cache_valid;
 
+  // Clearance per primitive: a lower bound of (distance to the cached triangles) - R at the
+  // body-frame end points clear_a/b. While the cached list is valid and neither end point has
+  // moved by the clearance, every point of the axis is still farther than R from every
+  // triangle it could touch (a segment point moves at most as far as its farther end point):
+  // no contact, exactly, without looking at a triangle. -1: unknown.
+  std::vector<double> clearance;
+  std::vector<Vector3d> clear_a, clear_b;
+
+  // Per-triangle bounding spheres (centroid, radius): a cheap lower bound of a primitive's
+  // distance to a triangle, so exact closest points are computed only for those within R.
+  std::vector<Vector3d> tri_center;
+  std::vector<double> tri_radius;
+  std::vector<int> kept;
+
+  bool CacheCovers(int prim, const Vector3d& a_T, const Vector3d& b_T, double skin) const {
+    return cache_valid[prim] && (a_T - cache_a[prim]).squaredNorm() <= skin * skin &&
+           (b_T - cache_b[prim]).squaredNorm() <= skin * skin;
+  }
+  bool Clear(int prim, const Vector3d& a_T, const Vector3d& b_T, double skin) const {
+    const double c2 = clearance[prim] * clearance[prim];
+    return clearance[prim] > 0 && (a_T - clear_a[prim]).squaredNorm() < c2 &&
+           (b_T - clear_b[prim]).squaredNorm() < c2 && CacheCovers(prim, a_T, b_T, skin);
+  }
+  void SetClearance(int prim, const Vector3d& a_T, const Vector3d& b_T, double value) {
+    clearance[prim] = value;
+    clear_a[prim] = a_T;
+    clear_b[prim] = b_T;
+  }
+  // Keeps in `tris` the triangles whose bounding sphere comes within R of segment a-b (a point
+  // when a == b); returns the lower bound of the distance to the dropped ones (inf if none).
+  double Prefilter(const Vector3d& a_T, const Vector3d& b_T, double R) {
+    const Vector3d d = b_T - a_T;
+    const double len2 = d.squaredNorm();
+    double lower = std::numeric_limits<double>::infinity();
+    kept.clear();
+    for (int k : tris) {
+      const Vector3d& ck = tri_center[k];
+      const double u = len2 > 0 ? Clamp01((ck - a_T).dot(d) / len2) : 0.0;
+      const double lb = (a_T + u * d - ck).norm() - tri_radius[k];
+      if (lb < R)
+        kept.push_back(k);
+      else
+        lower = std::min(lower, lb);
+    }
+    tris.swap(kept);
+    return lower;
+  }
+
   Closest PointTriangle(const Vector3d& p, int k) const {
     Closest out;
     out.q = ClosestPointOnTriangle(p, a[k], b[k], c[k]);
@@ -234,8 +282,7 @@ struct NetTargetContact::Impl {
   // for a sphere): from the cache when it still covers the primitive, else from fcl::collide with
   // the primitive inflated by `skin`. Returns true when FCL was called.
   bool Candidates(int prim, const Vector3d& a_T, const Vector3d& b_T, double R, double skin) {
-    if (cache_valid[prim] && (a_T - cache_a[prim]).squaredNorm() <= skin * skin &&
-        (b_T - cache_b[prim]).squaredNorm() <= skin * skin) {
+    if (CacheCovers(prim, a_T, b_T, skin)) {
       tris.assign(cache_tris[prim].begin(), cache_tris[prim].end());
       return false;
     }
@@ -256,6 +303,7 @@ struct NetTargetContact::Impl {
       fcl::collide(&bvh, fcl::Transform3d::Identity(), &sphere, tf, request, result);
     }
     tris.clear();
+    clearance[prim] = -1;
     for (std::size_t m = 0; m < result.numContacts(); ++m) {
       const int k = static_cast<int>(result.getContact(m).b1);
       if (k >= 0 && k < static_cast<int>(normal.size()) && normal[k].squaredNorm() > 0)
@@ -275,6 +323,14 @@ NetTargetContact::NetTargetContact(const NetModel& net, const TriangleMesh& mesh
     : net_(&net), params_(params), radius_(net.thread_radius + params.thickness),
       impl_(std::make_unique<Impl>()) {
   if (mesh.triangles.empty()) throw std::invalid_argument("NetTargetContact: target mesh has no triangles");
+  if (static_cast<int>(net.mass.size()) != net.num_nodes)
+    throw std::invalid_argument("NetTargetContact: the net model has no node masses (needed by the contact law)");
+  node_radius_.assign(net.num_nodes, radius_);
+  for (int c = 0; c < 4; ++c) {
+    const int i = net.corner_node[c];
+    if (net.num_nodes > net.num_knots && i >= 0 && i < net.num_nodes)
+      node_radius_[i] = std::max(radius_, net.corner_radius + params.thickness);
+  }
   const int nv = static_cast<int>(mesh.vertices.size());
   Impl& im = *impl_;
   std::vector<fcl::Vector3d> points(mesh.vertices.begin(), mesh.vertices.end());
@@ -302,6 +358,7 @@ NetTargetContact::NetTargetContact(const NetModel& net, const TriangleMesh& mesh
   for (const auto& t : mesh.triangles)
     for (int i : t) im.sphere_radius = std::max(im.sphere_radius, (mesh.vertices[i] - im.sphere_center).norm());
 
+  reach_ = im.sphere_radius + *std::max_element(node_radius_.begin(), node_radius_.end());
   im.bvh.beginModel(static_cast<int>(triangles.size()), nv);
   im.bvh.addSubModel(points, triangles);
   im.bvh.endModel();
@@ -314,10 +371,20 @@ NetTargetContact::NetTargetContact(const NetModel& net, const TriangleMesh& mesh
   im.cache_a.assign(num_prims, Vector3d::Zero());
   im.cache_b.assign(num_prims, Vector3d::Zero());
   im.cache_valid.assign(num_prims, 0);
+  im.clearance.assign(num_prims, -1.0);
+  im.clear_a.assign(num_prims, Vector3d::Zero());
+  im.clear_b.assign(num_prims, Vector3d::Zero());
+  for (std::size_t k = 0; k < im.a.size(); ++k) {
+    const Vector3d ck = (im.a[k] + im.b[k] + im.c[k]) / 3.0;
+    im.tri_center.push_back(ck);
+    im.tri_radius.push_back(std::max({(im.a[k] - ck).norm(), (im.b[k] - ck).norm(), (im.c[k] - ck).norm()}));
+  }
+  im.kept.reserve(kMaxTrianglesPerPrimitive);
   im.result.clear();
 }
 
 NetTargetContact::~NetTargetContact() = default;
+const Eigen::Vector3d& NetTargetContact::reach_center() const { return impl_->sphere_center; }
 NetTargetContact::NetTargetContact(NetTargetContact&&) noexcept = default;
 NetTargetContact& NetTargetContact::operator=(NetTargetContact&&) noexcept = default;
 
@@ -333,7 +400,7 @@ ContactResult NetTargetContact::Compute(const double* r, const double* v, const 
 
   // Broad phase 1: the net's AABB against the target's bounding sphere (world).
   const Vector3d center_W = target.p_WT + target.R_WT * im.sphere_center;
-  const double reach = im.sphere_radius + R;
+  const double reach = reach_;
   Vector3d lo = Eigen::Map<const Vector3d>(r), hi = lo;
   for (int i = 1; i < n; ++i) {
     const Eigen::Map<const Vector3d> p(r + 3 * i);
@@ -347,8 +414,8 @@ ContactResult NetTargetContact::Compute(const double* r, const double* v, const 
   auto to_body = [&](int i) -> Vector3d {
     return R_TW * (Eigen::Map<const Vector3d>(r + 3 * i) - target.p_WT);
   };
-  auto outside_box = [&](const Vector3d& bmin, const Vector3d& bmax) {
-    return (bmin.array() > im.box_max.array() + R).any() || (bmax.array() < im.box_min.array() - R).any();
+  auto outside_box = [&](const Vector3d& bmin, const Vector3d& bmax, double Rp) {
+    return (bmin.array() > im.box_max.array() + Rp).any() || (bmax.array() < im.box_min.array() - Rp).any();
   };
 
   // Applies the force model to one contact whose geometry (body frame) is known.
@@ -361,7 +428,8 @@ ContactResult NetTargetContact::Compute(const double* r, const double* v, const 
     const Vector3d v_rel = v_net - (target.v_WT + target.w_WT.cross(arm));
     const double vn = v_rel.dot(ct.normal_W);
     const Vector3d vt = v_rel - vn * ct.normal_W;
-    const double fn = params_.stiffness * ct.depth + params_.damping * std::max(0.0, -vn);
+    const double w = params_.frequency;
+    const double fn = ct.mass * w * (w * ct.depth + 2 * params_.damping_ratio * std::max(0.0, -vn));
     const double vs = params_.friction_velocity;
     const Vector3d ft = (-params_.friction_coefficient * fn / std::sqrt(vt.squaredNorm() + vs * vs)) * vt;
     ct.force_W = fn * ct.normal_W + ft;
@@ -383,20 +451,29 @@ ContactResult NetTargetContact::Compute(const double* r, const double* v, const 
     if ((a_W + u * ab - center_W).squaredNorm() > reach * reach) continue;
     // Broad phase 3: the segment's box against the mesh box (body frame).
     const Vector3d a_T = to_body(i0), b_T = to_body(i1);
-    if (outside_box(a_T.cwiseMin(b_T), a_T.cwiseMax(b_T))) continue;
+    if (outside_box(a_T.cwiseMin(b_T), a_T.cwiseMax(b_T), R)) continue;
     ++res.broad_phase_candidates;
+    if (im.Clear(j, a_T, b_T, skin)) {
+      ++res.clearance_skips;
+      continue;
+    }
 
     const Vector3d d_T = b_T - a_T;
     if (im.Candidates(j, a_T, b_T, R, skin)) ++res.narrow_phase_tests; else ++res.cache_hits;
-    if (im.tris.empty()) continue;
+    double lower = im.Prefilter(a_T, b_T, R);
 
     im.closest.clear();
     im.near.clear();
     for (int k : im.tris) {
       im.closest.push_back(im.SegmentTriangle(a_T, b_T, k));
       if (im.closest.back().dist < R) im.near.push_back(k);
+      lower = std::min(lower, im.closest.back().dist);
     }
-    if (im.near.empty()) continue;
+    if (im.near.empty()) {
+      im.SetClearance(j, a_T, b_T, lower - R);
+      continue;
+    }
+    im.clearance[j] = -1;
     const int m = im.Nearest();
     const Closest& cl = im.closest[m];
     double phi;
@@ -426,6 +503,7 @@ ContactResult NetTargetContact::Compute(const double* r, const double* v, const 
     ct.t = t;
     ct.triangle = im.tris[m];
     ct.depth = depth;
+    ct.mass = 1.0 / ((1 - t) * (1 - t) * net.inv_mass[i0] + t * t * net.inv_mass[i1]);
     const Vector3d s_T = a_T + t * d_T;
     // The application point moves along the axis; keep the normal offset of the nearest pair.
     const Vector3d q_T = cl.q + (s_T - cl.s);
@@ -444,19 +522,33 @@ ContactResult NetTargetContact::Compute(const double* r, const double* v, const 
       const Eigen::Map<const Vector3d> p_W(r + 3 * i);
       if ((p_W - center_W).squaredNorm() > reach * reach) continue;
       const Vector3d p_T = to_body(i);
-      if (outside_box(p_T, p_T)) continue;
+      const double Ri = node_radius_[i];
+      if (outside_box(p_T, p_T, Ri)) continue;
       ++res.broad_phase_candidates;
-      if (im.Candidates(nt + i, p_T, p_T, R, skin)) ++res.narrow_phase_tests; else ++res.cache_hits;
-      if (im.tris.empty()) continue;
+      const int prim = nt + i;
+      if (im.Clear(prim, p_T, p_T, skin)) {
+        ++res.clearance_skips;
+        continue;
+      }
+      if (im.Candidates(prim, p_T, p_T, Ri, skin)) ++res.narrow_phase_tests; else ++res.cache_hits;
+      const double lower = im.Prefilter(p_T, p_T, Ri);
+      if (im.tris.empty()) {
+        im.SetClearance(prim, p_T, p_T, lower - Ri);
+        continue;
+      }
       im.closest.clear();
       for (int k : im.tris) im.closest.push_back(im.PointTriangle(p_T, k));
       const int m = im.Nearest();
       const Closest& cl = im.closest[m];
-      if (cl.dist >= R) continue;  // also when inside: deeper than R is out of reach (contact.h)
+      if (cl.dist >= Ri) {  // also when inside: deeper than R is out of reach (contact.h)
+        im.SetClearance(prim, p_T, p_T, std::min(lower, cl.dist) - Ri);
+        continue;
+      }
+      im.clearance[prim] = -1;
       double phi;
       Vector3d n_T;
       im.Signed(cl, im.tris[m], phi, n_T);
-      const double depth = R - phi;
+      const double depth = Ri - phi;
       if (depth <= 0) continue;
       NetContact ct;
       ct.kind = NetContact::Kind::kNode;
@@ -464,6 +556,7 @@ ContactResult NetTargetContact::Compute(const double* r, const double* v, const 
       ct.node_i = i;
       ct.triangle = im.tris[m];
       ct.depth = depth;
+      ct.mass = net.mass[i];
       apply(ct, p_T, cl.q, n_T, Eigen::Map<const Vector3d>(v + 3 * i));
       for (int x = 0; x < 3; ++x) net_forces[3 * i + x] += ct.force_W[x];
       contacts_.push_back(ct);

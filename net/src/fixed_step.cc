@@ -12,18 +12,17 @@ double AutoFixedStep(const NetModel& m, const std::string& scheme) {
   return (scheme == "rk4" ? 2.78 : 2.0) / w;
 }
 
-namespace {
-// One symplectic Euler update of one coordinate in structure-of-arrays form:
-// v += h (f / m + g); x += h v.
-__attribute__((target_clones("avx2", "default"))) void EulerUpdate(int n, double h, double g,
-                                                                   const double* __restrict f,
-                                                                   const double* __restrict im, double* __restrict x,
-                                                                   double* __restrict v) {
+__attribute__((target_clones("avx2", "default"))) void SymplecticEulerSoA(int n, double h, double g,
+                                                                          const double* __restrict f,
+                                                                          const double* __restrict im,
+                                                                          double* __restrict x, double* __restrict v) {
   for (int i = 0; i < n; ++i) {
     v[i] += h * (f[i] * im[i] + g);
     x[i] += h * v[i];
   }
 }
+
+namespace {
 
 bool Finite(const std::vector<double>& s) {
   for (double x : s)
@@ -96,7 +95,7 @@ RunStatus IntegrateFixedStep(NetDynamics& dyn, const std::string& scheme, double
     const Vec3d g = dyn.model().gravity;
     stepper.step = [&](double h) {
       dyn.ForcesSoA(Xc, Fp);
-      for (int d = 0; d < 3; ++d) EulerUpdate(N, h, g[d], Fp[d], im, &X[d * N], &X[(3 + d) * N]);
+      for (int d = 0; d < 3; ++d) SymplecticEulerSoA(N, h, g[d], Fp[d], im, &X[d * N], &X[(3 + d) * N]);
       return true;
     };
     stepper.finite = [&] { return Finite(X); };

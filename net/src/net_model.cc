@@ -32,6 +32,7 @@ NetModel BuildNetModel(const NetParams& p, const Vec3d& gravity) {
   m.num_nodes = ns * ns + 4;
   m.grid_l0 = p.side_length / (ns - 1);
   m.thread_radius = p.thread_radius;
+  m.corner_radius = p.corner_radius;
   const double area = std::numbers::pi * p.thread_radius * p.thread_radius;  // m^2
   m.omega_n1 = p.first_natural_frequency.is_auto
                    ? (std::numbers::pi / m.grid_l0) * std::sqrt(p.young_modulus / p.thread_density)

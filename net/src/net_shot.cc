@@ -182,7 +182,7 @@ std::vector<double> CornerRow(const NetShotResult& r, std::size_t k) {
 }
 
 void WriteNetShot(const std::string& dir, const NetShotConfig& cfg, const std::string& resolved_yaml,
-                  const NetShotResult& r) {
+                  const NetShotResult& r, const nlohmann::json& extra) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);
   WriteText((fs::path(dir) / "config.resolved.yaml").string(), resolved_yaml);
@@ -219,6 +219,7 @@ void WriteNetShot(const std::string& dir, const NetShotConfig& cfg, const std::s
   j["num_threads"] = r.model.num_threads();
   j["total_mass_kg"] = r.model.total_mass();
   j["outputs"] = r.trajectory.t.size();
+  for (const auto& [key, value] : extra.items()) j[key] = value;
   WriteJson((fs::path(dir) / "stats.json").string(), j);
 }
 

@@ -25,6 +25,7 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 constexpr double kThreadRadius = 0.0005;  // m
+constexpr double kNodeMass = 2e-4;        // kg, about a default knot
 
 // Closed, outward-oriented box centred at the origin with half-extents h (12 triangles). The top
 // face z = +h.z is split along its diagonal, so a thread across its centre touches two triangles.
@@ -54,6 +55,8 @@ NetModel OneThreadNet() {
   m.ti = {0};
   m.tj = {1};
   m.thread_radius = kThreadRadius;
+  m.mass = {kNodeMass, kNodeMass};
+  m.inv_mass = {1 / kNodeMass, 1 / kNodeMass};
   return m;
 }
 
@@ -69,6 +72,8 @@ NetModel GridNet(int ns) {
     }
   m.num_grid_threads = m.num_threads();
   m.thread_radius = kThreadRadius;
+  m.mass.assign(m.num_nodes, kNodeMass);
+  m.inv_mass.assign(m.num_nodes, 1 / kNodeMass);
   return m;
 }
 
@@ -92,6 +97,15 @@ Vector3d SumForces(const std::vector<double>& f) {
   return s;
 }
 
+// Penalty stiffness of a contact, computed here from the node masses: m_eff w^2 with m_eff the
+// mass carried by the contact point (the node's; 1/((1-t)^2/m_i + t^2/m_j) along a thread).
+double Stiffness(const NetModel& net, const NetContact& c, const ContactParams& p) {
+  const double m = c.kind == NetContact::Kind::kNode
+                       ? net.mass[c.node_i]
+                       : 1.0 / ((1 - c.t) * (1 - c.t) / net.mass[c.node_i] + c.t * c.t / net.mass[c.node_j]);
+  return m * p.frequency * p.frequency;
+}
+
 TriangleMesh Mavic() { return LoadMesh(DataDir() + "/meshes/target_mavic.obj"); }
 
 const Vector3d kHalf(0.16, 0.12, 0.04);  // m, box half-extents (the Mavic's overall size)
@@ -109,7 +123,8 @@ TEST(Contact, BoxMeshIsClosedAndOutward) {
 }
 
 // (a) A thread lying flat 1 mm deep across the centre of the top face: the penalty law f = k d
-// upwards, split evenly between its end nodes; the target gets exactly the opposite.
+// upwards with k = m_eff w^2 (m_eff = 2 m: both end nodes carry the midpoint), split evenly
+// between its end nodes; the target gets exactly the opposite.
 TEST(Contact, FlatThreadGetsPenaltyForceAndTargetTheOpposite) {
   const NetModel net = OneThreadNet();
   const ContactParams p = Params(false);
@@ -130,20 +145,22 @@ TEST(Contact, FlatThreadGetsPenaltyForceAndTargetTheOpposite) {
   EXPECT_NEAR(res.max_penetration, depth, 1e-12);
   EXPECT_NEAR((c.normal_W - Vector3d::UnitZ()).norm(), 0, 1e-12);
   EXPECT_NEAR(c.t, 0.5, 1e-12);  // evenly loaded: the whole thread is equally deep
-  const double fz = p.stiffness * c.depth;
-  EXPECT_NEAR(fz, p.stiffness * depth, 1e-9 * fz);
+  const double fz = Stiffness(net, c, p) * c.depth;
+  EXPECT_NEAR(fz, 2 * kNodeMass * p.frequency * p.frequency * depth, 1e-9 * fz);
+  EXPECT_NEAR(c.mass, 2 * kNodeMass, 1e-15);
   EXPECT_NEAR((At(f, 0) - Vector3d(0, 0, 0.5 * fz)).norm(), 0, 1e-12 * fz);
   EXPECT_NEAR((At(f, 1) - Vector3d(0, 0, 0.5 * fz)).norm(), 0, 1e-12 * fz);
   // Momentum: the net's forces and the target's cancel.
   EXPECT_LE((SumForces(f) + res.force_W).norm(), 1e-12 * fz);
   EXPECT_NEAR(res.force_W.z(), -fz, 1e-12 * fz);
 
-  // With node spheres, each end node is 1 mm deep too: three primitives push.
+  // With node spheres, each end node is 1 mm deep too: three primitives push, each sphere with
+  // its node's mass (half the thread's m_eff).
   NetTargetContact with_nodes(net, BoxMesh(kHalf), Params(true));
   std::vector<double> f2(6, 0.0);
   const ContactResult res2 = with_nodes.Compute(r.data(), v.data(), RigidPose{}, f2.data());
   EXPECT_EQ(res2.num_contacts, 3);
-  EXPECT_NEAR(SumForces(f2).z(), 3 * fz, 1e-9 * fz);
+  EXPECT_NEAR(SumForces(f2).z(), 2 * fz, 1e-9 * fz);
   EXPECT_LE((SumForces(f2) + res2.force_W).norm(), 1e-12 * fz);
 
   // Just out of reach: no contact, and the mesh-box test already culls it (no FCL call).
@@ -173,7 +190,7 @@ TEST(Contact, ThreadOverAnEdgeLoadsTheInnerNode) {
   EXPECT_NEAR(c.depth, depth, 1e-12);
   EXPECT_GT(c.t, 0.1);
   EXPECT_LT(c.t, 0.2);
-  EXPECT_NEAR(SumForces(f).z(), p.stiffness * depth, 1e-9);
+  EXPECT_NEAR(SumForces(f).z(), Stiffness(net, c, p) * depth, 1e-9);
   EXPECT_GT(At(f, 0).z(), 4 * At(f, 1).z());
 }
 
@@ -183,15 +200,15 @@ TEST(Contact, ParamsSchema) {
   std::vector<FlatField> rows;
   Flattener flat(rows, "contact");
   p.Visit(flat);
-  ASSERT_EQ(rows.size(), 7u);
-  EXPECT_EQ(rows[0].key, "contact.stiffness");
-  EXPECT_EQ(rows[0].unit, "N/m");
-  YamlReader reader(YAML::Load("stiffness: -1"), "contact");
+  ASSERT_EQ(rows.size(), 8u);
+  EXPECT_EQ(rows[0].key, "contact.frequency");
+  EXPECT_EQ(rows[0].unit, "rad/s");
+  YamlReader reader(YAML::Load("frequency: -1"), "contact");
   try {
     p.Visit(reader);
-    FAIL() << "negative stiffness accepted";
+    FAIL() << "negative frequency accepted";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(e.key(), "contact.stiffness");
+    EXPECT_EQ(e.key(), "contact.frequency");
   }
 }
 
@@ -210,9 +227,10 @@ TEST(Contact, ThreadOnMavicBodyTop) {
   const NetContact& c = contact.contacts()[0];
   EXPECT_NEAR(c.depth, depth, 1e-8);
   EXPECT_NEAR((c.normal_W - Vector3d::UnitZ()).norm(), 0, 1e-12);
-  EXPECT_NEAR(SumForces(f).z(), p.stiffness * c.depth, 1e-12 * p.stiffness * depth);
-  EXPECT_NEAR(SumForces(f).z(), p.stiffness * depth, 1e-5 * p.stiffness * depth);
-  EXPECT_LE((SumForces(f) + res.force_W).norm(), 1e-12 * p.stiffness * depth);
+  const double k = Stiffness(net, c, p);
+  EXPECT_NEAR(SumForces(f).z(), k * c.depth, 1e-12 * k * depth);
+  EXPECT_NEAR(SumForces(f).z(), k * depth, 1e-5 * k * depth);
+  EXPECT_LE((SumForces(f) + res.force_W).norm(), 1e-12 * k * depth);
 }
 
 // A rotated, moving target with friction and several contacts (the default-size grid draped
@@ -305,7 +323,7 @@ TEST(Contact, FarNetCostsNoNarrowPhase) {
 TEST(Contact, SeparatingThreadIsNotPulled) {
   const NetModel net = OneThreadNet();
   ContactParams p = Params(false);
-  p.damping = 100.0;  // N s/m: c |v_n| >> k d
+  p.damping_ratio = 40.0;  // c |v_n| >> k d at 1 m/s and 1 mm
   NetTargetContact contact(net, BoxMesh(kHalf), p);
   const double depth = 0.001, z = kHalf.z() + contact.contact_radius() - depth;
   const std::vector<double> r = {-0.05, 0.01, z, 0.05, 0.01, z};
@@ -317,7 +335,9 @@ TEST(Contact, SeparatingThreadIsNotPulled) {
     const NetContact& c = contact.contacts()[0];
     const double fn = c.force_W.dot(c.normal_W);
     EXPECT_GT(fn, 0);
-    const double expected = p.stiffness * depth + (vz < 0 ? p.damping * 1.0 : 0.0);
+    const double m = c.mass, w = p.frequency;
+    EXPECT_NEAR(m, 2 * kNodeMass, 1e-15);
+    const double expected = m * w * w * depth + (vz < 0 ? 2 * p.damping_ratio * m * w * 1.0 : 0.0);
     EXPECT_NEAR(fn, expected, 1e-9 * expected) << "v_z = " << vz;
     // No slip, no friction (round-off in the normal, amplified by mu f_n / v_s).
     EXPECT_NEAR((c.force_W - fn * c.normal_W).norm(), 0, 1e-9 * fn);
@@ -328,7 +348,7 @@ TEST(Contact, SeparatingThreadIsNotPulled) {
   const std::vector<double> v0(6, 0.0);
   std::vector<double> f(6, 0.0);
   contact.Compute(r.data(), v0.data(), moving, f.data());
-  EXPECT_NEAR(SumForces(f).z(), p.stiffness * depth, 1e-9);
+  EXPECT_NEAR(SumForces(f).z(), Stiffness(net, contact.contacts().at(0), p) * depth, 1e-9);
 }
 
 // (e) Sliding: friction opposes the slip, |f_t| <= mu f_n, with the regularised magnitude.
@@ -346,7 +366,7 @@ TEST(Contact, FrictionOpposesSlipWithinCone) {
     const Vector3d total = SumForces(f);
     const double fn = total.z();
     const Vector3d ft(total.x(), total.y(), 0);
-    EXPECT_NEAR(fn, p.stiffness * depth, 1e-9);
+    EXPECT_NEAR(fn, Stiffness(net, contact.contacts().at(0), p) * depth, 1e-9);
     EXPECT_LT(ft.dot(slip), 0);                                        // opposes the slip
     EXPECT_NEAR(ft.normalized().dot(slip.normalized()), -1.0, 1e-12);  // exactly against it
     EXPECT_LE(ft.norm(), p.friction_coefficient * fn);                 // inside the cone

@@ -3,7 +3,7 @@
 //
 // Primitives. Thread j is the capsule around the segment r_ti -> r_tj of radius
 // R = thread_radius + thickness; with node_spheres, node i is also the sphere of radius R about
-// r_i. `thickness` is a contact skin: it starts the force slightly before the thread's true
+// r_i (a corner mass: the sphere of radius max(R, corner_radius + thickness)). `thickness` is a contact skin: it starts the force slightly before the thread's true
 // surface touches and, more importantly, gives the detector a band of depth R in which a
 // primitive's axis may sit inside the mesh and still be pushed out (see "Limits").
 //
@@ -17,7 +17,14 @@
 //
 // Force on one contacting primitive (world frame):
 //   v_rel = v_net(s) - (v_WT + w_WT x (s - p_WT)),   v_n = v_rel . n,   v_t = v_rel - v_n n
-//   f_n   = k d + c max(0, -v_n)            (only compressive: no pull while separating; f_n > 0)
+//   f_n   = m_eff (w^2 d + 2 zeta w max(0, -v_n))   (only compressive: no pull while separating)
+// The penalty is mass-proportional: w (`frequency`) and zeta (`damping_ratio`) are the contact's
+// own natural frequency and damping ratio, the same for a 0.2 g knot and a 50 g corner mass, so
+// the largest penetration of a primitive arriving at normal speed u is about u / w whatever its
+// mass (u = 26 m/s, w = 5000 rad/s: 5 mm before damping) and an explicit step h is stable for
+// h w sqrt(5) < 2 (a node pushed by its sphere and up to 4 threads). m_eff is the mass the
+// contact point carries: the node's mass for a sphere; 1 / ((1-t)^2/m_i + t^2/m_j) for a thread
+// whose contact point divides it at t (the force is split (1-t, t), see below).
 //   f_t   = -mu f_n v_t / sqrt(|v_t|^2 + v_s^2)   (regularised Coulomb, |f_t| < mu f_n)
 //   f     = f_n n + f_t
 // A thread's force is split between its end nodes with linear weights (1 - t, t), t in [0, 1] the
@@ -67,23 +74,27 @@ namespace netcatch {
 
 /// Penalty contact between the net and a rigid target (schema struct, `contact.` keys).
 struct ContactParams {
-  double stiffness = 2000.0;          // N/m per metre of penetration, per contacting primitive
-  double damping = 0.2;               // N s/m on the approaching normal velocity only
+  double frequency = 5000.0;          // rad/s, contact natural frequency w (k = m_eff w^2)
+  double damping_ratio = 0.5;         // -, zeta on the approaching normal velocity only
   double friction_coefficient = 0.3;  // mu, Coulomb
   double friction_velocity = 0.01;    // m/s, v_s regularising Coulomb friction near zero slip
-  double thickness = 0.002;           // m, contact skin added to the thread radius
+  double thickness = 0.005;           // m, contact skin added to the thread radius (deeper than
+                                      // the largest penetration: no tunnelling, see above)
   bool node_spheres = true;           // also test a sphere of the same radius at every node
+  double step_fraction = 0.1;         // -, explicit schemes near the target: h w <= this (accuracy
+                                      // of the impact impulse: ~1 % at 0.1, see shoot.h)
   double candidate_skin = 0.005;      // m, FCL queries inflated by this; their triangle lists are
                                       // reused until a primitive moves this far (0 = query always)
 
   template <class V>
   void Visit(V& v) {
-    v("stiffness", stiffness, Field{"N/m", "penalty stiffness k per primitive"}.NonNegative());
-    v("damping", damping, Field{"N s/m", "penalty damping c (approach only)"}.NonNegative());
+    v("frequency", frequency, Field{"rad/s", "contact natural frequency w (stiffness m_eff w^2)"}.Positive());
+    v("damping_ratio", damping_ratio, Field{"-", "contact damping ratio (approach only)"}.NonNegative());
     v("friction_coefficient", friction_coefficient, Field{"-", "Coulomb friction mu"}.NonNegative());
     v("friction_velocity", friction_velocity, Field{"m/s", "slip speed regularising friction"}.Positive());
     v("thickness", thickness, Field{"m", "contact skin added to the thread radius"}.NonNegative());
     v("node_spheres", node_spheres, Field{"-", "test node spheres as well as thread capsules"});
+    v("step_fraction", step_fraction, Field{"-", "explicit step near the target: h * frequency <= this"}.Range(1e-3, 2.0));
     v("candidate_skin", candidate_skin, Field{"m", "FCL candidate-list skin (performance only), 0 = off"}.NonNegative());
   }
 };
@@ -107,6 +118,7 @@ struct NetContact {
   double t = 0;             // position of the contact point along the thread, [0, 1]
   int triangle = -1;        // nearest mesh triangle
   double depth = 0;         // m, penetration d = R - phi (> 0)
+  double mass = 0;          // kg, m_eff carried by the contact point
   Eigen::Vector3d point_W = Eigen::Vector3d::Zero();    // m, application point s on the net axis
   Eigen::Vector3d surface_W = Eigen::Vector3d::Zero();  // m, closest point q on the mesh
   Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();   // unit, from the mesh into the net
@@ -122,6 +134,7 @@ struct ContactResult {
   int broad_phase_candidates = 0; // primitives that passed the broad phase
   int narrow_phase_tests = 0;     // fcl::collide calls made
   int cache_hits = 0;             // candidates served from the triangle-list cache (no FCL call)
+  int clearance_skips = 0;        // candidates proven clear by their clearance (no triangle looked at)
 };
 
 /// Net-target penalty contact. The model (net topology, mesh BVH, triangle tables) is built once;
@@ -148,8 +161,14 @@ class NetTargetContact {
   /// The contacts of the last Compute call (valid until the next one).
   const std::vector<NetContact>& contacts() const { return contacts_; }
 
-  /// Contact radius R = thread_radius + thickness (m).
+  /// Contact radius R = thread_radius + thickness (m) of threads and knot spheres.
   double contact_radius() const { return radius_; }
+  /// Radius of node i's sphere (m): R, or corner_radius + thickness for a corner mass if larger.
+  double node_radius(int i) const { return node_radius_[i]; }
+  /// The target's bounding sphere in its body frame (centre, m) and its radius plus the largest
+  /// contact radius (m): a net whose nodes all lie farther than this from the centre cannot touch.
+  const Eigen::Vector3d& reach_center() const;
+  double reach() const { return reach_; }
   const ContactParams& params() const { return params_; }
 
  private:
@@ -157,6 +176,8 @@ class NetTargetContact {
   const NetModel* net_;
   ContactParams params_;
   double radius_ = 0;
+  double reach_ = 0;
+  std::vector<double> node_radius_;
   std::unique_ptr<Impl> impl_;
   std::vector<NetContact> contacts_;
 };

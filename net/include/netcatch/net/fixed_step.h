@@ -22,6 +22,10 @@ struct FixedStepper {
   std::function<const double*()> state;   // s = [r; v] (6N) to record
 };
 
+/// One symplectic Euler update of one coordinate in structure-of-arrays form (n nodes):
+/// v += h (f / m + g); x += h v. f: forces (N), im: 1/m (1/kg), g: gravity component (m/s^2).
+void SymplecticEulerSoA(int n, double h, double g, const double* f, const double* im, double* x, double* v);
+
 /// The fixed-step driver shared by the explicit schemes and the Bullet backend: records at
 /// times.front(), then per output interval takes equal substeps of at most h_max that end exactly on
 /// the output time, and records the state at each output time. Ends with status non_finite (saying

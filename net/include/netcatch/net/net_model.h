@@ -44,6 +44,7 @@ struct NetModel {
   double grid_l0 = 0;                // m
   double omega_n1 = 0;               // rad/s used for c_j
   double thread_radius = 0;          // m
+  double corner_radius = 0;          // m, radius of a corner mass (its sphere, for contact)
 
   // External forces.
   DragModel drag = DragModel::kPaper;

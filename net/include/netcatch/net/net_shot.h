@@ -66,9 +66,9 @@ NetShotResult SimulateNetFrom(const NetShotConfig& cfg, const std::vector<double
 std::vector<double> CornerRow(const NetShotResult& r, std::size_t k);
 
 /// Writes config.resolved.yaml, corners.csv, nodes.npz (if cfg.output.nodes) and stats.json into
-/// dir (created if needed).
+/// dir (created if needed). `extra` entries are added to stats.json.
 void WriteNetShot(const std::string& dir, const NetShotConfig& cfg, const std::string& resolved_yaml,
-                  const NetShotResult& r);
+                  const NetShotResult& r, const nlohmann::json& extra = nlohmann::json::object());
 
 /// Largest corner distance (m) between two runs over their common output times t <= t_max.
 double MaxCornerDistance(const NetShotResult& a, const NetShotResult& b, double t_max = 1e300);

@@ -1,0 +1,24 @@
+# The default shot of `netcatch shoot`: the default net (data/nets/default.yaml) launched along +x
+# at 20 m/s at a Mavic-class target hovering 8 m ahead, kinematic (it holds its path whatever the
+# net does). 1 s window: the net reaches it at ~0.4 s and has 0.6 s to wrap it.
+includes: [net_default.yaml]
+target:
+  mesh: meshes/target_mavic.obj   # made by netcatch_make_meshes (data/meshes/README.md)
+  motion: kinematic               # kinematic | free
+  position: [8.0, 0.0, -0.5]      # m, world (the net drops ~0.8 m over 8 m of flight)
+  velocity: [0.0, 0.0, 0.0]       # m/s
+  acceleration: [0.0, 0.0, 0.0]   # m/s^2
+  yaw: 0.0                        # rad
+  mass: 0.9                       # kg
+contact:
+  frequency: 5000                 # rad/s, contact natural frequency (mass-proportional penalty)
+  damping_ratio: 0.5              # -
+  friction_coefficient: 0.3       # -
+  thickness: 0.005                # m, contact skin
+  step_fraction: 0.1              # -, explicit step near the target: h * frequency <= this
+capture:
+  judge_delay: 0.15               # s, verdict this long after first contact
+  hold_time: 0.1                  # s, contact held over this time before it
+  enclosure_margin: 0.0           # m, target centre inside the net outline by this
+output:
+  rate_hz: 200                    # Hz

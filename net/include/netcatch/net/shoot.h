@@ -1,0 +1,132 @@
+// netcatch/net/shoot.h — a net shot at a rigid target: the full net (net_shot.h) coupled with FCL
+// penalty contact (contact.h) and the target's rigid-body motion, ending with a capture verdict
+// (capture.h). This is the physics' answer to "does this shot catch that target?".
+//
+// Target motion (`target.motion`):
+//   kinematic  the pose follows p(t) = p0 + v0 t + a t^2 / 2, R(t) = exp([w] t) R0 whatever the net
+//              does (infinite mass: the contact forces act on the net only);
+//   free       a rigid body of mass m and principal inertia I (body frame) whose thrust keeps the
+//              acceleration `acceleration` it had before contact (thrust = m (a - g), held fixed
+//              in world), plus gravity, plus the net's contact force and torque:
+//                  m dv/dt = m a + F_c,   d(I_W w)/dt = tau_c,   dR/dt = [w] R.
+//
+// Coupling (documented in README "Contact"): the net, the contact forces and the target form one
+// ODE system, integrated together by the chosen method — no operator splitting, so the scheme
+// converges at the method's order as the step (explicit) or the tolerance (CVODE) shrinks:
+//   explicit   symplectic Euler (or RK4) on [net; target] at a fixed step: the net's automatic
+//              step, min'ed with the contact's stability bound 2 / (sqrt(5) (1 + zeta) w); while
+//              the net's box comes within reach of the target, each step is split into substeps
+//              of at most contact.step_fraction / w. Measured (README "Contact"): the impulse of
+//              an impact is 24 % too large at h w = 0.4, -5 % at 0.2, -1 % at 0.1 (the default);
+//   CVODE      the state is [r; v] (6N) for a kinematic target, [r; v; p; v_T; q; w] (6N + 13)
+//              for a free one (q a unit quaternion, renormalised where it is read). The Newton
+//              matrix is the net's analytic Jacobian without the contact terms: a modified Newton
+//              iteration, exact at convergence (CVODE's error test still controls the error).
+// Bullet cannot take a target (rejected with a ConfigError).
+//
+// Broad phase: at every step the net's bounding box is compared with the target's bounding
+// sphere (one pass over the nodes); only a net that may touch it pays for the contact query, so
+// a shot far from the target costs what a free flight costs.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "netcatch/core/config.h"
+#include "netcatch/net/capture.h"
+#include "netcatch/net/contact.h"
+#include "netcatch/net/net_config.h"
+#include "netcatch/net/net_shot.h"
+
+namespace netcatch {
+
+/// The rigid target of a shot (schema struct, `target.` keys).
+struct TargetParams {
+  std::string mesh = "meshes/target_mavic.obj";  // OBJ/STL/... in the data folder, or a path
+  std::string motion = "kinematic";              // kinematic | free
+  Vec3d position{8.0, 0.0, -0.5};     // m, world, centre of mass at t = 0
+  Vec3d velocity{0.0, 0.0, 0.0};      // m/s, world
+  Vec3d acceleration{0.0, 0.0, 0.0};  // m/s^2, world: kinematic path / free thrust keeps it
+  double yaw = 0.0;                   // rad, heading of body x about world z at t = 0
+  Vec3d angular_velocity{0.0, 0.0, 0.0};  // rad/s, world (kinematic: constant; free: initial)
+  double mass = 0.9;                  // kg, Mavic-class quadrotor
+  Vec3d inertia{0.0048, 0.0082, 0.0120};  // kg m^2, principal (body x, y, z): a uniform
+                                          // 0.32 x 0.24 x 0.08 m box of 0.9 kg
+
+  template <class V>
+  void Visit(V& v) {
+    v("mesh", mesh, Field{"-", "target mesh file (data folder or path)"});
+    v("motion", motion, Field{"-", "kinematic | free"}.OneOf({"kinematic", "free"}));
+    v("position", position, Field{"m", "centre of mass at t = 0, world"});
+    v("velocity", velocity, Field{"m/s", "velocity at t = 0, world"});
+    v("acceleration", acceleration, Field{"m/s^2", "acceleration held (kinematic path / free thrust)"});
+    v("yaw", yaw, Field{"rad", "heading of body x about world z at t = 0"});
+    v("angular_velocity", angular_velocity, Field{"rad/s", "angular velocity, world"});
+    v("mass", mass, Field{"kg", "target mass (free motion)"}.Positive());
+    v("inertia", inertia, Field{"kg m^2", "principal inertia, body axes (free motion)"});
+  }
+};
+
+/// A shot at a target: the net shot plus `target`, `contact` and `capture` sections.
+struct ShootConfig : NetShotConfig {
+  TargetParams target;
+  ContactParams contact;
+  CaptureParams capture;
+
+  template <class V>
+  void Visit(V& v) {
+    NetShotConfig::Visit(v);
+    v.Section("target", target);
+    v.Section("contact", contact);
+    v.Section("capture", capture);
+  }
+  /// Cross-field checks (the net's, inertia > 0, a method that can take a target); throws
+  /// ConfigError naming the key.
+  void Validate() const;
+};
+
+/// Target state at the output times.
+struct TargetTrajectory {
+  std::vector<double> t;                 // s
+  std::vector<Eigen::Vector3d> p, v, w;  // m, m/s, rad/s (world)
+  std::vector<Eigen::Vector4d> q;        // unit quaternion body -> world (w, x, y, z)
+};
+
+/// Contact totals at the output times (forces on the target).
+struct ContactHistory {
+  std::vector<double> t;
+  std::vector<int> num_contacts;
+  std::vector<double> max_penetration;  // m
+  std::vector<Eigen::Vector3d> force, torque;  // N, N m on the target (world, about its CoM)
+};
+
+struct ShotResult {
+  NetShotResult net;           // the net's outputs (as `netcatch net`), stats, status
+  TargetTrajectory target;
+  ContactHistory contacts;
+  CaptureVerdict verdict;
+  std::vector<double> final_state;  // [r; v] (6N) of the net at the last output time
+  long contact_queries = 0;    // steps (or RHS calls) that ran the contact query
+  long contact_skipped = 0;    // steps culled by the broad phase
+  long near_substeps = 0;      // explicit substeps taken near the target (contact.step_fraction)
+  double contact_seconds = 0;  // wall time inside the contact query
+};
+
+/// Resolves `target.mesh` (absolute, relative to the working folder, or to the data folder) and
+/// loads it. Throws ConfigError("target.mesh", ...) when it is missing or not a closed mesh.
+TriangleMesh LoadTargetMesh(const std::string& mesh);
+
+/// Runs the shot. Run failures become the status (partial results kept; the verdict is then
+/// computed on what was simulated and says so); bad input throws ConfigError.
+ShotResult SimulateShot(const ShootConfig& cfg, const ProgressFn& progress = {});
+
+/// The same with an already loaded target mesh (batch use: load once).
+ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const ProgressFn& progress = {});
+
+/// Writes the net outputs of WriteNetShot plus target.csv, contacts.csv and verdict.json (also
+/// folded into stats.json) into dir.
+void WriteShot(const std::string& dir, const ShootConfig& cfg, const std::string& resolved_yaml, const ShotResult& r);
+
+}  // namespace netcatch

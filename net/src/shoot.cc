@@ -1,0 +1,609 @@
+// A net shot at a rigid target: net + contact + target as one ODE system. See shoot.h.
+#include "netcatch/net/shoot.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+
+#include <Eigen/Geometry>
+
+#include "netcatch/core/output.h"
+#include "netcatch/net/fixed_step.h"
+#include "netcatch/net/net_dynamics.h"
+
+namespace netcatch {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+namespace {
+
+Vector3d V(const Vec3d& a) { return Vector3d(a[0], a[1], a[2]); }
+
+// Rotation exp([phi]) for a rotation vector phi (rad).
+Matrix3d ExpSO3(const Vector3d& phi) {
+  const double a = phi.norm();
+  if (a < 1e-300) return Matrix3d::Identity();
+  return Eigen::AngleAxisd(a, phi / a).toRotationMatrix();
+}
+
+// The target's rigid-body motion: kinematic (a function of t) or free (integrated state).
+class TargetBody {
+ public:
+  explicit TargetBody(const TargetParams& p, const Vec3d& gravity)
+      : free_(p.motion == "free"), p0_(V(p.position)), v0_(V(p.velocity)), a_(V(p.acceleration)),
+        w0_(V(p.angular_velocity)), g_(V(gravity)), mass_(p.mass), I_B_(V(p.inertia).asDiagonal()) {
+    R0_ = Eigen::AngleAxisd(p.yaw, Vector3d::UnitZ()).toRotationMatrix();
+    pose_.p_WT = p0_;
+    pose_.v_WT = v0_;
+    pose_.R_WT = R0_;
+    pose_.w_WT = w0_;
+  }
+  bool free() const { return free_; }
+  double mass() const { return mass_; }
+  const RigidPose& pose() const { return pose_; }
+  RigidPose& mutable_pose() { return pose_; }
+
+  // Kinematic pose at time t.
+  RigidPose KinematicAt(double t) const {
+    RigidPose q;
+    q.p_WT = p0_ + v0_ * t + 0.5 * a_ * t * t;
+    q.v_WT = v0_ + a_ * t;
+    q.R_WT = ExpSO3(w0_ * t) * R0_;
+    q.w_WT = w0_;
+    return q;
+  }
+
+  // Free-body accelerations for force F and torque tau (world, about the CoM).
+  void Accelerations(const RigidPose& s, const Vector3d& F, const Vector3d& tau, Vector3d* dv, Vector3d* dw) const {
+    *dv = a_ + F / mass_;  // thrust holds the pre-contact acceleration a (gravity included)
+    const Matrix3d I_W = s.R_WT * I_B_ * s.R_WT.transpose();
+    *dw = I_W.ldlt().solve(tau - s.w_WT.cross(I_W * s.w_WT));
+  }
+
+  // Symplectic Euler step of the free body; the kinematic pose is reevaluated at t + h.
+  void Step(double t, double h, const Vector3d& F, const Vector3d& tau) {
+    if (!free_) {
+      pose_ = KinematicAt(t + h);
+      return;
+    }
+    Vector3d dv, dw;
+    Accelerations(pose_, F, tau, &dv, &dw);
+    pose_.v_WT += h * dv;
+    pose_.p_WT += h * pose_.v_WT;
+    pose_.w_WT += h * dw;
+    pose_.R_WT = ExpSO3(h * pose_.w_WT) * pose_.R_WT;
+  }
+
+ private:
+  bool free_;
+  Vector3d p0_, v0_, a_, w0_, g_;
+  Matrix3d R0_;
+  double mass_;
+  Matrix3d I_B_;
+  RigidPose pose_;
+};
+
+// Everything the contact coupling needs once per step / RHS call: the broad-phase cull, AoS
+// buffers for the contact query, and the first-contact bookkeeping.
+class ContactCoupling {
+ public:
+  ContactCoupling(const NetModel& m, const TriangleMesh& mesh, const ContactParams& p)
+      : m_(m), contact_(m, mesh, p), f_(3 * m.num_nodes, 0.0) {}
+
+  // True when some node may be within reach of the target (positions given per axis with a
+  // stride: AoS stride 3, or SoA x/y/z arrays).
+  bool MayTouch(const double* x, const double* y, const double* z, int stride, const RigidPose& pose) const {
+    const Vector3d c = pose.p_WT + pose.R_WT * contact_.reach_center();
+    const double reach = contact_.reach();
+    double lo[3] = {x[0], y[0], z[0]}, hi[3] = {x[0], y[0], z[0]};
+    const int n = m_.num_nodes;
+    for (int i = 1; i < n; ++i) {
+      const double px = x[i * stride], py = y[i * stride], pz = z[i * stride];
+      lo[0] = std::min(lo[0], px); hi[0] = std::max(hi[0], px);
+      lo[1] = std::min(lo[1], py); hi[1] = std::max(hi[1], py);
+      lo[2] = std::min(lo[2], pz); hi[2] = std::max(hi[2], pz);
+    }
+    double gap2 = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double g = std::max({lo[d] - c[d], c[d] - hi[d], 0.0});
+      gap2 += g * g;
+    }
+    return gap2 <= reach * reach;
+  }
+
+  // Contact forces at AoS r, v: returns the result; forces on the nodes in forces().
+  const ContactResult& Compute(const double* r, const double* v, const RigidPose& pose) {
+    const auto start = std::chrono::steady_clock::now();
+    std::fill(f_.begin(), f_.end(), 0.0);
+    last_ = contact_.Compute(r, v, pose, f_.data());
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ++queries_;
+    return last_;
+  }
+  void Skip() {
+    last_ = ContactResult{};
+    ++skipped_;
+  }
+  // Notes the first contact (time and approach axis: the net's mean velocity relative to the
+  // target's, from AoS velocities v).
+  void NoteFirstContact(double t, const double* v, const RigidPose& pose) {
+    if (first_t_ >= 0 || last_.num_contacts == 0) return;
+    first_t_ = t;
+    Vector3d mom = Vector3d::Zero();
+    double mass = 0;
+    for (int i = 0; i < m_.num_nodes; ++i) {
+      mom += m_.mass[i] * Eigen::Map<const Vector3d>(v + 3 * i);
+      mass += m_.mass[i];
+    }
+    const Vector3d rel = mom / mass - pose.v_WT;
+    axis_ = rel.norm() > 1e-12 ? Vector3d(rel.normalized()) : Vector3d::Zero();
+  }
+
+  const std::vector<double>& forces() const { return f_; }
+  const ContactResult& last() const { return last_; }
+  double first_contact_time() const { return first_t_; }
+  const Vector3d& approach_axis() const { return axis_; }
+  long queries() const { return queries_; }
+  long skipped() const { return skipped_; }
+  double seconds() const { return seconds_; }
+  const NetTargetContact& contact() const { return contact_; }
+
+ private:
+  const NetModel& m_;
+  NetTargetContact contact_;
+  std::vector<double> f_;
+  ContactResult last_;
+  double first_t_ = -1;
+  Vector3d axis_ = Vector3d::Zero();
+  long queries_ = 0, skipped_ = 0;
+  double seconds_ = 0;
+};
+
+// The shot as one ODE system for CVODE and RK4: y = [r; v] (kinematic target) or
+// [r; v; p_T; v_T; q_T; w_T] (free target, 6N + 13).
+class ShotOde final : public OdeSystem {
+ public:
+  ShotOde(NetDynamics& dyn, ContactCoupling& cc, TargetBody& body)
+      : dyn_(dyn), cc_(cc), body_(body), n3_(3 * dyn.model().num_nodes) {}
+  static constexpr int kTarget = 13;
+  std::int64_t size() const override { return 2 * n3_ + (body_.free() ? kTarget : 0); }
+
+  RigidPose PoseOf(double t, const double* y) const {
+    if (!body_.free()) return body_.KinematicAt(t);
+    const double* b = y + 2 * n3_;
+    RigidPose s;
+    s.p_WT = Vector3d(b[0], b[1], b[2]);
+    s.v_WT = Vector3d(b[3], b[4], b[5]);
+    Eigen::Quaterniond q(b[6], b[7], b[8], b[9]);
+    q.normalize();
+    s.R_WT = q.toRotationMatrix();
+    s.w_WT = Vector3d(b[10], b[11], b[12]);
+    return s;
+  }
+  static void WritePose(const RigidPose& s, double* b) {
+    const Eigen::Quaterniond q(s.R_WT);
+    const double v[kTarget] = {s.p_WT.x(), s.p_WT.y(), s.p_WT.z(), s.v_WT.x(), s.v_WT.y(), s.v_WT.z(),
+                               q.w(),      q.x(),      q.y(),      q.z(),      s.w_WT.x(), s.w_WT.y(), s.w_WT.z()};
+    std::copy(v, v + kTarget, b);
+  }
+
+  int Rhs(double t, const double* y, double* ydot) override {
+    const double* r = y;
+    const double* v = y + n3_;
+    for (int i = 0; i < n3_; ++i) ydot[i] = v[i];
+    dyn_.Acceleration(r, v, ydot + n3_);
+    const RigidPose pose = PoseOf(t, y);
+    Vector3d F = Vector3d::Zero(), tau = Vector3d::Zero();
+    if (cc_.MayTouch(r, r + 1, r + 2, 3, pose)) {
+      const ContactResult& c = cc_.Compute(r, v, pose);
+      if (c.num_contacts > 0) cc_.NoteFirstContact(t, v, pose);  // at a stage (CVODE: maybe a trial)
+      const auto& f = cc_.forces();
+      const auto& im = dyn_.model().inv_mass;
+      for (int i = 0; i < n3_; ++i) ydot[n3_ + i] += f[i] * im[i / 3];
+      F = c.force_W;
+      tau = c.torque_W;
+    } else {
+      cc_.Skip();
+    }
+    if (body_.free()) {
+      double* b = ydot + 2 * n3_;
+      Vector3d dv, dw;
+      body_.Accelerations(pose, F, tau, &dv, &dw);
+      const double* q = y + 2 * n3_ + 6;
+      const double* w = y + 2 * n3_ + 10;
+      for (int d = 0; d < 3; ++d) {
+        b[d] = pose.v_WT[d];
+        b[3 + d] = dv[d];
+        b[10 + d] = dw[d];
+      }
+      // dq/dt = 1/2 (0, w) * q for a world-frame angular velocity.
+      b[6] = 0.5 * (-w[0] * q[1] - w[1] * q[2] - w[2] * q[3]);
+      b[7] = 0.5 * (w[0] * q[0] + w[1] * q[3] - w[2] * q[2]);
+      b[8] = 0.5 * (w[1] * q[0] + w[2] * q[1] - w[0] * q[3]);
+      b[9] = 0.5 * (w[2] * q[0] + w[0] * q[2] - w[1] * q[1]);
+    }
+    return 0;
+  }
+
+  // The Newton matrix: the net's analytic Jacobian, the target block's diagonal (zeros).
+  bool HasSparseJacobian() const override { return true; }
+  std::int64_t JacobianNnz() const override { return dyn_.JacobianNnz() + (body_.free() ? kTarget : 0); }
+  void JacobianPattern(std::int64_t* colptr, std::int64_t* rowind) const override {
+    dyn_.JacobianPattern(colptr, rowind);
+    if (!body_.free()) return;
+    const std::int64_t n = dyn_.size();
+    for (int k = 0; k < kTarget; ++k) {
+      rowind[colptr[n + k]] = n + k;
+      colptr[n + k + 1] = colptr[n + k] + 1;
+    }
+  }
+  int JacobianValues(double t, const double* y, double* values) override {
+    const int rc = dyn_.JacobianValues(t, y, values);
+    if (body_.free()) std::fill(values + dyn_.JacobianNnz(), values + JacobianNnz(), 0.0);
+    return rc;
+  }
+  bool HasPreconditioner() const override { return true; }
+  int PrecSetup(double t, const double* y, double gamma) override { return dyn_.PrecSetup(t, y, gamma); }
+  int PrecSolve(const double* r, double* z) const override {
+    const int rc = dyn_.PrecSolve(r, z);
+    for (std::int64_t i = dyn_.size(); i < size(); ++i) z[i] = r[i];
+    return rc;
+  }
+
+ private:
+  NetDynamics& dyn_;
+  ContactCoupling& cc_;
+  TargetBody& body_;
+  int n3_;
+};
+
+CvodeOptions ShotCvodeOptions(const SolverParams& s, std::int64_t n_net, std::int64_t n) {
+  CvodeOptions o;
+  o.rtol = s.rtol;
+  const double atol_v = s.atol_velocity.is_auto ? s.atol : s.atol_velocity.value;
+  o.atol.assign(n, s.atol);
+  for (std::int64_t i = n_net / 2; i < n_net; ++i) o.atol[i] = atol_v;
+  for (std::int64_t i = n_net; i < n; ++i) o.atol[i] = s.atol;
+  o.max_step = s.max_step;
+  o.max_order = s.max_order;
+  o.max_num_steps = s.max_num_steps;
+  o.max_nonlin_iters = s.max_nonlin_iters;
+  o.lsetup_frequency = s.lsetup_frequency;
+  o.jac_eval_frequency = s.jac_eval_frequency;
+  o.delta_gamma_max = s.delta_gamma_max;
+  o.fixed_point_accel = s.anderson_depth;
+  o.klu_ordering = s.klu_ordering == "colamd" ? 1 : s.klu_ordering == "natural" ? 2 : 0;
+  if (s.method == "adams") {
+    o.method = CvodeOptions::Method::kAdams;
+    o.linear = CvodeOptions::Linear::kFixedPoint;
+  } else {
+    o.method = CvodeOptions::Method::kBdf;
+    o.linear = s.method == "bdf-dense"   ? CvodeOptions::Linear::kDense
+               : s.method == "bdf-spgmr" ? CvodeOptions::Linear::kSpgmr
+                                         : CvodeOptions::Linear::kKlu;
+    o.spgmr_precondition = s.preconditioner == "block-jacobi";
+  }
+  return o;
+}
+
+bool FiniteArray(const double* y, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(y[i])) return false;
+  return true;
+}
+
+}  // namespace
+
+void ShootConfig::Validate() const {
+  NetShotConfig::Validate();
+  for (int d = 0; d < 3; ++d)
+    if (!(target.inertia[d] > 0))
+      throw ConfigError("target.inertia", FormatValue(target.inertia), "three positive principal moments (kg m^2)");
+  if (solver.method == "bullet")
+    throw ConfigError("solver.method", "bullet",
+                      "explicit or a CVODE method (bdf-klu, bdf-dense, bdf-spgmr, adams): the Bullet backend "
+                      "cannot take a target");
+}
+
+TriangleMesh LoadTargetMesh(const std::string& mesh) {
+  namespace fs = std::filesystem;
+  fs::path path(mesh);
+  if (!path.is_absolute() && !fs::exists(path)) path = fs::path(DataDir()) / mesh;
+  if (!fs::exists(path))
+    throw ConfigError("target.mesh", mesh, "an existing mesh file (absolute, or relative to the working folder or to " +
+                                               DataDir() + ")");
+  TriangleMesh m;
+  try {
+    m = LoadMesh(path.string());
+  } catch (const std::exception& e) {
+    throw ConfigError("target.mesh", mesh, std::string("a mesh assimp can read: ") + e.what());
+  }
+  if (m.triangles.empty()) throw ConfigError("target.mesh", mesh, "a mesh with triangles");
+  if (!IsClosed(m) || !(SignedVolume(m) > 0))
+    throw ConfigError("target.mesh", mesh, "a closed, outward-oriented mesh (positive volume) for contact");
+  return m;
+}
+
+ShotResult SimulateShot(const ShootConfig& cfg, const ProgressFn& progress) {
+  return SimulateShot(cfg, LoadTargetMesh(cfg.target.mesh), progress);
+}
+
+ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const ProgressFn& progress) {
+  ShotResult out;
+  NetShotResult& res = out.net;
+  res.model = BuildNetModel(cfg.net, cfg.gravity);
+  const NetModel& m = res.model;
+  const int N = m.num_nodes;
+  const int n3 = 3 * N;
+  res.trajectory.num_nodes = N;
+  res.stats.method = cfg.solver.method;
+  const std::vector<double> times = OutputTimes(cfg.duration, cfg.output.rate_hz);
+  res.trajectory.t.reserve(times.size());
+  res.trajectory.positions.reserve(times.size() * n3);
+  std::vector<double> s = FoldedLaunchState(m, cfg.net, cfg.launch);
+
+  NetDynamics dyn(m);
+  TargetBody body(cfg.target, cfg.gravity);
+  ContactCoupling cc(m, mesh, cfg.contact);
+
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  bool stopped_by_caller = false, stopped_at_verdict = false;
+  const ContactCoupling* ccp = nullptr;  // set below (the verdict stop needs the first contact)
+  auto keep_going = [&](std::size_t k) {
+    if (cfg.capture.stop_at_verdict && ccp && ccp->first_contact_time() >= 0 &&
+        times[k] >= ccp->first_contact_time() + cfg.capture.judge_delay - 1e-12) {
+      stopped_at_verdict = true;
+      return false;
+    }
+    if (cfg.solver.timeout > 0 && elapsed() > cfg.solver.timeout) return false;
+    stopped_by_caller = progress && !progress(static_cast<double>(k) / (times.size() - 1));
+    return !stopped_by_caller;
+  };
+  ccp = &cc;
+  auto record = [&](double t, const double* y, const RigidPose& pose, int num_contacts, const ContactResult& c) {
+    res.trajectory.Append(t, y);
+    TargetTrajectory& tt = out.target;
+    tt.t.push_back(t);
+    tt.p.push_back(pose.p_WT);
+    tt.v.push_back(pose.v_WT);
+    tt.w.push_back(pose.w_WT);
+    const Eigen::Quaterniond q(pose.R_WT);
+    tt.q.emplace_back(q.w(), q.x(), q.y(), q.z());
+    ContactHistory& ch = out.contacts;
+    ch.t.push_back(t);
+    ch.num_contacts.push_back(num_contacts);
+    ch.max_penetration.push_back(c.max_penetration);
+    ch.force.push_back(c.force_W);
+    ch.torque.push_back(c.torque_W);
+  };
+
+  const std::string& method = cfg.solver.method;
+  const bool symplectic = method == "explicit" && cfg.solver.explicit_scheme != "rk4";
+  if (symplectic) {
+    // Symplectic Euler on [net; target], the net in structure-of-arrays form (the grid kernel's
+    // layout); contact forces from the state at the start of the step, like the net's own.
+    const double w_c = cfg.contact.frequency * std::sqrt(5.0) * (1 + cfg.contact.damping_ratio);
+    const double h = cfg.solver.fixed_step.is_auto ? std::min(AutoFixedStep(m, "symplectic-euler"), 2.0 / w_c)
+                                                   : cfg.solver.fixed_step.value;
+    std::vector<double> X(6 * static_cast<std::size_t>(N)), F(n3), r(n3), v(n3);
+    auto to_soa = [&] {
+      for (int i = 0; i < N; ++i)
+        for (int d = 0; d < 3; ++d) {
+          X[d * N + i] = s[3 * i + d];
+          X[(3 + d) * N + i] = s[n3 + 3 * i + d];
+        }
+    };
+    auto to_aos = [&](double* rr, double* vv) {
+      for (int i = 0; i < N; ++i)
+        for (int d = 0; d < 3; ++d) {
+          rr[3 * i + d] = X[d * N + i];
+          vv[3 * i + d] = X[(3 + d) * N + i];
+        }
+    };
+    to_soa();
+    const double* Xc[6] = {&X[0], &X[N], &X[2 * N], &X[3 * N], &X[4 * N], &X[5 * N]};
+    double* Fp[3] = {&F[0], &F[N], &F[2 * N]};
+    const double* im = m.inv_mass.data();
+    double t = times.front();
+    FixedStepper stepper;
+    // One symplectic Euler step of the coupled system; `near`: the broad phase passed.
+    auto substep = [&](double hh, bool near) {
+      dyn.ForcesSoA(Xc, Fp);
+      const RigidPose& pose = body.pose();
+      Vector3d Fc = Vector3d::Zero(), tau = Vector3d::Zero();
+      if (near) {
+        to_aos(r.data(), v.data());
+        const ContactResult& c = cc.Compute(r.data(), v.data(), pose);
+        if (c.num_contacts > 0) {
+          const auto& f = cc.forces();
+          for (int i = 0; i < N; ++i)
+            for (int d = 0; d < 3; ++d) Fp[d][i] += f[3 * i + d];
+          cc.NoteFirstContact(t, v.data(), pose);
+        }
+        Fc = c.force_W;
+        tau = c.torque_W;
+      } else {
+        cc.Skip();
+      }
+      for (int d = 0; d < 3; ++d) SymplecticEulerSoA(N, hh, m.gravity[d], Fp[d], im, &X[d * N], &X[(3 + d) * N]);
+      body.Step(t, hh, Fc, tau);
+      t += hh;
+    };
+    // Near the target the step is split so that h w_contact <= contact.step_fraction.
+    const double h_near = cfg.contact.step_fraction / cfg.contact.frequency;
+    stepper.step = [&](double hh) {
+      if (!cc.MayTouch(Xc[0], Xc[1], Xc[2], 1, body.pose())) {
+        substep(hh, false);
+        return true;
+      }
+      const long sub = std::max(1L, static_cast<long>(std::ceil(hh / h_near - 1e-9)));
+      for (long q = 0; q < sub; ++q) substep(hh / static_cast<double>(sub), q == 0 || cc.MayTouch(Xc[0], Xc[1], Xc[2], 1, body.pose()));
+      out.near_substeps += sub;
+      return true;
+    };
+    stepper.finite = [&] { return FiniteArray(X.data(), X.size()) && body.pose().p_WT.allFinite(); };
+    stepper.state = [&]() -> const double* {
+      to_aos(s.data(), s.data() + n3);
+      return s.data();
+    };
+    std::size_t k = 0;
+    StateRecorder rec = [&](double tr, const double* y) {
+      t = tr;  // exact output time (the substeps end on it)
+      record(tr, y, body.pose(), cc.last().num_contacts, cc.last());
+      return k++ == 0 || keep_going(k - 1);
+    };
+    res.status = DriveFixedSteps(times, h, stepper, rec, &res.stats.steps, &res.stats.fixed_step);
+    res.stats.rhs_evals = res.stats.steps;
+    res.stats.method = "explicit-symplectic-euler";
+    out.final_state = s;
+  } else {
+    // CVODE or RK4 on the one ODE system.
+    ShotOde ode(dyn, cc, body);
+    std::vector<double> y(ode.size());
+    std::copy(s.begin(), s.end(), y.begin());
+    if (body.free()) ShotOde::WritePose(body.pose(), y.data() + 2 * n3);
+    auto sample = [&](double t, const double* yy) {
+      // Contact at the output time (also the first-contact detector of these methods).
+      const RigidPose pose = ode.PoseOf(t, yy);
+      ContactResult c;
+      if (cc.MayTouch(yy, yy + 1, yy + 2, 3, pose)) {
+        c = cc.Compute(yy, yy + n3, pose);
+        cc.NoteFirstContact(t, yy + n3, pose);
+      }
+      record(t, yy, pose, c.num_contacts, c);
+    };
+    if (method == "explicit") {  // rk4
+      const double w_c = cfg.contact.frequency * std::sqrt(5.0) * (1 + cfg.contact.damping_ratio);
+      const double h = cfg.solver.fixed_step.is_auto ? std::min(AutoFixedStep(m, "rk4"), 2.78 / w_c)
+                                                     : cfg.solver.fixed_step.value;
+      const std::size_t n = y.size();
+      std::vector<double> k1(n), k2(n), k3(n), k4(n), tmp(n);
+      double t = times.front();
+      FixedStepper stepper;
+      auto rk4_step = [&](double hh) {
+        ode.Rhs(t, y.data(), k1.data());
+        for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + 0.5 * hh * k1[i];
+        ode.Rhs(t + 0.5 * hh, tmp.data(), k2.data());
+        for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + 0.5 * hh * k2[i];
+        ode.Rhs(t + 0.5 * hh, tmp.data(), k3.data());
+        for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + hh * k3[i];
+        ode.Rhs(t + hh, tmp.data(), k4.data());
+        for (std::size_t i = 0; i < n; ++i) y[i] += hh / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+        t += hh;
+      };
+      const double h_near = cfg.contact.step_fraction / cfg.contact.frequency;
+      stepper.step = [&](double hh) {
+        if (!cc.MayTouch(y.data(), y.data() + 1, y.data() + 2, 3, ode.PoseOf(t, y.data()))) {
+          rk4_step(hh);
+          return true;
+        }
+        const long sub = std::max(1L, static_cast<long>(std::ceil(hh / h_near - 1e-9)));
+        for (long q = 0; q < sub; ++q) rk4_step(hh / static_cast<double>(sub));
+        out.near_substeps += sub;
+        return true;
+      };
+      stepper.finite = [&] { return FiniteArray(y.data(), y.size()); };
+      stepper.state = [&]() -> const double* { return y.data(); };
+      std::size_t k = 0;
+      StateRecorder rec = [&](double tr, const double* yy) {
+        t = tr;
+        sample(tr, yy);
+        return k++ == 0 || keep_going(k - 1);
+      };
+      res.status = DriveFixedSteps(times, h, stepper, rec, &res.stats.steps, &res.stats.fixed_step);
+      res.stats.rhs_evals = 4 * res.stats.steps;
+      res.stats.method = "explicit-rk4";
+      out.final_state.assign(y.begin(), y.begin() + 2 * n3);
+    } else {
+      CvodeIntegrator cv(ode, ShotCvodeOptions(cfg.solver, dyn.size(), ode.size()), times.front(), y.data());
+      sample(times.front(), y.data());
+      res.status.t_reached = times.front();
+      for (std::size_t k = 1; k < times.size(); ++k) {
+        double t = 0;
+        const int flag = cv.AdvanceTo(times[k], &t);
+        res.status.t_reached = t;
+        if (flag < 0) {
+          res.status.code = RunStatus::Code::kIntegratorFailure;
+          res.status.solver_flag = flag;
+          res.status.message = cv.LastError(flag);
+          break;
+        }
+        if (!FiniteArray(cv.state(), ode.size())) {
+          res.status.code = RunStatus::Code::kNonFinite;
+          res.status.message = "non-finite state at t = " + std::to_string(t) + " s";
+          break;
+        }
+        sample(times[k], cv.state());
+        if (!keep_going(k)) {
+          res.status.code = RunStatus::Code::kTimeout;
+          break;
+        }
+      }
+      out.final_state.assign(cv.state(), cv.state() + 2 * n3);
+      res.stats.cvode = cv.Stats();
+      res.stats.steps = res.stats.cvode.steps;
+      res.stats.rhs_evals = res.stats.cvode.rhs_evals + res.stats.cvode.rhs_evals_ls;
+      res.stats.jac_evals = res.stats.cvode.jac_evals;
+    }
+  }
+  if (res.status.code == RunStatus::Code::kTimeout && stopped_at_verdict) {
+    res.status.code = RunStatus::Code::kComplete;
+    res.status.message = "stopped at the verdict (capture.stop_at_verdict)";
+  } else if (res.status.code == RunStatus::Code::kTimeout)
+    res.status.message = stopped_by_caller ? "stopped by the caller at t = " + std::to_string(res.status.t_reached) + " s"
+                                           : "wall-time limit solver.timeout = " + std::to_string(cfg.solver.timeout) +
+                                                 " s reached at t = " + std::to_string(res.status.t_reached) + " s";
+  res.wall_seconds = elapsed();
+  out.contact_queries = cc.queries();
+  out.contact_skipped = cc.skipped();
+  out.contact_seconds = cc.seconds();
+
+  // The verdict, on what was simulated.
+  CaptureEvidence ev;
+  ev.t = out.contacts.t;
+  ev.num_contacts = out.contacts.num_contacts;
+  ev.first_contact_time = cc.first_contact_time();
+  ev.approach_axis = cc.approach_axis();
+  ev.num_nodes = N;
+  ev.nodes = res.trajectory.positions.data();
+  ev.target = out.target.p.data();
+  out.verdict = EvaluateCapture(ev, cfg.capture);
+  if (res.status.code != RunStatus::Code::kComplete)
+    out.verdict.note = "run ended early (" + res.status.name() + "): verdict at t = " +
+                       std::to_string(out.verdict.window_end) + " s";
+  return out;
+}
+
+void WriteShot(const std::string& dir, const ShootConfig& cfg, const std::string& resolved_yaml, const ShotResult& r) {
+  namespace fs = std::filesystem;
+  nlohmann::json extra;
+  extra["verdict"] = r.verdict.ToJson();
+  extra["contact"] = {{"queries", r.contact_queries},
+                      {"culled", r.contact_skipped},
+                      {"near_substeps", r.near_substeps},
+                      {"seconds", r.contact_seconds}};
+  WriteNetShot(dir, cfg, resolved_yaml, r.net, extra);
+  {
+    CsvWriter csv((fs::path(dir) / "target.csv").string(),
+                  {"t", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"});
+    const TargetTrajectory& tt = r.target;
+    for (std::size_t k = 0; k < tt.t.size(); ++k)
+      csv.Row({tt.t[k], tt.p[k].x(), tt.p[k].y(), tt.p[k].z(), tt.q[k][0], tt.q[k][1], tt.q[k][2], tt.q[k][3],
+               tt.v[k].x(), tt.v[k].y(), tt.v[k].z(), tt.w[k].x(), tt.w[k].y(), tt.w[k].z()});
+  }
+  {
+    CsvWriter csv((fs::path(dir) / "contacts.csv").string(),
+                  {"t", "num_contacts", "max_penetration", "fx", "fy", "fz", "tx", "ty", "tz"});
+    const ContactHistory& ch = r.contacts;
+    for (std::size_t k = 0; k < ch.t.size(); ++k)
+      csv.Row({ch.t[k], static_cast<double>(ch.num_contacts[k]), ch.max_penetration[k], ch.force[k].x(),
+               ch.force[k].y(), ch.force[k].z(), ch.torque[k].x(), ch.torque[k].y(), ch.torque[k].z()});
+  }
+  WriteJson((fs::path(dir) / "verdict.json").string(), r.verdict.ToJson());
+}
+
+}  // namespace netcatch

@@ -1,0 +1,238 @@
+// Net shots at a target (shoot.h) and the capture verdict (capture.h):
+//  * the verdict's geometry (2-D hull depth) against hand-computed values;
+//  * a centred hit is captured, an edge or corner-thread hit is not, a clear miss is missed —
+//    for a kinematic target, a free Mavic-class target and a heavy free one (which physics says
+//    must behave like the kinematic one);
+//  * a miss leaves the net's trajectory bit-identical to the free flight and costs no contact query;
+//  * net + free target conserve linear momentum through the impact (g = 0, no thrust);
+//  * the coupling converges: symplectic Euler at h and h/2 approaches RK4, and CVODE agrees;
+//  * bad input (Bullet with a target, a missing or open mesh) is a ConfigError naming the key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "netcatch/core/config.h"
+#include "netcatch/net/shoot.h"
+
+namespace netcatch {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+TEST(Capture, HullDepthOfSquare) {
+  const std::vector<Vector2d> sq = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}, {0.2, 0.3}, {0.5, -0.9}};
+  EXPECT_NEAR(SignedDepthInHull2D(sq), 1.0, 1e-15);
+  std::vector<Vector2d> shifted;
+  for (const auto& p : sq) shifted.push_back(p + Vector2d(0.7, 0));
+  EXPECT_NEAR(SignedDepthInHull2D(shifted), 0.3, 1e-15);  // nearest edge x = -0.3
+  for (auto& p : shifted) p += Vector2d(1.0, 0);          // origin 0.7 left of the square
+  EXPECT_NEAR(SignedDepthInHull2D(shifted), -0.7, 1e-15);
+  EXPECT_NEAR(SignedDepthInHull2D({{1, 1}, {2, 2}, {3, 3}}), -std::sqrt(2.0), 1e-15);  // collinear
+  EXPECT_NEAR(SignedDepthInHull2D({{0, 2}}), -2.0, 1e-15);
+}
+
+TEST(Capture, VerdictRules) {
+  // A 1 m square net around the target (at the origin throughout) and a contact history.
+  const std::vector<double> square = {-0.5, -0.5, 0, 0.5, -0.5, 0, 0.5, 0.5, 0, -0.5, 0.5, 0};
+  CaptureEvidence e;
+  e.t = {0, 0.1, 0.2, 0.3, 0.4, 0.5};
+  std::vector<double> nodes;
+  for (std::size_t k = 0; k < e.t.size(); ++k) nodes.insert(nodes.end(), square.begin(), square.end());
+  const std::vector<Vector3d> target(e.t.size(), Vector3d::Zero());
+  e.num_contacts = {0, 0, 3, 4, 5, 0};
+  e.first_contact_time = 0.15;
+  e.approach_axis = Vector3d::UnitZ();  // seen along z the outline is the square: depth 0.5
+  e.nodes = nodes.data();
+  e.num_nodes = 4;
+  e.target = target.data();
+  CaptureParams p;
+  p.judge_delay = 0.3;  // verdict at the output at or before 0.45 s: t = 0.4
+  p.hold_time = 0.2;
+  p.enclosure_margin = 0.3;
+  CaptureVerdict v = EvaluateCapture(e, p);
+  EXPECT_EQ(v.outcome, CaptureVerdict::Outcome::kCaptured);
+  EXPECT_NEAR(v.window_end, 0.4, 1e-15);  // contact lost at 0.5 s does not count
+  EXPECT_TRUE(v.contact_held);
+  EXPECT_NEAR(v.enclosure_depth, 0.5, 1e-15);
+  EXPECT_NEAR(v.contact_time, 0.3, 1e-12);
+  EXPECT_EQ(v.final_contacts, 5);
+  // Contact lost inside the hold window: grazed.
+  e.num_contacts = {0, 0, 3, 0, 5, 5};
+  EXPECT_EQ(EvaluateCapture(e, p).outcome, CaptureVerdict::Outcome::kGrazed);
+  // A later judgement sees the contact lost at 0.5 s.
+  e.num_contacts = {0, 0, 3, 4, 5, 0};
+  p.judge_delay = 1.0;
+  EXPECT_EQ(EvaluateCapture(e, p).outcome, CaptureVerdict::Outcome::kGrazed);
+  p.judge_delay = 0.3;
+  // Held, but the target sits at the rim of the outline (seen along x the square is a segment).
+  e.approach_axis = Vector3d::UnitX();
+  v = EvaluateCapture(e, p);
+  EXPECT_EQ(v.outcome, CaptureVerdict::Outcome::kGrazed);
+  EXPECT_LE(v.enclosure_depth, 0.0);
+  // The target moved out of the net by the verdict time: grazed.
+  e.approach_axis = Vector3d::UnitZ();
+  std::vector<Vector3d> moved = target;
+  moved[4] = Vector3d(0.4, 0, 0);
+  e.target = moved.data();
+  EXPECT_NEAR(EvaluateCapture(e, p).enclosure_depth, 0.1, 1e-15);
+  EXPECT_EQ(EvaluateCapture(e, p).outcome, CaptureVerdict::Outcome::kGrazed);
+  e.target = target.data();
+  // No contact at all: missed.
+  e.num_contacts = {0, 0, 0, 0, 0, 0};
+  e.first_contact_time = -1;
+  EXPECT_EQ(EvaluateCapture(e, p).outcome, CaptureVerdict::Outcome::kMissed);
+}
+
+// The default shot (data/scenarios/shoot_default.yaml) with the target placed at (8, y, z).
+ShootConfig Shot(double y, double z, const std::string& motion, double mass = 0.9, double inertia = 0.008) {
+  ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
+  cfg.target.position = {8.0, y, z};
+  cfg.target.motion = motion;
+  cfg.target.mass = mass;
+  cfg.target.inertia = {inertia, inertia, inertia};
+  return cfg;
+}
+
+struct Variant {
+  const char* motion;
+  double mass, inertia;
+};
+// Kinematic, a free Mavic-class target, and a free target 100x heavier (must act kinematic).
+const Variant kVariants[] = {{"kinematic", 0.9, 0.008}, {"free", 0.9, 0.008}, {"free", 90.0, 0.8}};
+
+const TriangleMesh& Mavic() {
+  static const TriangleMesh m = LoadTargetMesh("meshes/target_mavic.obj");
+  return m;
+}
+
+// The net's centre passes (8, 0.05, -0.75) at t ~ 0.39 s (its knots bunch there, see README).
+TEST(Shoot, CentredHitIsCaptured) {
+  for (const Variant& var : kVariants) {
+    const ShotResult r = SimulateShot(Shot(0.05, -0.75, var.motion, var.mass, var.inertia), Mavic());
+    ASSERT_TRUE(r.net.status.ok()) << r.net.status.message;
+    EXPECT_EQ(r.verdict.outcome, CaptureVerdict::Outcome::kCaptured) << var.motion << " " << var.mass;
+    // First contact when the net's front (x ~ 20 m/s * t) reaches the target's back face.
+    EXPECT_GT(r.verdict.first_contact_time, (8.0 - 0.16 - 0.3) / 20.0);
+    EXPECT_LT(r.verdict.first_contact_time, (8.0 + 0.16) / 20.0);
+    EXPECT_TRUE(r.verdict.contact_held);
+    EXPECT_GE(r.verdict.enclosure_depth, 0.0);
+    EXPECT_GT(r.verdict.approach_axis.x(), 0.9);  // the net arrives along +x
+  }
+}
+
+TEST(Shoot, EdgeOrCornerThreadHitIsNotCaptured) {
+  // (0.65, -0.2): the net's right edge; (0.85, 0.05): corner thread / corner mass 2 only.
+  for (const auto& [y, z] : {std::pair{0.65, -0.2}, std::pair{0.85, 0.05}}) {
+    for (const Variant& var : kVariants) {
+      const ShotResult r = SimulateShot(Shot(y, z, var.motion, var.mass, var.inertia), Mavic());
+      ASSERT_TRUE(r.net.status.ok());
+      EXPECT_EQ(r.verdict.outcome, CaptureVerdict::Outcome::kGrazed) << y << " " << z << " " << var.motion;
+      EXPECT_GE(r.verdict.first_contact_time, 0.0);
+      EXPECT_LT(r.verdict.enclosure_depth, 0.0);  // at the rim of the net's outline, or out of it
+    }
+  }
+}
+
+TEST(Shoot, ClearMissIsMissedAndCostsNothing) {
+  const ShootConfig base = Shot(1.5, -0.8, "kinematic");
+  const NetShotResult free_flight = SimulateNet(base);
+  for (const Variant& var : kVariants) {
+    const ShootConfig cfg = Shot(1.5, -0.8, var.motion, var.mass, var.inertia);
+    const ShotResult r = SimulateShot(cfg, Mavic());
+    EXPECT_EQ(r.verdict.outcome, CaptureVerdict::Outcome::kMissed);
+    EXPECT_LT(r.verdict.first_contact_time, 0.0);
+    // The net never felt the target: bit-identical to the free flight.
+    ASSERT_EQ(r.net.trajectory.positions.size(), free_flight.trajectory.positions.size());
+    EXPECT_EQ(r.net.trajectory.positions, free_flight.trajectory.positions);
+    // The free target hovers in place (thrust holds a = 0 against gravity).
+    EXPECT_NEAR((r.target.p.back() - Vector3d(8, 1.5, -0.8)).norm(), 0.0, 1e-12);
+  }
+  // A target 80 m away is culled at every step: no contact query at all.
+  const ShotResult far = SimulateShot(Shot(80.0, 0.0, "free"), Mavic());
+  EXPECT_EQ(far.contact_queries, 0);
+  EXPECT_EQ(far.net.trajectory.positions, free_flight.trajectory.positions);
+}
+
+// Linear momentum of net + free target with g = 0 and no thrust: the contact forces are equal and
+// opposite and applied in the same step, so the total is conserved to round-off through impact.
+TEST(Shoot, FreeTargetConservesMomentum) {
+  ShootConfig cfg = Shot(0.05, -0.2, "free");  // without gravity the net's centre stays at z ~ 0
+  cfg.gravity = {0, 0, 0};
+  cfg.duration = 0.6;
+  const ShotResult r = SimulateShot(cfg, Mavic());
+  ASSERT_GE(r.verdict.first_contact_time, 0.0) << "the shot must hit";
+  const NetModel& m = r.net.model;
+  const int N = m.num_nodes;
+  auto net_momentum = [&](const double* v) {
+    Vector3d p = Vector3d::Zero();
+    for (int i = 0; i < N; ++i) p += m.mass[i] * Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+    return p;
+  };
+  const std::vector<double> s0 = FoldedLaunchState(m, cfg.net, cfg.launch);
+  const Vector3d p0 = net_momentum(s0.data() + 3 * N);  // target at rest
+  const Vector3d p1 = net_momentum(r.final_state.data() + 3 * N) + cfg.target.mass * r.target.v.back();
+  EXPECT_GT(r.target.v.back().norm(), 0.5);  // the impact moved the target
+  EXPECT_LE((p1 - p0).norm(), 1e-9 * p0.norm()) << "momentum change " << (p1 - p0).transpose();
+}
+
+// The coupled system converges. A free target 0.4 m ahead of the muzzle (contact at 12 ms, so
+// the net's state at impact is the same for every scheme: the impact outcome is sensitive to it),
+// its velocity 13 ms after first contact (the impact impulse) by symplectic Euler with
+// h w_contact = 0.4 and 0.1 near the target against RK4 at h w = 0.0125. Measured: +20 % at 0.4,
+// -3 % at 0.1; RK4 at 0.05 within 0.4 %. (CVODE through the same ODE system:
+// shoot_validation_test.)
+ShootConfig NearShot() {
+  ShootConfig cfg = Shot(0.0, 0.0, "free");
+  cfg.target.position = {0.4, 0.0, 0.0};
+  cfg.duration = 0.025;
+  return cfg;
+}
+
+Vector3d TargetVelocity(ShootConfig c, const std::string& scheme, double step_fraction) {
+  c.solver.explicit_scheme = scheme;
+  c.contact.step_fraction = step_fraction;
+  const ShotResult r = SimulateShot(c, Mavic());
+  EXPECT_TRUE(r.net.status.ok()) << scheme << ": " << r.net.status.message;
+  EXPECT_NEAR(r.verdict.first_contact_time, 0.01173, 5e-5);
+  return r.target.v.back();
+}
+
+TEST(Shoot, CouplingConverges) {
+  const ShootConfig cfg = NearShot();
+  const Vector3d ref = TargetVelocity(cfg, "rk4", 0.0125);
+  EXPECT_GT(ref.norm(), 0.3);  // the impact moved the target
+  EXPECT_LT((TargetVelocity(cfg, "rk4", 0.05) - ref).norm(), 0.01 * ref.norm());
+  const double e_coarse = (TargetVelocity(cfg, "symplectic-euler", 0.4) - ref).norm();
+  const double e_fine = (TargetVelocity(cfg, "symplectic-euler", 0.1) - ref).norm();
+  EXPECT_LT(e_fine, 0.5 * e_coarse) << "h w = 0.4: " << e_coarse << ", 0.1: " << e_fine;
+  EXPECT_LT(e_fine, 0.05 * ref.norm());
+}
+
+TEST(Shoot, BadInputNamesTheKey) {
+  auto expect_key = [](const std::function<void()>& f, const std::string& key) {
+    try {
+      f();
+      ADD_FAILURE() << "no ConfigError for " << key;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+    }
+  };
+  const std::string path = DataDir() + "/scenarios/shoot_default.yaml";
+  expect_key([&] { LoadConfig<ShootConfig>(path, {"solver.method=bullet"}); }, "solver.method");
+  expect_key([&] { LoadConfig<ShootConfig>(path, {"target.inertia=[0.01,0,0.01]"}); }, "target.inertia");
+  expect_key([&] { LoadConfig<ShootConfig>(path, {"target.motion=flying"}); }, "target.motion");
+  expect_key([&] { LoadTargetMesh("meshes/no_such_mesh.obj"); }, "target.mesh");
+  // An open mesh (one triangle) cannot bound a volume for contact.
+  const std::string open = (std::filesystem::temp_directory_path() / "netcatch_open_mesh.obj").string();
+  std::ofstream(open) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  expect_key([&] { LoadTargetMesh(open); }, "target.mesh");
+  const std::string junk = (std::filesystem::temp_directory_path() / "netcatch_junk_mesh.obj").string();
+  std::ofstream(junk) << "this is not a mesh\n";
+  expect_key([&] { LoadTargetMesh(junk); }, "target.mesh");
+}
+
+}  // namespace
+}  // namespace netcatch
