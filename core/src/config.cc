@@ -58,6 +58,28 @@ YAML::Node ToNode(const Vec3d& v) {
 }
 YAML::Node ToNode(const AutoDouble& v) { return YAML::Node(FormatValue(v)); }
 
+std::string FormatValue(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + FormatValue(v[i]);
+  return s + "]";
+}
+std::string FormatValue(const std::vector<std::string>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s + "]";
+}
+YAML::Node ToNode(const std::vector<double>& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (double x : v) n.push_back(ToNode(x));
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+YAML::Node ToNode(const std::vector<std::string>& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (const auto& x : v) n.push_back(ToNode(x));
+  return n;
+}
+
 namespace {
 std::string WithUnit(const std::string& what, const Field& f) {
   return f.unit.empty() || f.unit == "-" ? what : what + " (" + f.unit + ")";
@@ -119,6 +141,14 @@ void CheckField(const std::string& key, const Vec3d& v, const Field& f) {
 
 void CheckField(const std::string& key, const AutoDouble& v, const Field& f) {
   if (!v.is_auto) CheckField(key, v.value, f);
+}
+
+void CheckField(const std::string& key, const std::vector<double>& v, const Field& f) {
+  for (std::size_t i = 0; i < v.size(); ++i) CheckField(key + "[" + std::to_string(i) + "]", v[i], f);
+}
+
+void CheckField(const std::string& key, const std::vector<std::string>& v, const Field& f) {
+  for (std::size_t i = 0; i < v.size(); ++i) CheckField(key + "[" + std::to_string(i) + "]", v[i], f);
 }
 
 std::string YamlReader::Dump(const YAML::Node& n) {
@@ -185,6 +215,26 @@ void Parse(const std::string& key, const YAML::Node& n, AutoDouble& out, const F
   double d = 0;
   if (!ScalarToDouble(n, d)) throw ConfigError(key, YamlReader::Dump(n), WithUnit("must be a number or 'auto'", f));
   out = AutoDouble::Of(d);
+}
+
+void Parse(const std::string& key, const YAML::Node& n, std::vector<double>& out, const Field& f) {
+  if (n.IsNull()) { out.clear(); return; }
+  if (!n.IsSequence()) throw ConfigError(key, YamlReader::Dump(n), WithUnit("must be a list of numbers", f));
+  out.assign(n.size(), 0.0);
+  for (std::size_t i = 0; i < n.size(); ++i)
+    if (!ScalarToDouble(n[i], out[i]))
+      throw ConfigError(key + "[" + std::to_string(i) + "]", YamlReader::Dump(n[i]), WithUnit("must be a number", f));
+}
+
+void Parse(const std::string& key, const YAML::Node& n, std::vector<std::string>& out, const Field&) {
+  if (n.IsNull()) { out.clear(); return; }
+  if (!n.IsSequence()) throw ConfigError(key, YamlReader::Dump(n), "must be a list of strings");
+  out.clear();
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar())
+      throw ConfigError(key + "[" + std::to_string(i) + "]", YamlReader::Dump(n[i]), "must be a single word or string");
+    out.push_back(n[i].Scalar());
+  }
 }
 
 void YamlReader::RejectUnknown() const {

@@ -82,6 +82,8 @@ std::string FormatValue(std::uint64_t v);
 std::string FormatValue(const std::string& v);
 std::string FormatValue(const Vec3d& v);
 std::string FormatValue(const AutoDouble& v);
+std::string FormatValue(const std::vector<double>& v);
+std::string FormatValue(const std::vector<std::string>& v);
 
 /// A value as a YAML node (numbers in shortest round-trip form).
 YAML::Node ToNode(double v);
@@ -91,6 +93,8 @@ YAML::Node ToNode(std::uint64_t v);
 YAML::Node ToNode(const std::string& v);
 YAML::Node ToNode(const Vec3d& v);
 YAML::Node ToNode(const AutoDouble& v);
+YAML::Node ToNode(const std::vector<double>& v);
+YAML::Node ToNode(const std::vector<std::string>& v);
 
 /// Checks the field's constraint; throws ConfigError on violation.
 void CheckField(const std::string& key, double v, const Field& f);
@@ -100,6 +104,9 @@ void CheckField(const std::string& key, const Vec3d& v, const Field& f);
 void CheckField(const std::string& key, const AutoDouble& v, const Field& f);
 inline void CheckField(const std::string&, bool, const Field&) {}
 inline void CheckField(const std::string&, std::uint64_t, const Field&) {}
+/// Lists: every element checked against the field's bound (numbers) or choices (words).
+void CheckField(const std::string& key, const std::vector<double>& v, const Field& f);
+void CheckField(const std::string& key, const std::vector<std::string>& v, const Field& f);
 
 /// Parses one YAML scalar/sequence into a value; throws ConfigError naming the key on a wrong type.
 void Parse(const std::string& key, const YAML::Node& n, double& out, const Field& f);
@@ -109,6 +116,9 @@ void Parse(const std::string& key, const YAML::Node& n, std::uint64_t& out, cons
 void Parse(const std::string& key, const YAML::Node& n, std::string& out, const Field& f);
 void Parse(const std::string& key, const YAML::Node& n, Vec3d& out, const Field& f);
 void Parse(const std::string& key, const YAML::Node& n, AutoDouble& out, const Field& f);
+/// A YAML list of numbers / of strings (an empty list is allowed).
+void Parse(const std::string& key, const YAML::Node& n, std::vector<double>& out, const Field& f);
+void Parse(const std::string& key, const YAML::Node& n, std::vector<std::string>& out, const Field& f);
 
 /// Reads a YAML map into a schema struct. Keys absent from the map keep their defaults; keys the
 /// schema does not know are rejected.

@@ -1,0 +1,148 @@
+// netcatch/pursuit/autofire.h — the auto-fire decision of an armed pursuer and the scoring of a shot.
+//
+// The net gun is fixed to the body, pointing forward and `gun.pitch_deg` below the body x axis; its
+// muzzle sits at dp_gun^B. At every control step an armed pursuer expresses its *estimate* of the
+// target in its shooter frame S (envelope.h: origin at the muzzle, x_S along the launch axis,
+// y_S = normalise(up x axis), z_S = x_S x y_S; the target's velocity relative to the shooter, since the
+// net inherits the shooter's velocity) and asks the envelope model (paper section V-D) whether the
+// target is capturable; netcatch::FireDecision fires after the dwell (paper: 0.5 s).
+//
+// The envelope is built once per run (or once per batch) from one full-net shot launched along the
+// gun axis of a level pursuer: CornerTrackFromShot(SimulateNet(...)). Lookup tables over launch
+// conditions (shooter velocity, wind, tilt) are issue 3's and are not used yet.
+//
+// Scoring is behind ShotScorer: given the shooter at fire time and the target's true trajectory over
+// the scorer's window, it returns captured / grazed / missed and the time of first contact.
+//   scorer: envelope — the envelope's own time-of-flight test on the TRUE target state at fire time
+//            (the envelope's opinion, never the physics' verdict; it never says "grazed").
+//   scorer: full_net — the full net + FCL contact shot (`netcatch shoot`, built on main); it is
+//            plugged in by the application through RegisterShotScorer("full_net", ...).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "netcatch/core/config.h"
+#include "netcatch/net/envelope.h"
+#include "netcatch/pursuit/interfaces.h"
+#include "netcatch/pursuit/target_motion.h"
+
+namespace netcatch::pursuit {
+
+struct GunParams {
+  double pitch_deg = 45.0;                // deg, launch axis below the body x axis (paper: 45 deg down)
+  Vec3d muzzle_offset{0.25, 0.0, -0.15};  // m, muzzle in the body frame
+
+  template <class V>
+  void Visit(V& v) {
+    v("pitch_deg", pitch_deg, Field{"deg", "net gun axis below the body x axis"}.Range(0, 89));
+    v("muzzle_offset", muzzle_offset, Field{"m", "muzzle position in the body frame"});
+  }
+};
+
+struct FireParams {
+  std::string test = "static";               // static (paper: inside A, outside B) | time_of_flight
+  double dwell = 0.5;                        // s, capturable this long without interruption before firing
+  std::string decision_state = "estimate";   // estimate (the pursuer's own) | truth (oracle, for studies)
+  std::string net_scenario = "scenarios/net_default.yaml";  // net shot the envelope is built from
+  double open_fraction = 0.5;                // -, EnvelopeParams::open_fraction
+  std::string after_miss = "end";            // end: the first verdict ends the trial | continue: others may shoot
+  double min_track_time = 0.0;               // s, an estimate must be initialised this long before arming counts
+
+  template <class V>
+  void Visit(V& v) {
+    v("test", test, Field{"-", "envelope test"}.OneOf({"static", "time_of_flight"}));
+    v("dwell", dwell, Field{"s", "capturable dwell before firing"}.NonNegative());
+    v("decision_state", decision_state, Field{"-", "target state the decision uses"}.OneOf({"estimate", "truth"}));
+    v("net_scenario", net_scenario, Field{"-", "net-shot YAML the envelope is built from (data-relative or path)"});
+    v("open_fraction", open_fraction, Field{"-", "envelope open fraction"}.Range(0.01, 1));
+    v("after_miss", after_miss, Field{"-", "what a miss does"}.OneOf({"end", "continue"}));
+    v("min_track_time", min_track_time, Field{"s", "initialised this long before the envelope counts"}.NonNegative());
+  }
+};
+
+struct ScorerParams {
+  std::string kind = "envelope";  // envelope | full_net (registered by the application)
+  double window = 0.0;            // s, target trajectory recorded after the shot; 0 = auto (envelope t_close)
+
+  template <class V>
+  void Visit(V& v) {
+    v("kind", kind, Field{"-", "who scores a shot"}.OneOf({"envelope", "full_net"}));
+    v("window", window, Field{"s", "trajectory window after the shot, 0 = envelope t_close"}.NonNegative());
+  }
+};
+
+/// Shooter geometry at one instant.
+struct ShooterFrameW {
+  Vec3 muzzle_W = Vec3::Zero();   // m
+  Mat3 R_WS = Mat3::Identity();   // shooter frame -> world
+  Vec3 v_W = Vec3::Zero();        // m/s, shooter velocity (inherited by the net)
+};
+ShooterFrameW ShooterAt(const VehicleSnapshot& pursuer, const GunParams& gun);
+/// Target position and relative velocity in S.
+void ToShooter(const ShooterFrameW& s, const Vec3& p_W, const Vec3& v_W, Vec3& p_S, Vec3& v_S);
+
+/// A fired shot and the truth the scorer needs.
+struct ShotRecord {
+  int shooter = 0;
+  double t_fire = 0;                  // s
+  VehicleSnapshot shooter_state;      // true shooter at fire time
+  ShooterFrameW frame;                // shooter frame at fire time
+  std::vector<double> t;              // s, since the run began: t_fire, ... t_fire + window
+  std::vector<TargetState> target;    // true target state at each t
+};
+
+struct ShotVerdict {
+  enum class Kind { kCaptured, kGrazed, kMissed };
+  Kind kind = Kind::kMissed;
+  double t_contact = -1;   // s (run time) of first contact, -1 = none
+  std::string scorer;      // "envelope" | "full_net" ...
+  std::string detail;
+  static std::string Name(Kind k);
+};
+
+class ShotScorer {
+ public:
+  virtual ~ShotScorer() = default;
+  virtual std::string name() const = 0;
+  /// Seconds of true target trajectory needed after the fire time.
+  virtual double window() const = 0;
+  virtual ShotVerdict Score(const ShotRecord& shot) = 0;
+};
+
+/// The envelope model the decision (and the envelope scorer) uses.
+struct Envelope {
+  std::shared_ptr<const EnvelopeModel> model;
+  double build_seconds = 0;   // wall time of the full-net shot + model
+  std::string net_scenario;   // resolved path
+};
+/// Builds the envelope from the configured net shot along the gun axis. Throws ConfigError naming
+/// fire.net_scenario for a missing/bad file, std::runtime_error if the shot fails.
+Envelope BuildEnvelope(const FireParams& fire, const GunParams& gun, const std::string& key_prefix = "fire");
+
+/// Capturability of a target state (world) for a shooter under the configured test.
+bool Capturable(const EnvelopeModel& env, const std::string& test, const ShooterFrameW& s, const Vec3& p_W,
+                const Vec3& v_W);
+
+/// scorer: envelope.
+class EnvelopeScorer final : public ShotScorer {
+ public:
+  EnvelopeScorer(std::shared_ptr<const EnvelopeModel> env, double window) : env_(std::move(env)), window_(window) {}
+  std::string name() const override { return "envelope"; }
+  double window() const override { return window_; }
+  ShotVerdict Score(const ShotRecord& shot) override;
+
+ private:
+  std::shared_ptr<const EnvelopeModel> env_;
+  double window_;
+};
+
+/// Application hook for other scorers (e.g. "full_net"): factory(envelope, scorer params).
+using ShotScorerFactory = std::function<std::unique_ptr<ShotScorer>(const Envelope&, const ScorerParams&)>;
+void RegisterShotScorer(const std::string& kind, ShotScorerFactory f);
+/// The configured scorer; throws ConfigError naming scorer.kind when it is not available.
+std::unique_ptr<ShotScorer> MakeShotScorer(const ScorerParams& p, const Envelope& env, const std::string& key_prefix = "scorer");
+
+}  // namespace netcatch::pursuit

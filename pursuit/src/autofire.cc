@@ -1,0 +1,142 @@
+// Auto-fire geometry, the envelope build and the envelope scorer; see autofire.h.
+#include "netcatch/pursuit/autofire.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+#include "netcatch/net/net_shot.h"
+
+namespace netcatch::pursuit {
+
+namespace {
+Vec3 V(const Vec3d& a) { return {a[0], a[1], a[2]}; }
+Vec3 GunAxisBody(const GunParams& g) {
+  const double a = g.pitch_deg * M_PI / 180;
+  return {std::cos(a), 0, -std::sin(a)};
+}
+Mat3 FrameFromAxis(const Vec3& axis) {
+  LaunchParams l;
+  l.direction = {axis.x(), axis.y(), axis.z()};
+  return ShooterFrame(l);
+}
+}  // namespace
+
+ShooterFrameW ShooterAt(const VehicleSnapshot& b, const GunParams& gun) {
+  ShooterFrameW s;
+  s.muzzle_W = b.p_W + b.R_WB * V(gun.muzzle_offset);
+  s.R_WS = FrameFromAxis(b.R_WB * GunAxisBody(gun));
+  s.v_W = b.v_W;
+  return s;
+}
+
+void ToShooter(const ShooterFrameW& s, const Vec3& p_W, const Vec3& v_W, Vec3& p_S, Vec3& v_S) {
+  p_S = s.R_WS.transpose() * (p_W - s.muzzle_W);
+  v_S = s.R_WS.transpose() * (v_W - s.v_W);
+}
+
+bool Capturable(const EnvelopeModel& env, const std::string& test, const ShooterFrameW& s, const Vec3& p_W,
+                const Vec3& v_W) {
+  Vec3 p, v;
+  ToShooter(s, p_W, v_W, p, v);
+  if (test == "static") return env.CapturableStatic(p);
+  return env.CaptureTimeOfFlight(p, v) >= 0;
+}
+
+std::string ShotVerdict::Name(Kind k) {
+  switch (k) {
+    case Kind::kCaptured: return "captured";
+    case Kind::kGrazed: return "grazed";
+    case Kind::kMissed: return "missed";
+  }
+  return "?";
+}
+
+Envelope BuildEnvelope(const FireParams& fire, const GunParams& gun, const std::string& prefix) {
+  namespace fs = std::filesystem;
+  const auto t0 = std::chrono::steady_clock::now();
+  fs::path path = fire.net_scenario;
+  if (path.is_relative() && !fs::exists(path)) path = fs::path(DataDir()) / path;
+  const std::string key = JoinKey(prefix, "net_scenario");
+  if (!fs::exists(path)) throw ConfigError(key, "'" + fire.net_scenario + "'", "must be an existing net-shot YAML file");
+  NetShotConfig cfg;
+  try {
+    cfg = LoadConfig<NetShotConfig>(path.string(), {});
+  } catch (const ConfigError& e) {
+    throw ConfigError(key, "'" + fire.net_scenario + "'", std::string("must be a valid net-shot config: ") + e.what());
+  }
+  // Launch along the gun axis of a level pursuer heading +x, from the origin, shooter at rest.
+  const Vec3 axis = GunAxisBody(gun);
+  cfg.launch.muzzle_position = {0, 0, 0};
+  cfg.launch.direction = {axis.x(), axis.y(), axis.z()};
+  cfg.launch.shooter_velocity = {0, 0, 0};
+  cfg.output.nodes = false;
+  const NetShotResult shot = SimulateNet(cfg);
+  if (!shot.status.ok())
+    throw std::runtime_error("envelope net shot ended with status " + shot.status.name() + ": " + shot.status.message);
+  Envelope e;
+  EnvelopeParams ep;
+  ep.open_fraction = fire.open_fraction;
+  e.model = std::make_shared<const EnvelopeModel>(CornerTrackFromShot(shot, cfg.launch), ep);
+  e.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  e.net_scenario = path.string();
+  return e;
+}
+
+ShotVerdict EnvelopeScorer::Score(const ShotRecord& shot) {
+  ShotVerdict v;
+  v.scorer = "envelope";
+  if (shot.target.empty()) {
+    v.detail = "no target state";
+    return v;
+  }
+  Vec3 p, vel;
+  ToShooter(shot.frame, shot.target.front().p, shot.target.front().v, p, vel);
+  const double tof = env_->CaptureTimeOfFlight(p, vel);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "true target at fire time in S: [%.2f, %.2f, %.2f] m, rel. velocity [%.2f, %.2f, %.2f] m/s",
+                p.x(), p.y(), p.z(), vel.x(), vel.y(), vel.z());
+  v.detail = buf;
+  if (tof >= 0) {
+    v.kind = ShotVerdict::Kind::kCaptured;
+    v.t_contact = shot.t_fire + tof;
+  }
+  return v;
+}
+
+namespace {
+std::mutex& RegistryMutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<std::string, ShotScorerFactory>& Registry() {
+  static std::map<std::string, ShotScorerFactory> r;
+  return r;
+}
+}  // namespace
+
+void RegisterShotScorer(const std::string& kind, ShotScorerFactory f) {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  Registry()[kind] = std::move(f);
+}
+
+std::unique_ptr<ShotScorer> MakeShotScorer(const ScorerParams& p, const Envelope& env, const std::string& prefix) {
+  const double window = p.window > 0 ? p.window : env.model->t_close();
+  if (p.kind == "envelope") return std::make_unique<EnvelopeScorer>(env.model, window);
+  ShotScorerFactory f;
+  {
+    std::lock_guard<std::mutex> lock(RegistryMutex());
+    auto it = Registry().find(p.kind);
+    if (it != Registry().end()) f = it->second;
+  }
+  if (!f)
+    throw ConfigError(JoinKey(prefix, "kind"), "'" + p.kind + "'",
+                      "is not available in this build (the full-net + contact scorer is registered by the integrator "
+                      "with RegisterShotScorer); use envelope");
+  return f(env, p);
+}
+
+}  // namespace netcatch::pursuit

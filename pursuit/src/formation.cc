@@ -1,0 +1,45 @@
+// Uniform circular formation and separation safety; see formation.h.
+#include "netcatch/pursuit/formation.h"
+
+#include <cmath>
+
+namespace netcatch::pursuit {
+
+void FormationParams::Check(const std::string& prefix) const {
+  if (!(safety_distance > min_separation))
+    throw ConfigError(JoinKey(prefix, "safety_distance"), FormatValue(safety_distance),
+                      "must be > formation.min_separation (" + FormatValue(min_separation) + " m)");
+}
+
+Formation::Formation(const FormationParams& p, int n, double gun_pitch) : p_(p), n_(n) {
+  h_ = p.height_offset.is_auto ? p.radius * std::tan(gun_pitch) : p.height_offset.value;
+}
+
+Vec3 Formation::Offset(int i, double t, double widen) const {
+  const double phi = (p_.phase_deg + p_.spin_rate_deg * t) * M_PI / 180 + 2 * M_PI * i / n_;
+  const double rho = p_.radius * widen;
+  return {rho * std::cos(phi), rho * std::sin(phi), h_ * widen};
+}
+
+double Formation::YawTowards(const Vec3& p, const Vec3& pt) { return std::atan2(pt.y() - p.y(), pt.x() - p.x()); }
+
+Vec3 Formation::Safety(int i, const std::vector<Vec3>& p, const std::vector<Vec3>& v) const {
+  Vec3 a = Vec3::Zero();
+  const double ds = p_.safety_distance, dm = p_.min_separation;
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    if (static_cast<int>(j) == i) continue;
+    const Vec3 r = p[i] - p[j];
+    const double d = r.norm();
+    if (d >= ds || d < 1e-9) continue;
+    const Vec3 n = r / d;
+    // Repulsion rising from 0 at d_s; it grows like 1/(d - d_min) near the limit.
+    const double x = (ds - d) / (ds - dm);
+    const double gap = std::max(d - dm, 0.05 * (ds - dm));
+    a += p_.safety_gain * x * (ds - dm) / gap * n;
+    const double closing = -(v[i] - v[j]).dot(n);  // > 0 when approaching
+    if (closing > 0) a += p_.safety_damping * closing * n;
+  }
+  return a;
+}
+
+}  // namespace netcatch::pursuit
