@@ -37,6 +37,7 @@ set(NETCATCH_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_subdirectory(core)
 add_subdirectory(net)
+add_subdirectory(pursuit)
 add_subdirectory(apps)
 if(NETCATCH_BUILD_PYTHON)
   add_subdirectory(bindings)

@@ -136,6 +136,16 @@ py::object PyDictWriter::ToPython(const AutoDouble& v) {
   return py::float_(v.value);
 }
 
+py::object PyDictWriter::ToPython(const IntLists& v) {
+  py::list l;
+  for (const auto& row : v) {
+    py::list r;
+    for (int x : row) r.append(py::int_(x));
+    l.append(r);
+  }
+  return l;
+}
+
 py::object JsonToPython(const nlohmann::json& j) {
   switch (j.type()) {
     case nlohmann::json::value_t::null:

@@ -63,6 +63,7 @@ class PyDictWriter {
   static py::object ToPython(const std::string& v) { return py::str(v); }
   static py::object ToPython(const Vec3d& v);
   static py::object ToPython(const AutoDouble& v);
+  static py::object ToPython(const IntLists& v);
 
  private:
   py::dict& out_;

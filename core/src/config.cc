@@ -44,6 +44,20 @@ std::string FormatValue(const Vec3d& v) {
   return s;
 }
 std::string FormatValue(const AutoDouble& v) { return v.is_auto ? "auto" : FormatValue(v.value); }
+std::string FormatValue(const IntLists& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) s += ", ";
+    s += "[";
+    for (std::size_t j = 0; j < v[i].size(); ++j) {
+      if (j) s += ", ";
+      s += std::to_string(v[i][j]);
+    }
+    s += "]";
+  }
+  s += "]";
+  return s;
+}
 
 YAML::Node ToNode(double v) { return YAML::Node(FormatValue(v)); }
 YAML::Node ToNode(int v) { return YAML::Node(v); }
@@ -57,6 +71,17 @@ YAML::Node ToNode(const Vec3d& v) {
   return n;
 }
 YAML::Node ToNode(const AutoDouble& v) { return YAML::Node(FormatValue(v)); }
+YAML::Node ToNode(const IntLists& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (const auto& row : v) {
+    YAML::Node r(YAML::NodeType::Sequence);
+    for (int x : row) r.push_back(x);
+    r.SetStyle(YAML::EmitterStyle::Flow);
+    n.push_back(r);
+  }
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
 
 namespace {
 std::string WithUnit(const std::string& what, const Field& f) {
@@ -119,6 +144,18 @@ void CheckField(const std::string& key, const Vec3d& v, const Field& f) {
 
 void CheckField(const std::string& key, const AutoDouble& v, const Field& f) {
   if (!v.is_auto) CheckField(key, v.value, f);
+}
+
+void CheckField(const std::string& key, const IntLists& v, const Field& f) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int x : v[i]) {
+      try {
+        CheckField(key, x, f);
+      } catch (const ConfigError& e) {
+        throw ConfigError(key, FormatValue(v), "entry " + std::to_string(x) + " of list " + std::to_string(i) + ": " +
+                                                   e.expected());
+      }
+    }
 }
 
 std::string YamlReader::Dump(const YAML::Node& n) {
@@ -185,6 +222,28 @@ void Parse(const std::string& key, const YAML::Node& n, AutoDouble& out, const F
   double d = 0;
   if (!ScalarToDouble(n, d)) throw ConfigError(key, YamlReader::Dump(n), WithUnit("must be a number or 'auto'", f));
   out = AutoDouble::Of(d);
+}
+
+void Parse(const std::string& key, const YAML::Node& n, IntLists& out, const Field& f) {
+  const std::string expected = "must be a list of integer lists, e.g. [[1, 3], [0, 2]]";
+  if (n.IsNull()) { out.clear(); return; }
+  if (!n.IsSequence()) throw ConfigError(key, YamlReader::Dump(n), expected);
+  IntLists v;
+  for (const auto& row : n) {
+    if (!row.IsSequence()) throw ConfigError(key, YamlReader::Dump(n), expected);
+    std::vector<int> r;
+    for (const auto& x : row) {
+      int i = 0;
+      try {
+        Parse(key, x, i, f);
+      } catch (const ConfigError&) {
+        throw ConfigError(key, YamlReader::Dump(n), expected);
+      }
+      r.push_back(i);
+    }
+    v.push_back(std::move(r));
+  }
+  out = std::move(v);
 }
 
 void YamlReader::RejectUnknown() const {

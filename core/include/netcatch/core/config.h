@@ -29,6 +29,8 @@
 namespace netcatch {
 
 using Vec3d = std::array<double, 3>;
+/// A list of integer lists, e.g. a graph's adjacency list: [[1, 3], [0, 2], []].
+using IntLists = std::vector<std::vector<int>>;
 
 /// Bad user input: names the key path (dotted), the value given and what was expected.
 class ConfigError : public std::runtime_error {
@@ -82,6 +84,7 @@ std::string FormatValue(std::uint64_t v);
 std::string FormatValue(const std::string& v);
 std::string FormatValue(const Vec3d& v);
 std::string FormatValue(const AutoDouble& v);
+std::string FormatValue(const IntLists& v);
 
 /// A value as a YAML node (numbers in shortest round-trip form).
 YAML::Node ToNode(double v);
@@ -91,6 +94,7 @@ YAML::Node ToNode(std::uint64_t v);
 YAML::Node ToNode(const std::string& v);
 YAML::Node ToNode(const Vec3d& v);
 YAML::Node ToNode(const AutoDouble& v);
+YAML::Node ToNode(const IntLists& v);
 
 /// Checks the field's constraint; throws ConfigError on violation.
 void CheckField(const std::string& key, double v, const Field& f);
@@ -98,6 +102,8 @@ void CheckField(const std::string& key, int v, const Field& f);
 void CheckField(const std::string& key, const std::string& v, const Field& f);
 void CheckField(const std::string& key, const Vec3d& v, const Field& f);
 void CheckField(const std::string& key, const AutoDouble& v, const Field& f);
+/// IntLists: NonNegative() / AtLeast(n) / Range(lo, hi) apply to every element.
+void CheckField(const std::string& key, const IntLists& v, const Field& f);
 inline void CheckField(const std::string&, bool, const Field&) {}
 inline void CheckField(const std::string&, std::uint64_t, const Field&) {}
 
@@ -109,6 +115,7 @@ void Parse(const std::string& key, const YAML::Node& n, std::uint64_t& out, cons
 void Parse(const std::string& key, const YAML::Node& n, std::string& out, const Field& f);
 void Parse(const std::string& key, const YAML::Node& n, Vec3d& out, const Field& f);
 void Parse(const std::string& key, const YAML::Node& n, AutoDouble& out, const Field& f);
+void Parse(const std::string& key, const YAML::Node& n, IntLists& out, const Field& f);
 
 /// Reads a YAML map into a schema struct. Keys absent from the map keep their defaults; keys the
 /// schema does not know are rejected.
