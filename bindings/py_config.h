@@ -73,6 +73,7 @@ class PyDictWriter {
     for (const auto& x : v) l.append(py::str(x));
     return l;
   }
+  static py::object ToPython(const IntLists& v);
 
  private:
   py::dict& out_;

@@ -8,6 +8,10 @@ add_library(netcatch_pursuit
   src/formation.cc
   src/gimbal.cc
   src/target_motion.cc
+  src/sensing.cc
+  src/comms.cc
+  src/estimators.cc
+  src/stream.cc
 )
 add_library(netcatch::pursuit ALIAS netcatch_pursuit)
 set_target_properties(netcatch_pursuit PROPERTIES EXPORT_NAME pursuit OUTPUT_NAME netcatch_pursuit)

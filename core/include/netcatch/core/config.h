@@ -29,6 +29,8 @@
 namespace netcatch {
 
 using Vec3d = std::array<double, 3>;
+/// A list of integer lists, e.g. a graph's adjacency list: [[1, 3], [0, 2], []].
+using IntLists = std::vector<std::vector<int>>;
 
 /// Bad user input: names the key path (dotted), the value given and what was expected.
 class ConfigError : public std::runtime_error {
@@ -84,6 +86,7 @@ std::string FormatValue(const Vec3d& v);
 std::string FormatValue(const AutoDouble& v);
 std::string FormatValue(const std::vector<double>& v);
 std::string FormatValue(const std::vector<std::string>& v);
+std::string FormatValue(const IntLists& v);
 
 /// A value as a YAML node (numbers in shortest round-trip form).
 YAML::Node ToNode(double v);
@@ -95,6 +98,7 @@ YAML::Node ToNode(const Vec3d& v);
 YAML::Node ToNode(const AutoDouble& v);
 YAML::Node ToNode(const std::vector<double>& v);
 YAML::Node ToNode(const std::vector<std::string>& v);
+YAML::Node ToNode(const IntLists& v);
 
 /// Checks the field's constraint; throws ConfigError on violation.
 void CheckField(const std::string& key, double v, const Field& f);
@@ -102,6 +106,8 @@ void CheckField(const std::string& key, int v, const Field& f);
 void CheckField(const std::string& key, const std::string& v, const Field& f);
 void CheckField(const std::string& key, const Vec3d& v, const Field& f);
 void CheckField(const std::string& key, const AutoDouble& v, const Field& f);
+/// IntLists: NonNegative() / AtLeast(n) / Range(lo, hi) apply to every element.
+void CheckField(const std::string& key, const IntLists& v, const Field& f);
 inline void CheckField(const std::string&, bool, const Field&) {}
 inline void CheckField(const std::string&, std::uint64_t, const Field&) {}
 /// Lists: every element checked against the field's bound (numbers) or choices (words).
@@ -119,6 +125,7 @@ void Parse(const std::string& key, const YAML::Node& n, AutoDouble& out, const F
 /// A YAML list of numbers / of strings (an empty list is allowed).
 void Parse(const std::string& key, const YAML::Node& n, std::vector<double>& out, const Field& f);
 void Parse(const std::string& key, const YAML::Node& n, std::vector<std::string>& out, const Field& f);
+void Parse(const std::string& key, const YAML::Node& n, IntLists& out, const Field& f);
 
 /// Reads a YAML map into a schema struct. Keys absent from the map keep their defaults; keys the
 /// schema does not know are rejected.
