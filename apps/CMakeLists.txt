@@ -2,6 +2,10 @@
 add_executable(netcatch main.cc net_command.cc bench_net.cc)
 find_package(CLI11 REQUIRED)
 target_link_libraries(netcatch PRIVATE netcatch_net CLI11::CLI11 netcatch_warnings)
+# The pursuit loop: `netcatch run`, `netcatch batch`, `netcatch bench pursuit`.
+target_sources(netcatch PRIVATE pursuit_command.cc)
+target_link_libraries(netcatch PRIVATE netcatch_pursuit)
+target_compile_definitions(netcatch PRIVATE NETCATCH_APPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 install(TARGETS netcatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The generator of the shipped vehicle meshes (data/meshes/*.obj): netcatch_make_meshes data/meshes

@@ -25,4 +25,36 @@ struct BenchNetArgs {
 };
 int RunBenchNet(const BenchNetArgs& a);
 
+// `netcatch run`: one closed-loop pursuit trial (pursuit_command.cc).
+struct RunCommandArgs {
+  std::string scenario;                // name in data/scenarios or a path; empty = pursuit_default
+  std::vector<std::string> overrides;  // key.path=value
+  std::string out;                     // empty = out/<scenario name>
+  long long seed = -1;                 // -1 = the scenario's seed
+  bool quiet = false;
+  bool no_plots = false;
+};
+int RunPursuitCommand(const RunCommandArgs& a);
+
+// `netcatch batch`: seeded Monte Carlo trials in parallel (pursuit_command.cc).
+struct BatchCommandArgs {
+  std::string scenario;
+  std::vector<std::string> overrides;
+  std::string out;       // empty = out/<scenario name>_batch
+  int trials = 100;
+  int jobs = 1;
+  long long seed = -1;   // base seed; trial i uses base + i
+  bool quiet = false;
+};
+int RunBatchCommand(const BatchCommandArgs& a);
+
+// `netcatch bench pursuit`: real-time factor of paper_sim and the paper_field batch time.
+struct BenchPursuitArgs {
+  std::string json;
+  bool quick = false;    // fewer repeats, a 10-trial batch (smoke test)
+  int trials = 100;
+  int jobs = 2;
+};
+int RunBenchPursuit(const BenchPursuitArgs& a);
+
 }  // namespace netcatch::apps

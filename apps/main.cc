@@ -2,6 +2,9 @@
 //
 //   netcatch net [CONFIG.yaml] [--set key=value ...] [--out DIR]   one full-net shot
 //   netcatch bench net [--json FILE] [--quick]                      integrator benchmark
+//   netcatch run [SCENARIO] [--seed N] [--set k=v ...] [--out DIR]   one closed-loop pursuit trial
+//   netcatch batch [SCENARIO] --trials N [--jobs J] [--out DIR]      Monte Carlo pursuit trials
+//   netcatch bench pursuit [--json FILE]                             pursuit-loop speed
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -30,6 +33,32 @@ int main(int argc, char** argv) {
   cbnet->add_option("--only", bnet.only, "run only these method labels");
   cbnet->add_option("--scenario", bnet.scenario, "scenario name in data/scenarios or a path (default net_air)");
 
+  netcatch::apps::RunCommandArgs run;
+  auto* crun = app.add_subcommand("run", "one closed-loop pursuit trial (pursuers, target, estimation, auto-fire)");
+  crun->add_option("scenario", run.scenario, "scenario name in data/scenarios or a path (default: pursuit_default)");
+  crun->add_option("--set", run.overrides, "override a config key: key.path=value (repeatable)")->allow_extra_args(false);
+  crun->add_option("--out", run.out, "output folder (default: out/<scenario name>)");
+  crun->add_option("--seed", run.seed, "run seed (default: the scenario's seed)");
+  crun->add_flag("--quiet", run.quiet, "print only errors");
+  crun->add_flag("--no-plots", run.no_plots, "do not make the PNG plots");
+
+  netcatch::apps::BatchCommandArgs batch;
+  auto* cbatch = app.add_subcommand("batch", "seeded Monte Carlo pursuit trials in parallel");
+  cbatch->add_option("scenario", batch.scenario, "scenario name in data/scenarios or a path (default: pursuit_default)");
+  cbatch->add_option("--set", batch.overrides, "override a config key: key.path=value (repeatable)")->allow_extra_args(false);
+  cbatch->add_option("--out", batch.out, "output folder (default: out/<scenario name>_batch)");
+  cbatch->add_option("--trials", batch.trials, "number of trials")->check(CLI::PositiveNumber);
+  cbatch->add_option("--jobs", batch.jobs, "parallel threads")->check(CLI::PositiveNumber);
+  cbatch->add_option("--seed", batch.seed, "base seed: trial i uses seed + i (default: the scenario's seed)");
+  cbatch->add_flag("--quiet", batch.quiet, "print only errors");
+
+  netcatch::apps::BenchPursuitArgs bpur;
+  auto* cbpur = cbench->add_subcommand("pursuit", "real-time factor of paper_sim; paper_field batch time");
+  cbpur->add_option("--json", bpur.json, "also write the figures to this JSON file");
+  cbpur->add_flag("--quick", bpur.quick, "short run (smoke test)");
+  cbpur->add_option("--trials", bpur.trials, "paper_field batch trials")->check(CLI::PositiveNumber);
+  cbpur->add_option("--jobs", bpur.jobs, "paper_field batch threads")->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -39,6 +68,9 @@ int main(int argc, char** argv) {
   try {
     if (cnet->parsed()) return netcatch::apps::RunNetCommand(net);
     if (cbnet->parsed()) return netcatch::apps::RunBenchNet(bnet);
+    if (crun->parsed()) return netcatch::apps::RunPursuitCommand(run);
+    if (cbatch->parsed()) return netcatch::apps::RunBatchCommand(batch);
+    if (cbpur->parsed()) return netcatch::apps::RunBenchPursuit(bpur);
   } catch (const std::exception& e) {
     std::cerr << "netcatch: internal error: " << e.what() << "\n";
     return 1;

@@ -8,6 +8,11 @@ add_library(netcatch_pursuit
   src/formation.cc
   src/gimbal.cc
   src/target_motion.cc
+  src/modes.cc
+  src/autofire.cc
+  src/scenario.cc
+  src/runner.cc
+  src/run_output.cc
   src/sensing.cc
   src/comms.cc
   src/estimators.cc

@@ -39,7 +39,36 @@ Vec3 Formation::Safety(int i, const std::vector<Vec3>& p, const std::vector<Vec3
     const double closing = -(v[i] - v[j]).dot(n);  // > 0 when approaching
     if (closing > 0) a += p_.safety_damping * closing * n;
   }
+  // Braking: a pair closing at speed c with gap d - d_min needs a relative deceleration
+  // c^2 / (2 (d - d_min)); each of the two takes half. Acts at any distance where it exceeds
+  // a tenth of the braking budget, so fast approaches start braking early enough.
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    if (static_cast<int>(j) == i) continue;
+    const Vec3 r = p[i] - p[j];
+    const double d = r.norm();
+    if (d < 1e-9) continue;
+    const Vec3 n = r / d;
+    const double closing = -(v[i] - v[j]).dot(n);
+    if (closing <= 0) continue;
+    const double need = closing * closing / (2 * std::max(d - dm - p_.braking_margin, 0.05));
+    if (need > 0.1 * p_.braking_accel) a += 0.5 * need * n;
+  }
   return a;
+}
+
+Vec3 Formation::Guard(int i, const Vec3& u_in, const std::vector<Vec3>& p) const {
+  Vec3 u = u_in;
+  const double ds = p_.safety_distance, dm = p_.min_separation;
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    if (static_cast<int>(j) == i) continue;
+    const Vec3 r = p[i] - p[j];
+    const double d = r.norm();
+    if (d >= ds || d < 1e-9) continue;
+    const Vec3 n = r / d;  // away from j
+    const double towards = -u.dot(n);
+    if (towards > 0) u += std::min(1.0, 2 * (ds - d) / (ds - dm)) * towards * n;
+  }
+  return u;
 }
 
 }  // namespace netcatch::pursuit

@@ -86,7 +86,10 @@ class PointMassMotion : public TargetMotion {
     Vec3 a = Vec3::Zero();
     Vec3 r = s_.p - c;
     const double h = std::hypot(r.x(), r.y());
-    if (h > p_.bound_radius) a.head<2>() -= 2 * p_.a_max * r.head<2>() / h;  // saturates a_max: turn back
+    // Turn back before the bound: from one turning radius v^2 / a_max inside it while flying outwards.
+    const double turn = s_.v.head<2>().squaredNorm() / p_.a_max;
+    const bool outwards = h > 1e-9 && s_.v.head<2>().dot(r.head<2>()) > 0;
+    if (h > p_.bound_radius || (outwards && h > p_.bound_radius - turn)) a.head<2>() -= 2 * p_.a_max * r.head<2>() / h;
     const double dz = r.z();
     a.z() = -std::clamp(dz / p_.altitude_band, -1.0, 1.0) * p_.a_max * 0.5 - 0.5 * s_.v.z();
     return a;

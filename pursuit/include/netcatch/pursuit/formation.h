@@ -8,7 +8,12 @@
 // Yaw: towards the estimated target.
 // Safety: for every other pursuer j closer than `safety_distance`, a repulsive acceleration
 //   a_i += k (d_s - d) / (d_s - d_min) n_ji  -  c (relative velocity along n_ji, if closing) n_ji
-// is added to the MPC output; it grows without bound as d -> d_min.
+// plus a braking term for fast approaches, c^2 / (2 (d - d_min - margin)) / 2 along n_ji for a
+// pair closing at speed c (each pursuer takes half of the needed relative deceleration),
+// is added to the MPC output; the repulsion grows without bound as d -> d_min. Before it is added, the part
+// of the MPC's acceleration that points towards such a neighbour is removed (faded in with the
+// same x = (d_s - d)/(d_s - d_min), in full from x = 1/2), so the tracking term can never push
+// two pursuers together against the safety term (Guard()).
 #pragma once
 
 #include <vector>
@@ -29,6 +34,8 @@ struct FormationParams {
   double safety_gain = 6.0;         // m/s^2, repulsion at the safety distance scale
   double safety_damping = 2.0;      // 1/s, damping of closing relative velocity inside the safety distance
   double min_altitude = 2.0;        // m, slots are never placed below this height (world z)
+  double braking_accel = 5.0;       // m/s^2, deceleration a pursuer can spare for collision braking
+  double braking_margin = 0.5;      // m, braking aims to stop this far outside min_separation
 
   template <class V>
   void Visit(V& v) {
@@ -42,6 +49,8 @@ struct FormationParams {
     v("safety_gain", safety_gain, Field{"m/s^2", "repulsion gain"}.NonNegative());
     v("safety_damping", safety_damping, Field{"1/s", "closing-velocity damping"}.NonNegative());
     v("min_altitude", min_altitude, Field{"m", "lowest slot height"});
+    v("braking_accel", braking_accel, Field{"m/s^2", "deceleration budget for collision braking"}.Positive());
+    v("braking_margin", braking_margin, Field{"m", "braking stops this far outside min_separation"}.NonNegative());
   }
   void Check(const std::string& prefix) const;
 };
@@ -56,6 +65,8 @@ class Formation {
   static double YawTowards(const Vec3& p_W, const Vec3& p_T);
   /// Safety acceleration of pursuer i (m/s^2, world) from the others' positions/velocities.
   Vec3 Safety(int i, const std::vector<Vec3>& p, const std::vector<Vec3>& v) const;
+  /// The MPC acceleration u of pursuer i with its components towards close neighbours removed.
+  Vec3 Guard(int i, const Vec3& u, const std::vector<Vec3>& p) const;
   const FormationParams& params() const { return p_; }
 
  private:

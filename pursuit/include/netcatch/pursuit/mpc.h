@@ -25,7 +25,11 @@ struct MpcParams {
   int horizon = 20;               // K, steps
   double dt = 0.1;                // s, MPC step (prediction grid)
   Vec3d q{1.0, 1.0, 1.0};         // position weights, diag(Q) (1/m^2)
-  Vec3d r{0.5, 0.5, 0.5};         // input weights, diag(R) (s^4/m^2)
+  Vec3d r{0.1, 0.1, 0.1};         // input weights, diag(R) (s^4/m^2); 0.1 tracks a 3 m/s circle to ~0.9 m (paper_sim)
+  double max_position_error = 6.0; // m, reference governor of the runner: the expected position is
+                                   // pulled to within this distance of the pursuer, keeping the
+                                   // unconstrained MPC inside its linear range (tilt-limited
+                                   // accelerations otherwise overshoot far slots by metres)
 
   template <class V>
   void Visit(V& v) {
@@ -33,6 +37,7 @@ struct MpcParams {
     v("dt", dt, Field{"s", "MPC prediction step"}.Positive());
     v("q", q, Field{"1/m^2", "position weights diag(Q)"});
     v("r", r, Field{"s^4/m^2", "acceleration weights diag(R)"});
+    v("max_position_error", max_position_error, Field{"m", "reference governor: largest position error fed to the MPC"}.Positive());
   }
   void Check(const std::string& prefix) const;
 };

@@ -1,0 +1,206 @@
+// `netcatch run`, `netcatch batch`, `netcatch bench pursuit`: the closed pursuit loop from the
+// command line. The loop itself lives in pursuit/ (runner.h) so Python runs the same code.
+// Exit codes as `netcatch net`: 0 complete, 2 bad input (key named, nothing written), 3 a run ended
+// with a non-complete status (outputs written), 1 internal error.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "netcatch/core/output.h"
+#include "netcatch/pursuit/runner.h"
+
+#ifndef NETCATCH_APPS_DIR
+#define NETCATCH_APPS_DIR "apps"
+#endif
+
+namespace netcatch::apps {
+namespace fs = std::filesystem;
+using namespace netcatch::pursuit;
+
+namespace {
+
+// Loads the scenario, applies --seed; ConfigError propagates.
+LoadedScenario Load(const std::string& scenario, const std::vector<std::string>& overrides, long long seed) {
+  std::vector<std::string> ov = overrides;
+  if (seed >= 0) ov.push_back("seed=" + std::to_string(seed));
+  LoadedScenario l = LoadPursuitScenario(scenario, ov);
+  // A missing scenario file is reported by LoadYamlWithIncludes as a ConfigError already.
+  return l;
+}
+
+bool CheckOut(const std::string& out, const char* cmd) {
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    std::cerr << "netcatch " << cmd << ": config error: --out: '" << out << "' exists and is not a folder\n";
+    return false;
+  }
+  return true;
+}
+
+std::string PlotScript() {
+  const fs::path src = fs::path(NETCATCH_APPS_DIR) / "plot_pursuit.py";
+  return fs::exists(src) ? src.string() : std::string();
+}
+
+// Runs apps/plot_pursuit.py when python3 with matplotlib is available; says so otherwise.
+void MakePlots(const std::string& out, bool quiet) {
+  const std::string script = PlotScript();
+  if (script.empty()) {
+    if (!quiet) std::cout << "  plots: skipped (apps/plot_pursuit.py not found)\n";
+    return;
+  }
+  if (std::system("python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0) {
+    if (!quiet) std::cout << "  plots: skipped (python3 with numpy + matplotlib not available)\n";
+    return;
+  }
+  const std::string cmd = "python3 '" + script + "' '" + out + "' >/dev/null";
+  const int rc = std::system(cmd.c_str());
+  if (!quiet) std::cout << (rc == 0 ? "  plots: " + out + "/fig5.png\n" : "  plots: plot_pursuit.py failed\n");
+}
+
+}  // namespace
+
+int RunPursuitCommand(const RunCommandArgs& a) {
+  LoadedScenario l;
+  PursuitResult r;
+  std::shared_ptr<const Envelope> env;
+  try {
+    l = Load(a.scenario, a.overrides, a.seed);
+    env = std::make_shared<const Envelope>(BuildEnvelope(l.cfg.fire, l.cfg.gun));
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch run: config error: " << e.what() << "\n";
+    return 2;
+  }
+  const std::string out = a.out.empty() ? (fs::path("out") / fs::path(l.path).stem()).string() : a.out;
+  if (!CheckOut(out, "run")) return 2;
+  if (!a.quiet) {
+    double lo, hi;
+    CaptureRangeOnAxis(*env->model, lo, hi);
+    std::cout << "netcatch run: " << l.path << " (seed " << l.cfg.seed << ")\n";
+    std::printf("  envelope: %s, built in %.2f s; net open %.3f-%.3f s; capturable on the gun axis %.2f-%.2f m\n",
+                env->net_scenario.c_str(), env->build_seconds, env->model->t_open(), env->model->t_close(), lo, hi);
+    std::cout << std::flush;
+  }
+  try {
+    RunOptions o;
+    o.envelope = env;
+    o.scenario_dir = l.dir;
+    r = RunPursuit(l.cfg, o);
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch run: config error: " << e.what() << "\n";
+    return 2;
+  }
+  PursuitScenario cfg = l.cfg;
+  WritePursuitRun(out, cfg, r);
+  if (!a.quiet) {
+    std::printf("  status: %s at t = %.2f s%s%s\n", r.status.name().c_str(), r.status.t_reached,
+                r.status.message.empty() ? "" : " — ", r.status.message.c_str());
+    std::printf("  shots fired: %d; verdict: %s (scorer %s%s)", r.shots, r.verdict.c_str(), r.scorer.c_str(),
+                r.scorer == "envelope" ? ": the envelope's opinion, not the full-net physics" : "");
+    if (r.t_capture >= 0) std::printf("; capture at t = %.2f s", r.t_capture);
+    std::printf("\n  mean position error per pursuer (m):");
+    for (double e : r.mean_position_error) std::printf(" %.3f", e);
+    std::printf("\n  min separation %.2f m; true target capturable by someone %.0f %% of the time\n", r.min_separation,
+                100 * r.capturable_fraction);
+    std::printf("  %.1f s simulated in %.3f s wall (%.0fx real time)\n", r.sim_seconds, r.wall_seconds,
+                r.wall_seconds > 0 ? r.sim_seconds / r.wall_seconds : 0);
+    std::printf("  outputs: %s/{config.resolved.yaml, seed.txt, pursuers/target/estimates/inputs/messages.csv, events.csv, log.npz, summary.json}\n",
+                out.c_str());
+  }
+  if (cfg.output.plots && !a.no_plots) MakePlots(out, a.quiet);
+  return r.status.ok() ? 0 : 3;
+}
+
+int RunBatchCommand(const BatchCommandArgs& a) {
+  LoadedScenario l;
+  try {
+    l = Load(a.scenario, a.overrides, a.seed);
+    // Build-time errors (missing waypoint file, unavailable scorer) are input errors too: try one
+    // trial's construction before any output exists.
+    std::vector<std::string> ov = a.overrides;
+    PursuitScenario probe = l.cfg;
+    probe.duration = 1.0 / probe.rates.control_hz;
+    RunOptions o;
+    o.log = false;
+    o.scenario_dir = l.dir;
+    o.envelope = std::make_shared<const Envelope>(BuildEnvelope(probe.fire, probe.gun));
+    (void)RunPursuit(probe, o);
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch batch: config error: " << e.what() << "\n";
+    return 2;
+  }
+  const std::string out = a.out.empty() ? (fs::path("out") / (fs::path(l.path).stem().string() + "_batch")).string() : a.out;
+  if (!CheckOut(out, "batch")) return 2;
+  const bool tty = isatty(STDERR_FILENO) && !a.quiet;
+  if (!a.quiet) std::cout << "netcatch batch: " << l.path << ", " << a.trials << " trials on " << a.jobs << " threads, seeds "
+                          << l.cfg.seed << ".." << l.cfg.seed + a.trials - 1 << "\n" << std::flush;
+  auto progress = [&](int done, int total) {
+    if (!a.quiet) {
+      const int w = 40, k = done * w / total;
+      std::fprintf(stderr, "%s  trials [%-40s] %d/%d%s", tty ? "\r" : "", std::string(k, '#').c_str(), done, total,
+                   tty ? "" : "\n");
+      if (tty && done == total) std::fprintf(stderr, "\n");
+    }
+  };
+  const BatchResult b = RunBatch(l.cfg, a.trials, a.jobs, l.dir, progress);
+  fs::create_directories(out);
+  WriteText((fs::path(out) / "config.resolved.yaml").string(), ToYaml(l.cfg));
+  WriteText((fs::path(out) / "seed.txt").string(), std::to_string(l.cfg.seed) + "\n");
+  WriteJson((fs::path(out) / "summary.json").string(), BatchJson(b));
+  if (!a.quiet) {
+    std::printf("  capture rate %d/%d = %.1f %% (95 %% Wilson CI %.1f-%.1f %%), scorer %s%s\n", b.captures, b.valid,
+                100 * b.capture_rate, 100 * b.ci_low, 100 * b.ci_high, b.scorer.c_str(),
+                b.scorer == "envelope" ? " (the envelope's opinion, not the full-net physics)" : "");
+    if (b.mean_time_to_capture >= 0) std::printf("  mean time to capture %.2f s", b.mean_time_to_capture);
+    else std::printf("  no capture");
+    std::printf("; mean shots fired %.2f; failed trials %d\n", b.mean_shots, b.failed);
+    std::printf("  wall %.2f s (envelope %.2f s); outputs: %s/summary.json\n", b.wall_seconds, b.envelope_build_seconds,
+                out.c_str());
+  }
+  return b.failed == 0 ? 0 : 3;
+}
+
+int RunBenchPursuit(const BenchPursuitArgs& a) {
+  nlohmann::json j;
+  try {
+    // 1) paper_sim, 30 s, 4 pursuers, no shot (no capture mode), logging on: real-time factor on one core.
+    LoadedScenario sim = LoadPursuitScenario("paper_sim", {"modes.commands=[\"0 surround\"]", "duration=30"});
+    auto env = std::make_shared<const Envelope>(BuildEnvelope(sim.cfg.fire, sim.cfg.gun));
+    const int repeats = a.quick ? 1 : 5;
+    double best = 1e300, sim_s = 0;
+    for (int k = 0; k < repeats; ++k) {
+      RunOptions o;
+      o.envelope = env;
+      o.scenario_dir = sim.dir;
+      const PursuitResult r = RunPursuit(sim.cfg, o);
+      best = std::min(best, r.wall_seconds);
+      sim_s = r.sim_seconds;
+    }
+    std::printf("paper_sim: %.0f s simulated, 4 pursuers, no shot: best of %d %.4f s wall => %.0fx real time "
+                "(goal >= 500x)\n", sim_s, repeats, best, sim_s / best);
+    j["paper_sim"] = {{"sim_seconds", sim_s}, {"wall_seconds", best}, {"real_time_factor", sim_s / best},
+                      {"repeats", repeats}, {"envelope_build_seconds", env->build_seconds}};
+    // 2) paper_field batch.
+    LoadedScenario field = LoadPursuitScenario("paper_field", {});
+    const int trials = a.quick ? 10 : a.trials;
+    const BatchResult b = RunBatch(field.cfg, trials, a.jobs, field.dir);
+    std::printf("paper_field: %d trials on %d threads in %.2f s wall (envelope %.2f s); capture rate %.1f %% "
+                "[%.1f, %.1f] (scorer %s)\n", trials, a.jobs, b.wall_seconds, b.envelope_build_seconds,
+                100 * b.capture_rate, 100 * b.ci_low, 100 * b.ci_high, b.scorer.c_str());
+    j["paper_field_batch"] = {{"trials", trials}, {"jobs", a.jobs}, {"wall_seconds", b.wall_seconds},
+                              {"envelope_build_seconds", b.envelope_build_seconds}, {"capture_rate", b.capture_rate},
+                              {"ci_low", b.ci_low}, {"ci_high", b.ci_high}, {"scorer", b.scorer}};
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch bench pursuit: config error: " << e.what() << "\n";
+    return 2;
+  }
+  if (!a.json.empty()) WriteJson(a.json, j);
+  return 0;
+}
+
+}  // namespace netcatch::apps

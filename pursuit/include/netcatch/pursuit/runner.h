@@ -1,0 +1,120 @@
+// netcatch/pursuit/runner.h — the closed pursuit loop (the `sim` layer shared by the CLI and Python).
+//
+// One run, in fixed steps (rates in scenario.h):
+//   every estimation step: each pursuer's bearing sensor sees the true scene through its gimbal
+//     camera (p_WCam = p_WB + R_WB dp_cam^B); the estimation network steps with all bearings;
+//     the compare estimators (output.compare_estimators) step on the same bearings;
+//   every control step: ground-station commands, mode events, the expected state (estimate +
+//     formation slot, or a hover point), MPC u(0) + the separation safety term -> desired
+//     acceleration and yaw; gimbal PID; envelope test in each shooter frame; armed pursuers fire
+//     after the dwell; shots whose scoring window has passed are scored;
+//   every physics step: SO(3) controller (attitude loop) and RK4 of every pursuer; the target moves.
+// The run ends at `duration`, at the first verdict that ends the trial (fire.after_miss), or with a
+// non-finite state (status non_finite). The ground is z = 0 (pursuers cannot sink below it).
+// Every random draw comes from a named stream of RngStreams(cfg.seed): same config + seed =>
+// identical logs.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "netcatch/core/status.h"
+#include "netcatch/pursuit/comms.h"
+#include "netcatch/pursuit/scenario.h"
+
+namespace netcatch::pursuit {
+
+/// A log table: named columns, row-major doubles.
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<double> data;
+  std::size_t rows() const { return columns.empty() ? 0 : data.size() / columns.size(); }
+  void Row(std::initializer_list<double> v) { data.insert(data.end(), v.begin(), v.end()); }
+  void Row(const std::vector<double>& v) { data.insert(data.end(), v.begin(), v.end()); }
+  std::vector<double> Column(const std::string& name) const;  // throws std::out_of_range
+};
+
+struct RunEvent {
+  double t = 0;
+  int pursuer = -1;   // -1 = not a pursuer's
+  std::string kind;   // command | mode | fire | verdict | separation
+  std::string detail;
+};
+
+struct ShotOutcome {
+  int shooter = 0;
+  double t_fire = 0;         // s
+  double t_verdict = 0;      // s, when the scorer's window ended
+  ShotVerdict verdict;
+  Vec3 p_S_estimate = Vec3::Zero();  // m, the estimate the decision used, in S at fire time
+  Vec3 p_S_true = Vec3::Zero();      // m, the true target in S at fire time
+};
+
+struct PursuitResult {
+  RunStatus status;
+  std::uint64_t seed = 0;
+  std::string verdict = "none";   // captured | grazed | missed | none (no shot scored)
+  std::string scorer;             // which scorer gave the verdicts ("envelope": the envelope's opinion)
+  double t_capture = -1;          // s, time of first contact of the capturing shot (-1 = none)
+  double t_first_fire = -1;       // s
+  int shots = 0;
+  std::vector<ShotOutcome> shot_list;
+  std::vector<RunEvent> events;
+  std::vector<std::string> estimator_names;  // estimates.estimator index -> method
+  Table pursuers, target, estimates, inputs, messages;
+  double min_separation = 1e300;  // m, over all pursuer pairs and control steps
+  std::vector<double> mean_position_error;  // m, per pursuer, primary estimator, once initialised
+  double capturable_fraction = 0;  // -, control steps where at least one pursuer had the true target capturable
+  CommsStats comms;
+  double sim_seconds = 0, wall_seconds = 0, envelope_build_seconds = 0;
+};
+
+struct RunOptions {
+  std::shared_ptr<const Envelope> envelope;  // built from cfg.fire when null
+  bool log = true;                           // fill the tables (batches switch it off)
+  std::string scenario_dir = ".";            // for relative waypoint files
+  const std::atomic<bool>* cancel = nullptr; // stops the run (status timeout) when set
+};
+
+/// Runs one trial. Throws ConfigError for settings that only fail when built (missing files,
+/// unavailable scorer); run failures become the status.
+PursuitResult RunPursuit(const PursuitScenario& cfg, const RunOptions& opt = {});
+
+/// The run's summary as JSON (status, verdict, scorer, shots, times, errors, comms).
+nlohmann::json SummaryJson(const PursuitResult& r);
+
+/// Writes config.resolved.yaml, seed.txt, pursuers/target/estimates/inputs/messages.csv, events.csv,
+/// log.npz and summary.json into dir (created).
+void WritePursuitRun(const std::string& dir, const PursuitScenario& cfg, const PursuitResult& r);
+
+/// Monte Carlo batch: trial i runs with seed cfg.seed + i, the envelope built once and shared.
+struct BatchRow {
+  int trial = 0;
+  std::uint64_t seed = 0;
+  std::string status;   // complete | non_finite | timeout | error
+  std::string verdict;  // captured | grazed | missed | none
+  std::string message;
+  double t_capture = -1, t_first_fire = -1, min_separation = 0, mean_position_error = 0, wall_seconds = 0;
+  int shots = 0;
+};
+struct BatchResult {
+  std::vector<BatchRow> rows;
+  int trials = 0, captures = 0, failed = 0, valid = 0;
+  double capture_rate = 0, ci_low = 0, ci_high = 0;  // Wilson 95 % over the valid (non-failed) trials
+  double mean_time_to_capture = -1, mean_shots = 0;
+  double wall_seconds = 0, envelope_build_seconds = 0;
+  std::string scorer;
+};
+/// Wilson score interval of k successes in n trials (z = 1.96 for 95 %).
+void WilsonInterval(int k, int n, double z, double& lo, double& hi);
+BatchResult RunBatch(const PursuitScenario& cfg, int trials, int jobs, const std::string& scenario_dir,
+                     const std::function<void(int done, int total)>& progress = {});
+nlohmann::json BatchJson(const BatchResult& b);
+
+}  // namespace netcatch::pursuit

@@ -1,0 +1,65 @@
+// Scenario checks and loading; see scenario.h.
+#include "netcatch/pursuit/scenario.h"
+
+#include <cmath>
+#include <filesystem>
+
+namespace netcatch::pursuit {
+namespace fs = std::filesystem;
+
+namespace {
+// n if ratio a / b is an integer n >= 1 (within 1e-9 relative), else 0.
+int IntegerRatio(double a, double b) {
+  const double r = a / b;
+  const double n = std::round(r);
+  return (n >= 1 && std::fabs(r - n) <= 1e-9 * n) ? static_cast<int>(n) : 0;
+}
+}  // namespace
+
+void PursuitScenario::Validate() const {
+  if (!IntegerRatio(rates.physics_hz, rates.control_hz))
+    throw ConfigError("rates.physics_hz", FormatValue(rates.physics_hz),
+                      "must be an integer multiple of rates.control_hz (" + FormatValue(rates.control_hz) + " Hz)");
+  if (!IntegerRatio(rates.control_hz, rates.estimation_hz))
+    throw ConfigError("rates.control_hz", FormatValue(rates.control_hz),
+                      "must be an integer multiple of rates.estimation_hz (" + FormatValue(rates.estimation_hz) + " Hz)");
+  pursuers.vehicle.Check("pursuers.vehicle");
+  target.vehicle.Check("target.vehicle");
+  if (pursuers.vehicle.max_thrust <= pursuers.vehicle.mass * gravity)
+    throw ConfigError("pursuers.vehicle.max_thrust", FormatValue(pursuers.vehicle.max_thrust),
+                      "must exceed the weight m g = " + FormatValue(pursuers.vehicle.mass * gravity) + " N");
+  mpc.Check("mpc");
+  formation.Check("formation");
+  gimbal.Check("gimbal");
+  ParseCommands(modes.commands, pursuers.count, "modes.commands");
+  sensing.Validate();
+  estimation.Validate();
+  comms.Validate();
+  comms.ValidateFor(pursuers.count);
+  if (pursuers.count > 1 && pursuers.start_radius * 2 * std::sin(M_PI / pursuers.count) < formation.min_separation &&
+      pursuers.start_radius > 0)
+    throw ConfigError("pursuers.start_radius", FormatValue(pursuers.start_radius),
+                      "puts neighbouring pursuers closer than formation.min_separation at the start");
+}
+
+int PursuitScenario::PhysicsPerControl() const { return IntegerRatio(rates.physics_hz, rates.control_hz); }
+int PursuitScenario::ControlPerEstimation() const { return IntegerRatio(rates.control_hz, rates.estimation_hz); }
+
+std::string ResolveScenarioPath(const std::string& s) {
+  if (s.empty()) return (fs::path(DataDir()) / "scenarios" / "pursuit_default.yaml").string();
+  if (fs::exists(s)) return s;
+  const fs::path named = fs::path(DataDir()) / "scenarios" / (s + ".yaml");
+  if (fs::exists(named)) return named.string();
+  return s;
+}
+
+LoadedScenario LoadPursuitScenario(const std::string& s, const std::vector<std::string>& overrides) {
+  LoadedScenario l;
+  l.path = ResolveScenarioPath(s);
+  l.cfg = LoadConfig<PursuitScenario>(l.path, overrides);
+  l.dir = fs::path(l.path).parent_path().string();
+  if (l.dir.empty()) l.dir = ".";
+  return l;
+}
+
+}  // namespace netcatch::pursuit
