@@ -25,6 +25,7 @@ double Formation::YawTowards(const Vec3& p, const Vec3& pt) { return std::atan2(
 
 Vec3 Formation::Safety(int i, const std::vector<Vec3>& p, const std::vector<Vec3>& v) const {
   Vec3 a = Vec3::Zero();
+  if (!p_.safety) return a;
   const double ds = p_.safety_distance, dm = p_.min_separation;
   for (std::size_t j = 0; j < p.size(); ++j) {
     if (static_cast<int>(j) == i) continue;
@@ -50,25 +51,35 @@ Vec3 Formation::Safety(int i, const std::vector<Vec3>& p, const std::vector<Vec3
     const Vec3 n = r / d;
     const double closing = -(v[i] - v[j]).dot(n);
     if (closing <= 0) continue;
-    const double need = closing * closing / (2 * std::max(d - dm - p_.braking_margin, 0.05));
+    const double need = BrakingNeed(d, closing);
     if (need > 0.1 * p_.braking_accel) a += 0.5 * need * n;
   }
   return a;
 }
 
-Vec3 Formation::Guard(int i, const Vec3& u_in, const std::vector<Vec3>& p) const {
+Vec3 Formation::Guard(int i, const Vec3& u_in, const std::vector<Vec3>& p, const std::vector<Vec3>& v) const {
   Vec3 u = u_in;
+  if (!p_.safety) return u;
   const double ds = p_.safety_distance, dm = p_.min_separation;
   for (std::size_t j = 0; j < p.size(); ++j) {
     if (static_cast<int>(j) == i) continue;
     const Vec3 r = p[i] - p[j];
     const double d = r.norm();
-    if (d >= ds || d < 1e-9) continue;
+    if (d < 1e-9) continue;
     const Vec3 n = r / d;  // away from j
     const double towards = -u.dot(n);
-    if (towards > 0) u += std::min(1.0, 2 * (ds - d) / (ds - dm)) * towards * n;
+    if (towards <= 0) continue;
+    // Inside the safety distance: faded in, in full from halfway. Braking pair: in full.
+    double w = d < ds ? std::min(1.0, 2 * (ds - d) / (ds - dm)) : 0.0;
+    const double closing = -(v[i] - v[j]).dot(n);
+    if (closing > 0 && BrakingNeed(d, closing) > 0.1 * p_.braking_accel) w = 1.0;
+    u += w * towards * n;
   }
   return u;
+}
+
+double Formation::BrakingNeed(double d, double closing) const {
+  return closing * closing / (2 * std::max(d - p_.min_separation - p_.braking_margin, 0.05));
 }
 
 }  // namespace netcatch::pursuit

@@ -312,7 +312,7 @@ PursuitResult RunPursuit(const PursuitScenario& cfg, const RunOptions& opt) {
       // Reference governor: the MPC sees an expected position at most max_position_error away.
       const Vec3 e = x_exp.head<3>() - p.s.p;
       if (e.norm() > cfg.mpc.max_position_error) x_exp.head<3>() = p.s.p + cfg.mpc.max_position_error * e.normalized();
-      const Vec3 u = form.Guard(i, mpc.FirstInput(StackState(p.s.p, p.s.v), x_exp), ps) + form.Safety(i, ps, vs);
+      const Vec3 u = form.Guard(i, mpc.FirstInput(StackState(p.s.p, p.s.v), x_exp), ps, vs) + form.Safety(i, ps, vs);
       p.a_des = ctrl.LimitAccel(u);
       // Speed limit of the vehicle: no acceleration along the velocity beyond max_speed.
       const double sp = p.s.v.norm();

@@ -17,3 +17,6 @@ netcatch_gtest(contact_test unit contact_test.cc)
 target_compile_definitions(mesh_test PRIVATE NETCATCH_MAKE_MESHES_EXE="$<TARGET_FILE:netcatch_make_meshes>")
 add_dependencies(mesh_test netcatch_make_meshes)
 netcatch_gtest(envelope_test unit envelope_test.cc)
+# The pursuit loop (issue 4): vehicles, control, formation, safety, modes, scenario checks.
+netcatch_gtest(pursuit_loop_test unit pursuit_loop_test.cc)
+target_link_libraries(pursuit_loop_test PRIVATE netcatch_pursuit)

@@ -29,6 +29,7 @@ struct FormationParams {
   double phase_deg = 0.0;           // deg, angle of slot 0 (from +x, counter-clockwise)
   double spin_rate_deg = 0.0;       // deg/s, rotation of the whole formation
   double track_radius_factor = 1.5; // -, mode `track`: the ring is this times wider
+  bool safety = true;               // the separation safety term (off only for studies and tests)
   double min_separation = 2.0;      // m, pursuers must never be closer (centre to centre)
   double safety_distance = 4.0;     // m, the safety term acts below this separation
   double safety_gain = 6.0;         // m/s^2, repulsion at the safety distance scale
@@ -44,6 +45,7 @@ struct FormationParams {
     v("phase_deg", phase_deg, Field{"deg", "angle of slot 0"});
     v("spin_rate_deg", spin_rate_deg, Field{"deg/s", "rotation rate of the formation"});
     v("track_radius_factor", track_radius_factor, Field{"-", "ring widening in mode track"}.AtLeast(1));
+    v("safety", safety, Field{"-", "separation safety term on"});
     v("min_separation", min_separation, Field{"m", "minimum pursuer separation"}.Positive());
     v("safety_distance", safety_distance, Field{"m", "separation below which the safety term acts"}.Positive());
     v("safety_gain", safety_gain, Field{"m/s^2", "repulsion gain"}.NonNegative());
@@ -66,7 +68,10 @@ class Formation {
   /// Safety acceleration of pursuer i (m/s^2, world) from the others' positions/velocities.
   Vec3 Safety(int i, const std::vector<Vec3>& p, const std::vector<Vec3>& v) const;
   /// The MPC acceleration u of pursuer i with its components towards close neighbours removed.
-  Vec3 Guard(int i, const Vec3& u, const std::vector<Vec3>& p) const;
+  Vec3 Guard(int i, const Vec3& u, const std::vector<Vec3>& p, const std::vector<Vec3>& v) const;
+  /// Relative deceleration (m/s^2) a pair at distance d closing at `closing` m/s needs to stop
+  /// braking_margin outside min_separation.
+  double BrakingNeed(double d, double closing) const;
   const FormationParams& params() const { return p_; }
 
  private:

@@ -1,0 +1,403 @@
+// The pursuit loop's vehicles and control (issue 4): quadrotor dynamics against closed forms, the
+// SO(3) controller on a setpoint and a circle, the analytic MPC against an independent KKT solve,
+// the formation geometry on a straight-flying target, the separation safety, target motions,
+// the mode machine, and the config checks of the scenario.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "netcatch/pursuit/formation.h"
+#include "netcatch/pursuit/modes.h"
+#include "netcatch/pursuit/mpc.h"
+#include "netcatch/pursuit/quadrotor.h"
+#include "netcatch/pursuit/runner.h"
+#include "netcatch/pursuit/scenario.h"
+#include "netcatch/pursuit/so3_controller.h"
+#include "netcatch/pursuit/target_motion.h"
+
+namespace netcatch::pursuit {
+namespace {
+
+QuadParams M300() {
+  // data/vehicles/m300.yaml
+  QuadParams p;
+  p.mass = 8.0;
+  p.inertia = {0.30, 0.30, 0.57};
+  p.max_thrust = 157.0;
+  p.max_moment = {7.5, 7.5, 1.6};
+  p.motor_time_constant = 0.05;
+  p.drag_coefficient = 2.4;
+  p.max_tilt_deg = 30;
+  return p;
+}
+
+TEST(Quadrotor, FreeFallAndHoverAreExact) {
+  QuadParams qp = M300();
+  qp.drag_coefficient = 0;
+  const Quadrotor quad(qp, 9.81);
+  // Zero thrust: p_z(t) = -g t^2 / 2, a polynomial RK4 integrates exactly.
+  QuadState s;
+  for (int k = 0; k < 500; ++k) quad.Step(s, {}, 0.002);
+  EXPECT_NEAR(s.p.z(), -0.5 * 9.81 * 1.0 * 1.0, 1e-9);
+  EXPECT_NEAR(s.v.z(), -9.81, 1e-9);
+  // Hover thrust, already spun up: stays put.
+  QuadState h;
+  h.f = quad.HoverThrust();
+  for (int k = 0; k < 500; ++k) quad.Step(h, {quad.HoverThrust(), Vec3::Zero()}, 0.002);
+  EXPECT_LT(h.p.norm(), 1e-12);
+}
+
+TEST(Quadrotor, TorqueFreeRotationConservesMomentumAndEnergy) {
+  const Quadrotor quad(M300(), 9.81);
+  QuadState s;
+  s.w = Vec3(2.0, -1.0, 3.0);  // rad/s, about no principal axis: the body tumbles
+  const Mat3 J = quad.J();
+  const Vec3 L0 = s.R() * J * s.w;
+  const double E0 = 0.5 * s.w.dot(J * s.w);
+  for (int k = 0; k < 2000; ++k) quad.Step(s, {}, 0.001);
+  EXPECT_LT((s.R() * J * s.w - L0).norm() / L0.norm(), 1e-7);
+  EXPECT_NEAR(0.5 * s.w.dot(J * s.w), E0, 1e-7 * E0);
+  EXPECT_NEAR(s.q.norm(), 1.0, 1e-12);
+  EXPECT_GT((s.w - Vec3(2.0, -1.0, 3.0)).norm(), 0.1);  // and it did tumble
+}
+
+TEST(Quadrotor, CommandsAreClampedToTheLimits) {
+  const Quadrotor quad(M300(), 9.81);
+  const QuadCommand c = quad.Clamp({1000.0, Vec3(100, -100, 100)});
+  EXPECT_EQ(c.f, 157.0);
+  EXPECT_EQ(c.tau.x(), 7.5);
+  EXPECT_EQ(c.tau.y(), -7.5);
+  EXPECT_EQ(c.tau.z(), 1.6);
+  EXPECT_EQ(quad.Clamp({-5.0, Vec3::Zero()}).f, 0.0);
+}
+
+// Setpoint: from hover at the origin to (5, -3, 2) m with a 90 deg yaw change, through the PD law
+// and the SO(3) controller, 500 Hz. Stated bounds: within 5 cm and 1 deg after 8 s; no overshoot
+// beyond 1 m on the way.
+TEST(So3Controller, TracksASetpoint) {
+  const Quadrotor quad(M300(), 9.81);
+  So3Gains g;
+  const So3Controller ctrl(quad, g);
+  QuadState s;
+  s.f = quad.HoverThrust();
+  const Vec3 goal(5, -3, 2);
+  const double yaw = M_PI / 2;
+  double worst_overshoot = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec3 a = ctrl.Setpoint(s, goal, Vec3::Zero());
+    quad.Step(s, ctrl.Compute(s, a, yaw), 0.002);
+    worst_overshoot = std::max(worst_overshoot, (s.p - goal).dot(goal.normalized()));
+  }
+  EXPECT_LT((s.p - goal).norm(), 0.05);
+  EXPECT_LT(std::fabs(std::remainder(Heading(s.R()) - yaw, 2 * M_PI)), 1.0 * M_PI / 180);
+  EXPECT_LT(s.v.norm(), 0.05);
+  EXPECT_LT(worst_overshoot, 1.0);
+}
+
+// Circle: radius 5 m at 3 m/s (0.6 rad/s, 1.8 m/s^2 centripetal) with the acceleration as
+// feedforward and the yaw along the path. Stated bound: after a 10 s transient the position error
+// stays below 10 cm over the next lap.
+TEST(So3Controller, TracksACircle) {
+  const Quadrotor quad(M300(), 9.81);
+  const So3Controller ctrl(quad, So3Gains{});
+  const double rho = 5, w = 3.0 / rho;
+  auto ref = [&](double t, Vec3& p, Vec3& v, Vec3& a) {
+    p = Vec3(rho * std::cos(w * t), rho * std::sin(w * t), 10);
+    v = Vec3(-rho * w * std::sin(w * t), rho * w * std::cos(w * t), 0);
+    a = Vec3(-rho * w * w * std::cos(w * t), -rho * w * w * std::sin(w * t), 0);
+  };
+  QuadState s;
+  s.p = Vec3(rho, 0, 10);
+  s.f = quad.HoverThrust();
+  double worst = 0;
+  const double dt = 0.002;
+  for (int k = 0; k < 10000 + int(2 * M_PI / w / dt); ++k) {
+    Vec3 p, v, a;
+    ref(k * dt, p, v, a);
+    const double yaw = std::atan2(v.y(), v.x());
+    quad.Step(s, ctrl.Compute(s, ctrl.Setpoint(s, p, v, a), yaw), dt);
+    Vec3 p1, v1, a1;
+    ref((k + 1) * dt, p1, v1, a1);
+    if (k >= 5000) worst = std::max(worst, (s.p - p1).norm());
+  }
+  EXPECT_LT(worst, 0.10) << "worst error after the transient " << worst << " m";
+}
+
+// eq. (6): the analytic solution against a direct solve of the same QP built independently over
+// the full 6-D state: decision z = [x(1..K); u(0..K-1)], cost sum ||C x(k) - p_exp(k)||^2_Q +
+// ||u(k-1)||^2_R, equality constraints x(k+1) = A x(k) + B u(k), solved through its KKT system.
+TEST(AnalyticMpc, EqualsADirectKktSolveOfTheQp) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> U(-5, 5), W(0.05, 3);
+  for (int trial = 0; trial < 6; ++trial) {
+    MpcParams p;
+    p.horizon = 5 + 4 * trial;
+    p.dt = 0.05 + 0.03 * trial;
+    p.q = {W(rng), W(rng), W(rng)};
+    p.r = {W(rng), W(rng), W(rng)};
+    const AnalyticMpc mpc(p);
+    Vec6 x0, xe;
+    for (int i = 0; i < 6; ++i) x0[i] = U(rng), xe[i] = U(rng);
+    const Eigen::MatrixXd Ua = mpc.Solve(x0, xe);
+    const Vec3 u0 = mpc.FirstInput(x0, xe);
+
+    const int K = p.horizon, nx = 6 * K, nu = 3 * K, nz = nx + nu;
+    const double dt = p.dt;
+    Mat6 A = Mat6::Identity();
+    A.topRightCorner<3, 3>() = dt * Mat3::Identity();
+    Eigen::Matrix<double, 6, 3> B;
+    B << 0.5 * dt * dt * Mat3::Identity(), dt * Mat3::Identity();
+    const Mat3 Q = ToVec(p.q).asDiagonal(), R = ToVec(p.r).asDiagonal();
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nz, nz);
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(nz);
+    Vec6 xk = xe;  // expected trajectory x_exp(k) = A^k x_exp(0)
+    for (int k = 1; k <= K; ++k) {
+      xk = A * xk;
+      const int ix = 6 * (k - 1), iu = nx + 3 * (k - 1);
+      H.block<3, 3>(ix, ix) += 2 * Q;
+      f.segment<3>(ix) += -2 * Q * xk.head<3>();
+      H.block<3, 3>(iu, iu) += 2 * R;
+    }
+    // x(k) - A x(k-1) - B u(k-1) = 0, with x(0) = x0 known.
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(nx, nz);
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(nx);
+    for (int k = 1; k <= K; ++k) {
+      const int row = 6 * (k - 1);
+      C.block<6, 6>(row, 6 * (k - 1)) = Mat6::Identity();
+      if (k > 1) C.block<6, 6>(row, 6 * (k - 2)) = -A;
+      else d.segment<6>(row) = A * x0;
+      C.block<6, 3>(row, nx + 3 * (k - 1)) = -B;
+    }
+    Eigen::MatrixXd KKT = Eigen::MatrixXd::Zero(nz + nx, nz + nx);
+    KKT.topLeftCorner(nz, nz) = H;
+    KKT.topRightCorner(nz, nx) = C.transpose();
+    KKT.bottomLeftCorner(nx, nz) = C;
+    Eigen::VectorXd rhs(nz + nx);
+    rhs << -f, d;
+    const Eigen::VectorXd sol = KKT.fullPivLu().solve(rhs);
+    double worst = 0;
+    for (int k = 0; k < K; ++k)
+      for (int a = 0; a < 3; ++a) worst = std::max(worst, std::fabs(sol[nx + 3 * k + a] - Ua(k, a)));
+    EXPECT_LT(worst, 1e-9) << "K = " << K;
+    EXPECT_LT((u0 - Ua.row(0).transpose()).norm(), 1e-9);
+  }
+}
+
+// A scenario with the oracle reference (modes.reference: truth) so the control is tested alone.
+PursuitScenario OracleScenario() {
+  PursuitScenario c;
+  c.pursuers.vehicle = M300();
+  c.pursuers.count = 4;
+  c.modes.reference = "truth";
+  c.modes.commands = {"0 surround"};
+  c.output.compare_estimators.clear();
+  c.sensing.fov = "none";
+  return c;
+}
+
+std::shared_ptr<const Envelope> TestEnvelope() {
+  static std::shared_ptr<const Envelope> env = [] {
+    FireParams f;
+    return std::make_shared<const Envelope>(BuildEnvelope(f, GunParams{}));
+  }();
+  return env;
+}
+
+struct Tracks {
+  std::vector<double> t;
+  std::vector<std::vector<Vec3>> p;  // [pursuer][step]
+  std::vector<std::vector<double>> yaw;
+  std::vector<Vec3> target;
+};
+
+Tracks Extract(const PursuitResult& r, int n) {
+  Tracks tr;
+  tr.p.resize(n);
+  tr.yaw.resize(n);
+  const auto pt = r.pursuers.Column("pursuer"), px = r.pursuers.Column("px"), py = r.pursuers.Column("py"),
+             pz = r.pursuers.Column("pz"), qw = r.pursuers.Column("qw"), qx = r.pursuers.Column("qx"),
+             qy = r.pursuers.Column("qy"), qz = r.pursuers.Column("qz");
+  for (std::size_t k = 0; k < pt.size(); ++k) {
+    const int i = int(pt[k]);
+    tr.p[i].emplace_back(px[k], py[k], pz[k]);
+    tr.yaw[i].push_back(Heading(Eigen::Quaterniond(qw[k], qx[k], qy[k], qz[k]).toRotationMatrix()));
+  }
+  tr.t = r.target.Column("t");
+  const auto tx = r.target.Column("px"), ty = r.target.Column("py"), tz = r.target.Column("pz");
+  for (std::size_t k = 0; k < tx.size(); ++k) tr.target.emplace_back(tx[k], ty[k], tz[k]);
+  return tr;
+}
+
+// Straight-flying target at 3 m/s (waypoints): after 15 s the four pursuers hold the uniform ring:
+// horizontal distance = radius, height = radius tan(45 deg) above, 90 deg apart, yawed at the
+// target. Stated bounds: 0.25 m, 0.25 m, 3 deg, 3 deg.
+TEST(Formation, HoldsItsGeometryOnAStraightFlyingTarget) {
+  const auto dir = std::filesystem::temp_directory_path() / "netcatch_formation_test";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir / "line.csv");
+    f << "t,x,y,z\n0,-30,-10,12\n40,90,30,12\n";  // 3.16 m/s along (3, 1, 0)
+  }
+  PursuitScenario c = OracleScenario();
+  c.duration = 30;
+  c.target.motion.motion = "waypoints";
+  c.target.motion.waypoints_file = (dir / "line.csv").string();
+  c.pursuers.start_center = {-30, -10, 12};
+  c.pursuers.start_radius = 8;
+  c.pursuers.start_height = 4;
+  c.Validate();
+  RunOptions o;
+  o.envelope = TestEnvelope();
+  const PursuitResult r = RunPursuit(c, o);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const Tracks tr = Extract(r, 4);
+  const double h = c.formation.radius * std::tan(M_PI / 4);
+  double worst_rho = 0, worst_h = 0, worst_gap = 0, worst_yaw = 0;
+  for (std::size_t k = 0; k < tr.t.size(); ++k) {
+    if (tr.t[k] < 15) continue;
+    std::vector<double> ang;
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 d = tr.p[i][k] - tr.target[k];
+      worst_rho = std::max(worst_rho, std::fabs(d.head<2>().norm() - c.formation.radius));
+      worst_h = std::max(worst_h, std::fabs(d.z() - h));
+      ang.push_back(std::atan2(d.y(), d.x()));
+      const double want_yaw = std::atan2(-d.y(), -d.x());
+      worst_yaw = std::max(worst_yaw, std::fabs(std::remainder(tr.yaw[i][k] - want_yaw, 2 * M_PI)));
+    }
+    for (int i = 0; i < 4; ++i)
+      worst_gap = std::max(worst_gap, std::fabs(std::remainder(ang[(i + 1) % 4] - ang[i], 2 * M_PI) - M_PI / 2));
+  }
+  EXPECT_LT(worst_rho, 0.25);
+  EXPECT_LT(worst_h, 0.25);
+  EXPECT_LT(worst_gap * 180 / M_PI, 3.0);
+  EXPECT_LT(worst_yaw * 180 / M_PI, 3.0);
+}
+
+// Four pursuers start on the ring opposite their slots, at the slots' height: their straight
+// paths all cross above the target. Without the safety term they come far closer than the
+// minimum separation; with it they never do.
+TEST(Formation, SafetyKeepsSeparationsAboveTheMinimum) {
+  auto run = [](bool safety) {
+    PursuitScenario c = OracleScenario();
+    c.duration = 12;
+    c.target.motion.motion = "circle";
+    c.target.motion.speed = 0;  // hovering target at centre + radius [cos 0, sin 0, 0]
+    c.target.motion.radius = 1e-3;
+    c.target.motion.center = {0, 0, 12};
+    c.formation.safety = safety;
+    c.pursuers.start_center = {0, 0, 12};
+    c.pursuers.start_radius = c.formation.radius;
+    c.pursuers.start_height = c.formation.radius;  // tan(45 deg)
+    c.pursuers.start_phase_deg = 180 + 7;           // opposite the slots (and not exactly symmetric)
+    c.Validate();
+    RunOptions o;
+    o.envelope = TestEnvelope();
+    return RunPursuit(c, o);
+  };
+  const PursuitResult off = run(false), on = run(true);
+  ASSERT_TRUE(on.status.ok());
+  EXPECT_LT(off.min_separation, 0.5 * OracleScenario().formation.min_separation) << "the test must be able to fail";
+  EXPECT_GE(on.min_separation, OracleScenario().formation.min_separation);
+}
+
+TEST(TargetMotion, CircleFigureEightRandomEvasive) {
+  std::mt19937_64 rng(3);
+  TargetMotionParams p;
+  p.motion = "circle";
+  p.radius = 10;
+  p.speed = 3;
+  auto m = MakeTargetMotion(p, "target", ".", rng);
+  for (int k = 0; k < 1000; ++k) m->Advance(k * 0.01, 0.01, {});
+  EXPECT_NEAR((m->State().p - ToVec(p.center)).norm(), 10, 1e-9);
+  EXPECT_NEAR(m->State().v.norm(), 3, 1e-9);
+  EXPECT_NEAR(m->State().a.norm(), 0.9, 1e-9);
+
+  p.motion = "figure_eight";
+  m = MakeTargetMotion(p, "target", ".", rng);
+  double len = 0, T = 0;
+  Vec3 last = m->State().p;
+  for (int k = 0; k < 20000; ++k) {
+    m->Advance(k * 0.001, 0.001, {});
+    len += (m->State().p - last).norm();
+    last = m->State().p;
+    T += 0.001;
+  }
+  EXPECT_NEAR(len / T, 3.0, 0.05);  // mean speed over ~1 lap
+
+  p.motion = "random";
+  p.a_max = 1.0;
+  p.speed = 4;
+  m = MakeTargetMotion(p, "target", ".", rng);
+  double amax = 0, rmax = 0;
+  for (int k = 0; k < 60000; ++k) {
+    m->Advance(k * 0.002, 0.002, {});
+    amax = std::max(amax, m->State().a.norm());
+    rmax = std::max(rmax, (m->State().p - ToVec(p.center)).head<2>().norm());
+  }
+  EXPECT_LE(amax, 1.0 + 1e-12);
+  EXPECT_GT(amax, 0.5);
+  EXPECT_LT(rmax, p.bound_radius + 5);
+
+  p.motion = "evasive";
+  p.speed = 0;
+  m = MakeTargetMotion(p, "target", ".", rng);
+  const Vec3 chaser = ToVec(p.center) + Vec3(-5, 0, 0);
+  for (int k = 0; k < 500; ++k) m->Advance(k * 0.01, 0.01, {chaser});
+  EXPECT_GT(m->State().p.x() - p.center[0], 10.0);  // ran away along +x: 1/2 a t^2 = 12.5 m
+}
+
+TEST(Modes, ScriptAndEvents) {
+  const auto cmds = ParseCommands({"0 takeoff", "5 search", "8 capture 0,2"}, 3, "modes.commands");
+  ASSERT_EQ(cmds.size(), 3u);
+  EXPECT_EQ(cmds[2].mode, Mode::kCapture);
+  EXPECT_EQ(cmds[2].pursuers, (std::vector<int>{0, 2}));
+  EXPECT_THROW(ParseCommands({"0 dance"}, 3, "modes.commands"), ConfigError);
+  EXPECT_THROW(ParseCommands({"0 hold 3"}, 3, "modes.commands"), ConfigError);
+  EXPECT_THROW(ParseCommands({"5 hold", "4 hold"}, 3, "modes.commands"), ConfigError);
+  ModeMachine m(Mode::kHold);
+  m.Command(Mode::kCapture, false);
+  EXPECT_EQ(m.active(), Mode::kSearch);          // no target yet
+  m.Update(true, false);
+  EXPECT_EQ(m.active(), Mode::kCapture);         // acquired -> the commanded mode
+  m.Update(false, false);
+  EXPECT_EQ(m.active(), Mode::kSearch);          // lost
+  m.Update(true, false);
+  m.Update(true, true);
+  EXPECT_EQ(m.active(), Mode::kHold);            // net fired
+}
+
+TEST(Scenario, PhysicsRateMustBeAMultipleOfTheControlRate) {
+  PursuitScenario c;
+  c.rates.physics_hz = 333;
+  try {
+    c.Validate();
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "rates.physics_hz");
+  }
+  c.rates.physics_hz = 500;
+  c.rates.estimation_hz = 15;
+  try {
+    c.Validate();
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "rates.control_hz");
+  }
+}
+
+TEST(Batch, WilsonInterval) {
+  double lo, hi;
+  WilsonInterval(11, 17, 1.959963984540054, lo, hi);  // the paper's 11 / 17
+  EXPECT_NEAR(lo, 0.41300, 1e-5);  // independent Python evaluation of the Wilson formula
+  EXPECT_NEAR(hi, 0.82690, 1e-5);
+  WilsonInterval(0, 10, 1.96, lo, hi);
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_NEAR(hi, 0.2775, 5e-4);
+}
+
+}  // namespace
+}  // namespace netcatch::pursuit
