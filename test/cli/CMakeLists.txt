@@ -46,3 +46,18 @@ add_test(NAME cli.install_consumer
 set_tests_properties(cli.install_consumer PROPERTIES
   LABELS regression
   TIMEOUT 600)
+
+# The pursuit loop (`netcatch run`, `netcatch batch`): test_pursuit_cli.py, groups as above.
+set(_pursuit_cli_py "${CMAKE_CURRENT_SOURCE_DIR}/test_pursuit_cli.py")
+foreach(group pursuit_bad pursuit_run pursuit_batch)
+  add_test(NAME cli.${group}
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -c "${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
+            --rootdir "${CMAKE_CURRENT_SOURCE_DIR}"
+            --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
+            -k "test_${group}_" "${_pursuit_cli_py}"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(cli.${group} PROPERTIES
+    LABELS regression
+    TIMEOUT 600
+    ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
+endforeach()
