@@ -27,6 +27,7 @@ find_package(pybind11 3 CONFIG REQUIRED)
 pybind11_add_module(netcatch_python MODULE
   netcatch_py.cc
   net_shot_py.cc
+  pursuit_py.cc
   py_config.cc)
 target_link_options(netcatch_python PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 set_target_properties(netcatch_python PROPERTIES
@@ -35,6 +36,7 @@ set_target_properties(netcatch_python PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON)
 target_compile_definitions(netcatch_python PRIVATE NETCATCH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(netcatch_python PRIVATE netcatch::net netcatch_warnings)
+target_link_libraries(netcatch_python PRIVATE netcatch_pursuit)
 
 # Installed into <prefix>/lib/python3.X/site-packages unless told otherwise; an RPATH reaches the
 # netcatch libraries in <prefix>/lib should they be built shared.

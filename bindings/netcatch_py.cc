@@ -12,6 +12,7 @@
 
 namespace netcatch::py_bindings {
 void BindNetShot(py::module_& m);  // net_shot_py.cc
+void BindPursuit(py::module_& m);  // pursuit_py.cc
 }  // namespace netcatch::py_bindings
 
 namespace {
@@ -55,6 +56,8 @@ PYBIND11_MODULE(netcatch, m) {
       "  defaults() -> dict                                         every config key with its default\n"
       "  describe() -> list[(key, default, unit, doc)]              the config schema\n"
       "  resolve_config(config=None, overrides=None, **kwargs)      the checked config, without running\n"
+      "  run(scenario=None, overrides=None, seed=None) -> dict     one closed-loop pursuit trial\n"
+      "  batch(scenario=None, overrides=None, trials=100, jobs=1, seed=None) -> dict   Monte Carlo\n"
       "  ConfigError(ValueError)                                    bad configuration input";
   m.attr("__version__") = NETCATCH_VERSION;
 
@@ -70,4 +73,5 @@ PYBIND11_MODULE(netcatch, m) {
         "The config net_shot would run with the same arguments, read and checked but not run, as a\n"
         "nested dict like defaults(). Raises ConfigError like net_shot.");
   netcatch::py_bindings::BindNetShot(m);
+  netcatch::py_bindings::BindPursuit(m);
 }
