@@ -122,7 +122,6 @@ int RunBatchCommand(const BatchCommandArgs& a) {
     l = Load(a.scenario, a.overrides, a.seed);
     // Build-time errors (missing waypoint file, unavailable scorer) are input errors too: try one
     // trial's construction before any output exists.
-    std::vector<std::string> ov = a.overrides;
     PursuitScenario probe = l.cfg;
     probe.duration = 1.0 / probe.rates.control_hz;
     RunOptions o;

@@ -185,3 +185,21 @@ def test_pursuit_batch_summary(tmp_path):
     v = json.loads((one / "summary.json").read_text())
     row = s["per_trial"][2]
     assert row["verdict"] == v["verdict"] and row["shots_fired"] == v["shots_fired"]
+
+
+def test_pursuit_batch_failing_trials_are_recorded(tmp_path):
+    # A motor lag far below the physics step makes RK4 diverge: every trial ends non_finite; the
+    # batch survives, records each status and exits 3 with its summary written.
+    out = tmp_path / "batch"
+    r = run("batch", "paper_sim", *SHORT, "--set", "pursuers.vehicle.motor_time_constant=0.0002",
+            "--trials", 3, "--jobs", 2, "--out", out)
+    assert r.returncode == 3, (r.returncode, r.stderr)
+    s = json.loads((out / "summary.json").read_text())
+    assert s["failed_trials"] == 3 and s["valid_trials"] == 0
+    assert all(row["status"] == "non_finite" and row["message"] for row in s["per_trial"])
+    one = tmp_path / "one"
+    r1 = run("run", "paper_sim", *SHORT, "--set", "pursuers.vehicle.motor_time_constant=0.0002", "--out", one,
+             "--no-plots")
+    assert r1.returncode == 3
+    assert json.loads((one / "summary.json").read_text())["status"]["status"] == "non_finite"
+    assert (one / "pursuers.csv").is_file(), "the partial logs are kept"
