@@ -47,7 +47,7 @@ comms:
   topology: ring
   ring_neighbours: 1           # paper: information from one adjacent MAV
 modes:
-  commands: ["0 search", "2 surround", "12 capture"]
+  commands: ["0 search", "2 surround", "20 capture"]   # armed at 20 s: the paper fires at 20.5 s
 fire:
   test: static
   dwell: 0.5                   # s (paper)
