@@ -7,3 +7,5 @@ target_link_libraries(bench_rhs PRIVATE netcatch_net benchmark::benchmark netcat
 # of every method on the paper_sim stream (a program that prints, not a benchmark).
 add_executable(estimation_table estimation_table.cc)
 target_link_libraries(estimation_table PRIVATE netcatch_pursuit netcatch_warnings)
+add_executable(bench_estimation bench_estimation.cc)
+target_link_libraries(bench_estimation PRIVATE netcatch_pursuit benchmark::benchmark netcatch_warnings)
