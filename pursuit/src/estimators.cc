@@ -184,6 +184,7 @@ CooperativeEstimationNetwork::CooperativeEstimationNetwork(const EstimationParam
       shares_(est.method == "stt" || est.method == "cmkf"),
       comms_(comms, n_pursuers),
       initialised_(n_pursuers, false),
+      first_bearing_t_(n_pursuers, std::nan("")),
       last_(n_pursuers),
       outgoing_(n_pursuers) {
   if (n_pursuers < 1) throw std::invalid_argument("CooperativeEstimationNetwork: needs at least one pursuer");
@@ -277,7 +278,10 @@ void CooperativeEstimationNetwork::Step(double t, double dt, const std::vector<B
       }
     }
     if (!initialised_[i]) {
-      const bool can_triangulate = shares_ && !comms_.Neighbours()[i].empty();
+      if (bearings[i].valid && std::isnan(first_bearing_t_[i])) first_bearing_t_[i] = t;
+      const double timeout = est_.init.triangulation_timeout;
+      const bool timed_out = timeout > 0 && !std::isnan(first_bearing_t_[i]) && t - first_bearing_t_[i] >= timeout - 1e-9;
+      const bool can_triangulate = shares_ && !comms_.Neighbours()[i].empty() && !timed_out;
       if (auto init = TryInitialise(meas, bearings[i], can_triangulate)) {
         filters_[i]->Initialise(init->first, init->second);
         initialised_[i] = true;

@@ -485,6 +485,24 @@ TEST(Estimators, InitialisesByTriangulationOnTheFirstStep) {
   EXPECT_LT((lone->Estimate(0).head<3>() - (b.p_W + pl.init.prior_range * b.g_W)).norm(), 1e-12);
 }
 
+TEST(Estimators, FallsBackToThePriorWhenNoMessageEverArrives) {
+  const auto& stream = GetStreams().noisy[2];
+  EstimationParams e;
+  e.init.triangulation_timeout = 1.0;
+  CommsParams dead;
+  dead.loss_probability = 1.0;
+  auto net = MakeEstimationNetwork(e, dead, 4);
+  std::mt19937_64 rng(1);
+  for (std::size_t k = 0; k < stream.size(); ++k) {
+    net->Step(stream[k].t, 0.1, stream[k].bearings, rng);
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(net->Initialised(i), stream[k].t >= 1.0 - 1e-9) << "t = " << stream[k].t;
+  }
+  e.init.triangulation_timeout = 0;  // wait forever
+  auto waiting = MakeEstimationNetwork(e, dead, 4);
+  for (const auto& s : stream) waiting->Step(s.t, 0.1, s.bearings, rng);
+  for (int i = 0; i < 4; ++i) EXPECT_FALSE(waiting->Initialised(i));
+}
+
 // ---------------------------------------------------------------------------------------------
 // Comms
 

@@ -57,7 +57,9 @@ struct SensingParams {
 ///     neighbours' it received; all of them for ckf) triangulate well: the smallest eigenvalue of
 ///     sum_j P_gj is at least min_eigenvalue (two bearings at angle a give 1 - cos(a):
 ///     0.05 is about 18 deg); p0 = least-squares intersection, v0 = 0, covariance diag(position_sigma^2,
-///     velocity_sigma^2). An estimator that only ever sees one bearing per step (plkf) uses `prior`.
+///     velocity_sigma^2). An estimator that only ever sees one bearing per step (plkf, or a pursuer
+///     that hears nobody) uses `prior`; so does one that has had its own bearings for
+///     triangulation_timeout seconds without a well-conditioned step (e.g. under heavy comms loss).
 ///   prior: p0 = p_cam + prior_range g, v0 = 0; covariance range_sigma^2 along g,
 ///     (prior_range * bearing_sigma)^2 across, velocity_sigma^2 on the velocity.
 struct InitParams {
@@ -67,6 +69,7 @@ struct InitParams {
   double range_sigma = 10.0;         // m, prior std along the first bearing
   double position_sigma = 1.0;       // m, std of a triangulated initial position
   double velocity_sigma = 3.0;       // m/s, std of the initial velocity (v0 = 0)
+  double triangulation_timeout = 2.0;  // s, fall back to the prior after this long (0 = wait forever)
 
   template <class V>
   void Visit(V& v) {
@@ -76,6 +79,8 @@ struct InitParams {
     v("range_sigma", range_sigma, Field{"m", "prior std along the first bearing"}.Positive());
     v("position_sigma", position_sigma, Field{"m", "std of a triangulated initial position"}.Positive());
     v("velocity_sigma", velocity_sigma, Field{"m/s", "std of the initial velocity"}.Positive());
+    v("triangulation_timeout", triangulation_timeout,
+      Field{"s", "use the prior after this long without triangulation (0 = wait forever)"}.NonNegative());
   }
 };
 

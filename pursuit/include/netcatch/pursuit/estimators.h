@@ -133,6 +133,7 @@ class CooperativeEstimationNetwork final : public EstimationNetwork {
   CommsNetwork comms_;
   std::vector<std::unique_ptr<PursuerEstimator>> filters_;  // one per pursuer (ckf: one)
   std::vector<bool> initialised_;
+  std::vector<double> first_bearing_t_;  // s, first valid own bearing while uninitialised (NaN: none yet)
   std::vector<EstimatorInputs> last_;
   std::vector<EstimateMessage> outgoing_;
 };
