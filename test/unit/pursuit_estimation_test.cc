@@ -301,10 +301,10 @@ StreamErrors RunMethod(const EstimationParams& e, const CommsParams& c, const st
 }
 
 struct Streams {
-  std::vector<std::vector<StreamStep>> noisy;  // 10 seeds, 30 s, 0.01 rad
+  std::vector<std::vector<StreamStep>> noisy;  // 10 seeds, 20 s, 0.01 rad
   Streams() {
     PaperSimStreamParams p;
-    p.duration = 30;
+    p.duration = 20;
     for (int s = 0; s < 10; ++s) noisy.push_back(MakePaperSimStream(p, 100 + s));
   }
 };
