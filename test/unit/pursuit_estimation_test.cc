@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
@@ -350,6 +351,52 @@ TEST(Estimators, ExactBearingsOnTheCircleTrackWithASmallLag) {
   EXPECT_LT(RunMethod(e, {}, stream, 10.0, 1).position_max, 0.15);
   e.method = "ckf";
   EXPECT_LT(RunMethod(e, {}, stream, 10.0, 1).position_max, 0.03);
+}
+
+TEST(Estimators, PlkfConvergesWithExactBearingsWhenTheGeometryRotates) {
+  // One pursuer's bearings observe range only if its line of sight turns (here the formation
+  // rotates at 0.3 rad/s around a straight-line target). With noise the pseudo-linear bias makes
+  // PLKF's range collapse towards the camera (see data/estimation/README.md); without noise it
+  // must converge: this pins the filter itself.
+  PaperSimStreamParams p;
+  p.bearing_sigma = 0;
+  p.motion = "line";
+  p.formation_rate = 0.3;
+  p.duration = 40;
+  const auto stream = MakePaperSimStream(p, 1);
+  EstimationParams e;
+  e.method = "plkf";
+  EXPECT_LT(RunMethod(e, {}, stream, 35.0, 1).position_max, 0.05);
+  p.formation_rate = 0;  // fixed geometry: the range is not observable
+  EXPECT_GT(RunMethod(e, {}, MakePaperSimStream(p, 1), 35.0, 1).position_max, 1.0);
+}
+
+TEST(Estimators, CentralisedKfCovarianceIsConsistent) {
+  // Mean position NEES (p_hat - p)^T P^-1 (p_hat - p) over 10 seeds on the straight line, where the
+  // constant-velocity model is exact: 3 for a consistent filter; measured 2.5 (the weights from the
+  // predicted range are slightly conservative). A wrong noise scaling would be off by orders.
+  PaperSimStreamParams p;
+  p.motion = "line";
+  p.duration = 20;
+  EstimationParams e;
+  e.method = "ckf";
+  double nees = 0;
+  int count = 0;
+  for (int s = 0; s < 10; ++s) {
+    const auto stream = MakePaperSimStream(p, 300 + s);
+    auto net = MakeEstimationNetwork(e, {}, 4);
+    std::mt19937_64 rng(1);
+    for (const auto& k : stream) {
+      net->Step(k.t, 0.1, k.bearings, rng);
+      if (k.t < 5) continue;
+      const Vec3 d = net->Estimate(0).head<3>() - k.target.p_W;
+      nees += d.dot(net->Covariance(0).topLeftCorner<3, 3>().ldlt().solve(d));
+      ++count;
+    }
+  }
+  nees /= count;
+  EXPECT_GT(nees, 1.5);
+  EXPECT_LT(nees, 4.5);
 }
 
 TEST(Estimators, SttBeatsPlkfAndIsWithinAFactorOfTheCentralisedKf) {
