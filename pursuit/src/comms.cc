@@ -94,6 +94,12 @@ void CommsNetwork::Broadcast(double t, const std::vector<EstimateMessage>& outgo
 
 std::vector<EstimateMessage> CommsNetwork::Receive(int i, double t) {
   std::vector<EstimateMessage> out;
+  Receive(i, t, out);
+  return out;
+}
+
+void CommsNetwork::Receive(int i, double t, std::vector<EstimateMessage>& out) {
+  out.clear();
   auto& q = inbox_[i];
   while (!q.empty() && q.front().arrival <= t + 1e-9) {
     out.push_back(q.front().msg);
@@ -101,7 +107,6 @@ std::vector<EstimateMessage> CommsNetwork::Receive(int i, double t) {
   }
   stats_.messages_delivered += static_cast<std::int64_t>(out.size());
   stats_.bytes_delivered += static_cast<std::int64_t>(out.size()) * EstimateMessage::kWireBytes;
-  return out;
 }
 
 }  // namespace netcatch::pursuit

@@ -265,7 +265,8 @@ void CooperativeEstimationNetwork::Step(double t, double dt, const std::vector<B
     EstimatorInputs& in = last_[i];
     in.t = t;
     in.own = bearings[i];
-    in.received = shares_ ? comms_.Receive(i, t) : std::vector<EstimateMessage>{};
+    if (shares_) comms_.Receive(i, t, in.received);
+    else in.received.clear();
     in.initialised_now = false;
     meas.clear();
     priors.clear();

@@ -37,17 +37,18 @@ Vec3 PerturbBearing(const Vec3& g, double sigma, std::mt19937_64& rng) {
   return (g + sigma * (n1 * e1 + n2 * e2)).normalized();
 }
 
-SyntheticBearingSensor::SyntheticBearingSensor(const SensingParams& p) : p_(p) {}
+SyntheticBearingSensor::SyntheticBearingSensor(const SensingParams& p)
+    : p_(p), fov_(p.fov == "rect" ? Fov::kRect : p.fov == "cone" ? Fov::kCone : Fov::kNone) {}
 
 bool SyntheticBearingSensor::Visible(const Vec3& g_W, double range, const Mat3& R_WC) const {
   if (!(range <= p_.max_range)) return false;
   const Vec3 g_C = R_WC.transpose() * g_W;  // optical frame: z forward, x right, y down
-  if (p_.fov == "rect") {
+  if (fov_ == Fov::kRect) {
     if (!(g_C.z() > 0)) return false;
     return std::atan2(std::abs(g_C.x()), g_C.z()) <= p_.fov_horizontal_half_angle_deg * kDeg &&
            std::atan2(std::abs(g_C.y()), g_C.z()) <= p_.fov_vertical_half_angle_deg * kDeg;
   }
-  if (p_.fov == "cone") {
+  if (fov_ == Fov::kCone) {
     const double angle = std::atan2(g_C.head<2>().norm(), g_C.z());
     return angle <= p_.fov_cone_half_angle_deg * kDeg;
   }

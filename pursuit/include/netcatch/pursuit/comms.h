@@ -58,6 +58,8 @@ class CommsNetwork {
   void Broadcast(double t, const std::vector<EstimateMessage>& outgoing, std::mt19937_64& rng);
   /// Messages for pursuer i that have arrived by time t (removed from the network), oldest first.
   std::vector<EstimateMessage> Receive(int i, double t);
+  /// The same into `out` (cleared first; its capacity is reused, no allocation in steady state).
+  void Receive(int i, double t, std::vector<EstimateMessage>& out);
   const std::vector<std::vector<int>>& Neighbours() const { return heard_; }
   const CommsStats& Stats() const { return stats_; }
 

@@ -41,6 +41,7 @@ class SyntheticBearingSensor final : public BearingSensor {
 
  private:
   SensingParams p_;
+  enum class Fov { kNone, kRect, kCone } fov_;
   std::deque<Bearing> buffer_;  // measurements taken, oldest first (latency)
 };
 
