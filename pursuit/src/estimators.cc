@@ -184,6 +184,7 @@ CooperativeEstimationNetwork::CooperativeEstimationNetwork(const EstimationParam
       shares_(est.method == "stt" || est.method == "cmkf"),
       comms_(comms, n_pursuers),
       initialised_(n_pursuers, false),
+      first_bearing_t_(n_pursuers, std::nan("")),
       last_(n_pursuers),
       outgoing_(n_pursuers) {
   if (n_pursuers < 1) throw std::invalid_argument("CooperativeEstimationNetwork: needs at least one pursuer");
@@ -264,7 +265,8 @@ void CooperativeEstimationNetwork::Step(double t, double dt, const std::vector<B
     EstimatorInputs& in = last_[i];
     in.t = t;
     in.own = bearings[i];
-    in.received = shares_ ? comms_.Receive(i, t) : std::vector<EstimateMessage>{};
+    if (shares_) comms_.Receive(i, t, in.received);
+    else in.received.clear();
     in.initialised_now = false;
     meas.clear();
     priors.clear();
@@ -277,7 +279,10 @@ void CooperativeEstimationNetwork::Step(double t, double dt, const std::vector<B
       }
     }
     if (!initialised_[i]) {
-      const bool can_triangulate = shares_ && !comms_.Neighbours()[i].empty();
+      if (bearings[i].valid && std::isnan(first_bearing_t_[i])) first_bearing_t_[i] = t;
+      const double timeout = est_.init.triangulation_timeout;
+      const bool timed_out = timeout > 0 && !std::isnan(first_bearing_t_[i]) && t - first_bearing_t_[i] >= timeout - 1e-9;
+      const bool can_triangulate = shares_ && !comms_.Neighbours()[i].empty() && !timed_out;
       if (auto init = TryInitialise(meas, bearings[i], can_triangulate)) {
         filters_[i]->Initialise(init->first, init->second);
         initialised_[i] = true;

@@ -20,3 +20,5 @@ netcatch_gtest(envelope_test unit envelope_test.cc)
 # The pursuit loop (issue 4): vehicles, control, formation, safety, modes, scenario checks.
 netcatch_gtest(pursuit_loop_test unit pursuit_loop_test.cc)
 target_link_libraries(pursuit_loop_test PRIVATE netcatch_pursuit)
+netcatch_gtest(pursuit_estimation_test unit pursuit_estimation_test.cc)
+target_link_libraries(pursuit_estimation_test PRIVATE netcatch_pursuit)
