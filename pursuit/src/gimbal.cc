@@ -22,10 +22,13 @@ void GimbalParams::Check(const std::string& prefix) const {
 Gimbal::Gimbal(const GimbalParams& p) : p_(p) { pitch_ = std::clamp(p.initial_pitch_deg, p.pitch_min_deg, p.pitch_max_deg) * kDeg; }
 
 void Gimbal::Axis1(double err, double& angle, double& integ, double& prev, double lo, double hi, double dt) {
-  integ = std::clamp(integ + err * dt, -0.5, 0.5);  // anti-windup: bounded integral (rad s)
   const double deriv = (err - prev) / dt;
   prev = err;
   const double rmax = p_.max_rate_deg * kDeg;
+  // Anti-windup by conditional integration: the integral only grows while the rate command is
+  // not saturated (a long slew would otherwise wind it up and overshoot for seconds).
+  const double unsat = p_.kp * err + p_.ki * (integ + err * dt) + p_.kd * deriv;
+  if (std::fabs(unsat) < rmax) integ = std::clamp(integ + err * dt, -0.5, 0.5);
   const double rate = std::clamp(p_.kp * err + p_.ki * integ + p_.kd * deriv, -rmax, rmax);
   angle = std::clamp(angle + rate * dt, lo, hi);
 }

@@ -10,7 +10,9 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "netcatch/pursuit/autofire.h"
 #include "netcatch/pursuit/formation.h"
+#include "netcatch/pursuit/gimbal.h"
 #include "netcatch/pursuit/modes.h"
 #include "netcatch/pursuit/mpc.h"
 #include "netcatch/pursuit/quadrotor.h"
@@ -348,6 +350,72 @@ TEST(TargetMotion, CircleFigureEightRandomEvasive) {
   const Vec3 chaser = ToVec(p.center) + Vec3(-5, 0, 0);
   for (int k = 0; k < 500; ++k) m->Advance(k * 0.01, 0.01, {chaser});
   EXPECT_GT(m->State().p.x() - p.center[0], 10.0);  // ran away along +x: 1/2 a t^2 = 12.5 m
+}
+
+// The gimbal turns at no more than its rate limit, settles on a fixed direction, keeps roll 0
+// (camera x axis horizontal) and a proper camera frame, and clamps pitch at its limit.
+TEST(Gimbal, TracksWithinRateAndAngleLimits) {
+  GimbalParams gp;
+  Gimbal g(gp);
+  const Mat3 R_WB = Eigen::AngleAxisd(0.3, Vec3::UnitZ()).toRotationMatrix() *
+                    Eigen::AngleAxisd(0.1, Vec3::UnitY()).toRotationMatrix();  // yawed and pitched body
+  const Vec3 d = Vec3(-3, 4, -2).normalized();
+  const double dt = 0.02, rmax = gp.max_rate_deg * M_PI / 180;
+  double prev_yaw = g.yaw(), prev_pitch = g.pitch();
+  for (int k = 0; k < 200; ++k) {
+    g.Track(d, R_WB, dt);
+    EXPECT_LE(std::fabs(g.yaw() - prev_yaw), rmax * dt + 1e-12);
+    EXPECT_LE(std::fabs(g.pitch() - prev_pitch), rmax * dt + 1e-12);
+    prev_yaw = g.yaw();
+    prev_pitch = g.pitch();
+  }
+  // After 4 s within 0.5 deg (the PI loop's integral leaves a slow tail, time constant kp/ki =
+  // 12 s, on a static direction); after 40 s within 0.02 deg.
+  EXPECT_LT(std::acos(std::min(1.0, g.Axis(R_WB).dot(d))), 0.5 * M_PI / 180);
+  for (int k = 0; k < 1800; ++k) g.Track(d, R_WB, dt);
+  EXPECT_LT(std::acos(std::min(1.0, g.Axis(R_WB).dot(d))), 0.02 * M_PI / 180);
+  const Mat3 R = g.R_WC(R_WB);
+  EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+  EXPECT_LT((R.transpose() * R - Mat3::Identity()).norm(), 1e-12);
+  EXPECT_LT((R.col(2) - g.Axis(R_WB)).norm(), 1e-12);
+  EXPECT_NEAR(R.col(0).z(), 0.0, 1e-12);  // roll 0: the image x axis stays horizontal
+  EXPECT_GT(R.col(1).dot(Vec3(0, 0, -1)), 0.0);  // image y points down-ish
+  // Straight up is beyond pitch_max_deg: the pitch stops at the limit.
+  for (int k = 0; k < 200; ++k) g.Track(Vec3(0, 0, 1), R_WB, dt);
+  EXPECT_NEAR(g.pitch(), gp.pitch_max_deg * M_PI / 180, 1e-12);
+  // Camera centre: p_WCam = p_WB + R_WB dp_cam.
+  EXPECT_LT((g.CameraPosition(Vec3(1, 2, 3), R_WB) - (Vec3(1, 2, 3) + R_WB * ToVec(gp.camera_offset))).norm(), 1e-15);
+}
+
+// The envelope scorer (the envelope's opinion): a target hovering on the gun axis in the open
+// net's reach is captured, first contact within the net's flight; one 6 m to the side is missed.
+TEST(EnvelopeScorer, OnAxisCapturedOffAxisMissed) {
+  const auto env = TestEnvelope();
+  EnvelopeScorer scorer(env->model, env->model->t_close());
+  GunParams gun;
+  VehicleSnapshot shooter;
+  shooter.p_W = Vec3(0, 0, 10);
+  shooter.R_WB = Eigen::AngleAxisd(0.7, Vec3::UnitZ()).toRotationMatrix();
+  ShotRecord rec;
+  rec.t_fire = 3.0;
+  rec.shooter_state = shooter;
+  rec.frame = ShooterAt(shooter, gun);
+  TargetState on;
+  on.p = rec.frame.muzzle_W + 5.0 * rec.frame.R_WS.col(0);
+  rec.t = {3.0};
+  rec.target = {on};
+  const ShotVerdict v = scorer.Score(rec);
+  EXPECT_EQ(v.kind, ShotVerdict::Kind::kCaptured);
+  EXPECT_EQ(v.scorer, "envelope");
+  EXPECT_GT(v.t_contact, 3.0);
+  EXPECT_LT(v.t_contact, 3.0 + env->model->t_close());
+  TargetState off = on;
+  off.p += 6.0 * rec.frame.R_WS.col(1);
+  rec.target = {off};
+  EXPECT_EQ(scorer.Score(rec).kind, ShotVerdict::Kind::kMissed);
+  // The gun points 45 deg below the body x axis, and the body's heading.
+  EXPECT_NEAR(rec.frame.R_WS.col(0).z(), -std::sin(M_PI / 4), 1e-12);
+  EXPECT_NEAR(std::atan2(rec.frame.R_WS.col(0).y(), rec.frame.R_WS.col(0).x()), 0.7, 1e-12);
 }
 
 TEST(Modes, ScriptAndEvents) {

@@ -6,8 +6,9 @@
 // The optical axis is f = [cos(pitch) cos(psi), cos(pitch) sin(psi), sin(pitch)], psi = heading +
 // yaw. Camera optical frame (OpenCV): z_C = f, x_C = [sin psi, -cos psi, 0] (right), y_C = z_C x x_C
 // (down). Camera centre: p_WCam = p_WB + R_WB dp_cam^B.
-// Each axis: rate command = PID(angle error), clamped to max_rate; the angle is integrated and
-// clamped to its limits (yaw limits relative to the body).
+// Each axis: rate command = PID(angle error), clamped to max_rate (the integral grows only while
+// the command is not saturated); the angle is integrated and clamped to its limits (yaw limits
+// relative to the body).
 #pragma once
 
 #include "netcatch/core/config.h"
