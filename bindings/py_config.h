@@ -63,11 +63,6 @@ class PyDictWriter {
   static py::object ToPython(const std::string& v) { return py::str(v); }
   static py::object ToPython(const Vec3d& v);
   static py::object ToPython(const AutoDouble& v);
-  static py::object ToPython(const std::vector<double>& v) {
-    py::list l;
-    for (double x : v) l.append(py::float_(x));
-    return l;
-  }
   static py::object ToPython(const std::vector<std::string>& v) {
     py::list l;
     for (const auto& x : v) l.append(py::str(x));

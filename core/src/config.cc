@@ -83,21 +83,10 @@ YAML::Node ToNode(const IntLists& v) {
   return n;
 }
 
-std::string FormatValue(const std::vector<double>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + FormatValue(v[i]);
-  return s + "]";
-}
 std::string FormatValue(const std::vector<std::string>& v) {
   std::string s = "[";
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
   return s + "]";
-}
-YAML::Node ToNode(const std::vector<double>& v) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  for (double x : v) n.push_back(ToNode(x));
-  n.SetStyle(YAML::EmitterStyle::Flow);
-  return n;
 }
 YAML::Node ToNode(const std::vector<std::string>& v) {
   YAML::Node n(YAML::NodeType::Sequence);
@@ -166,10 +155,6 @@ void CheckField(const std::string& key, const Vec3d& v, const Field& f) {
 
 void CheckField(const std::string& key, const AutoDouble& v, const Field& f) {
   if (!v.is_auto) CheckField(key, v.value, f);
-}
-
-void CheckField(const std::string& key, const std::vector<double>& v, const Field& f) {
-  for (std::size_t i = 0; i < v.size(); ++i) CheckField(key + "[" + std::to_string(i) + "]", v[i], f);
 }
 
 void CheckField(const std::string& key, const std::vector<std::string>& v, const Field& f) {
@@ -252,15 +237,6 @@ void Parse(const std::string& key, const YAML::Node& n, AutoDouble& out, const F
   double d = 0;
   if (!ScalarToDouble(n, d)) throw ConfigError(key, YamlReader::Dump(n), WithUnit("must be a number or 'auto'", f));
   out = AutoDouble::Of(d);
-}
-
-void Parse(const std::string& key, const YAML::Node& n, std::vector<double>& out, const Field& f) {
-  if (n.IsNull()) { out.clear(); return; }
-  if (!n.IsSequence()) throw ConfigError(key, YamlReader::Dump(n), WithUnit("must be a list of numbers", f));
-  out.assign(n.size(), 0.0);
-  for (std::size_t i = 0; i < n.size(); ++i)
-    if (!ScalarToDouble(n[i], out[i]))
-      throw ConfigError(key + "[" + std::to_string(i) + "]", YamlReader::Dump(n[i]), WithUnit("must be a number", f));
 }
 
 void Parse(const std::string& key, const YAML::Node& n, std::vector<std::string>& out, const Field&) {

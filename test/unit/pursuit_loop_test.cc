@@ -457,6 +457,23 @@ TEST(Scenario, PhysicsRateMustBeAMultipleOfTheControlRate) {
   }
 }
 
+// The resolved scenario reads back to itself (lists of words included), and a wrong list is
+// rejected with the element's key.
+TEST(Scenario, ResolvedConfigRoundTripsAndListsAreChecked) {
+  const LoadedScenario l = LoadPursuitScenario("paper_field", {});
+  const std::string y = ToYaml(l.cfg);
+  const PursuitScenario back = ReadConfig<PursuitScenario>(YAML::Load(y));
+  EXPECT_EQ(ToYaml(back), y);
+  EXPECT_EQ(back.modes.commands, l.cfg.modes.commands);
+  EXPECT_EQ(back.output.compare_estimators, (std::vector<std::string>{"plkf", "ckf"}));
+  try {
+    LoadPursuitScenario("paper_field", {"output.compare_estimators=[ckf, magic]"});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "output.compare_estimators[1]");
+  }
+}
+
 TEST(Batch, WilsonInterval) {
   double lo, hi;
   WilsonInterval(11, 17, 1.959963984540054, lo, hi);  // the paper's 11 / 17

@@ -84,7 +84,6 @@ std::string FormatValue(std::uint64_t v);
 std::string FormatValue(const std::string& v);
 std::string FormatValue(const Vec3d& v);
 std::string FormatValue(const AutoDouble& v);
-std::string FormatValue(const std::vector<double>& v);
 std::string FormatValue(const std::vector<std::string>& v);
 std::string FormatValue(const IntLists& v);
 
@@ -96,7 +95,6 @@ YAML::Node ToNode(std::uint64_t v);
 YAML::Node ToNode(const std::string& v);
 YAML::Node ToNode(const Vec3d& v);
 YAML::Node ToNode(const AutoDouble& v);
-YAML::Node ToNode(const std::vector<double>& v);
 YAML::Node ToNode(const std::vector<std::string>& v);
 YAML::Node ToNode(const IntLists& v);
 
@@ -110,8 +108,7 @@ void CheckField(const std::string& key, const AutoDouble& v, const Field& f);
 void CheckField(const std::string& key, const IntLists& v, const Field& f);
 inline void CheckField(const std::string&, bool, const Field&) {}
 inline void CheckField(const std::string&, std::uint64_t, const Field&) {}
-/// Lists: every element checked against the field's bound (numbers) or choices (words).
-void CheckField(const std::string& key, const std::vector<double>& v, const Field& f);
+/// Lists of words: every element checked against the field's choices.
 void CheckField(const std::string& key, const std::vector<std::string>& v, const Field& f);
 
 /// Parses one YAML scalar/sequence into a value; throws ConfigError naming the key on a wrong type.
@@ -122,8 +119,7 @@ void Parse(const std::string& key, const YAML::Node& n, std::uint64_t& out, cons
 void Parse(const std::string& key, const YAML::Node& n, std::string& out, const Field& f);
 void Parse(const std::string& key, const YAML::Node& n, Vec3d& out, const Field& f);
 void Parse(const std::string& key, const YAML::Node& n, AutoDouble& out, const Field& f);
-/// A YAML list of numbers / of strings (an empty list is allowed).
-void Parse(const std::string& key, const YAML::Node& n, std::vector<double>& out, const Field& f);
+/// A YAML list of strings (an empty list is allowed).
 void Parse(const std::string& key, const YAML::Node& n, std::vector<std::string>& out, const Field& f);
 void Parse(const std::string& key, const YAML::Node& n, IntLists& out, const Field& f);
 
