@@ -191,10 +191,9 @@ PursuitResult RunPursuit(const PursuitScenario& cfg, const RunOptions& opt) {
           event(t, i, "separation", "pursuers " + std::to_string(i) + " and " + std::to_string(j) + " closer than formation.min_separation");
         res.min_separation = std::min(res.min_separation, d);
       }
-    // Shots still flying record the true target; score those whose window is over.
+    // Score the shots whose window is over (their true target trajectory is recorded at the
+    // physics rate, from the fire time on).
     for (auto it = pending.begin(); it != pending.end();) {
-      it->rec.t.push_back(t);
-      it->rec.target.push_back(ts);
       if (t + 1e-9 < it->t_end) {
         ++it;
         continue;
@@ -348,6 +347,8 @@ PursuitResult RunPursuit(const PursuitScenario& cfg, const RunOptions& opt) {
           sh.rec.t_fire = t;
           sh.rec.shooter_state = snap;
           sh.rec.frame = frame;
+          sh.rec.t.push_back(t);
+          sh.rec.target.push_back(ts);
           Vec3 vS;
           ToShooter(frame, xhat.head<3>(), xhat.tail<3>(), sh.p_S_est, vS);
           sh.t_end = t + scorer->window();
@@ -402,6 +403,10 @@ PursuitResult RunPursuit(const PursuitScenario& cfg, const RunOptions& opt) {
         ps[i] = p.s.p;
       }
       target->Advance(tp, dt_p, ps);
+      for (auto& sh : pending) {
+        sh.rec.t.push_back(tp + dt_p);
+        sh.rec.target.push_back(target->State());
+      }
     }
     for (int i = 0; i < n; ++i) finite = finite && pr[i].s.Finite();
     finite = finite && target->State().p.allFinite();

@@ -418,6 +418,54 @@ TEST(EnvelopeScorer, OnAxisCapturedOffAxisMissed) {
   EXPECT_NEAR(std::atan2(rec.frame.R_WS.col(0).y(), rec.frame.R_WS.col(0).x()), 0.7, 1e-12);
 }
 
+// The plug-in point of the full-net scorer: a scorer registered by the application receives the
+// shooter at fire time and the true target trajectory from the fire time over its window, at the
+// physics rate; its verdict ends the trial.
+TEST(ShotScorer, RegisteredScorerGetsTheTrueTrajectoryFromTheFireTime) {
+  struct Probe final : ShotScorer {
+    std::vector<ShotRecord>* seen;
+    explicit Probe(std::vector<ShotRecord>* s) : seen(s) {}
+    std::string name() const override { return "probe"; }
+    double window() const override { return 0.3; }
+    ShotVerdict Score(const ShotRecord& r) override {
+      seen->push_back(r);
+      ShotVerdict v;
+      v.kind = ShotVerdict::Kind::kGrazed;
+      v.scorer = "probe";
+      return v;
+    }
+  };
+  static std::vector<ShotRecord> seen;
+  seen.clear();
+  RegisterShotScorer("full_net", [](const Envelope&, const ScorerParams&) { return std::make_unique<Probe>(&seen); });
+  PursuitScenario c = OracleScenario();
+  c.duration = 15;
+  c.target.motion.center = {0, 0, 12};
+  c.pursuers.start_center = {0, 0, 12};
+  c.pursuers.start_height = 4;
+  c.modes.commands = {"0 surround", "6 capture"};
+  c.scorer.kind = "full_net";
+  c.Validate();
+  RunOptions o;
+  o.envelope = TestEnvelope();
+  const PursuitResult r = RunPursuit(c, o);
+  RegisterShotScorer("full_net", nullptr);
+  ASSERT_FALSE(seen.empty()) << "no shot fired";
+  const ShotRecord& rec = seen.front();
+  EXPECT_EQ(r.verdict, "grazed");
+  EXPECT_EQ(r.scorer, "probe");
+  EXPECT_EQ(rec.t.front(), rec.t_fire);
+  EXPECT_GE(rec.t_fire, 6.5 - 1e-9);  // armed at 6 s, 0.5 s dwell
+  EXPECT_NEAR(rec.t.back() - rec.t.front(), 0.3, 1e-9);
+  EXPECT_NEAR(rec.t[1] - rec.t[0], 1.0 / c.rates.physics_hz, 1e-12);
+  // The first sample is the true target at the fire time (target.csv row of that time).
+  const auto tt = r.target.Column("t"), tx = r.target.Column("px");
+  const std::size_t k = std::lround(rec.t_fire * c.rates.control_hz);
+  ASSERT_LT(k, tt.size());
+  EXPECT_NEAR(tt[k], rec.t_fire, 1e-9);
+  EXPECT_EQ(tx[k], rec.target.front().p.x());
+}
+
 TEST(Modes, ScriptAndEvents) {
   const auto cmds = ParseCommands({"0 takeoff", "5 search", "8 capture 0,2"}, 3, "modes.commands");
   ASSERT_EQ(cmds.size(), 3u);
