@@ -19,3 +19,8 @@ add_dependencies(mesh_test netcatch_make_meshes)
 netcatch_gtest(envelope_test unit envelope_test.cc)
 netcatch_gtest(shoot_test unit shoot_test.cc)
 netcatch_gtest(shoot_validation_test validation shoot_validation_test.cc)
+# The pursuit loop (issue 4): vehicles, control, formation, safety, modes, scenario checks.
+netcatch_gtest(pursuit_loop_test unit pursuit_loop_test.cc)
+target_link_libraries(pursuit_loop_test PRIVATE netcatch_pursuit)
+netcatch_gtest(pursuit_estimation_test unit pursuit_estimation_test.cc)
+target_link_libraries(pursuit_estimation_test PRIVATE netcatch_pursuit)
