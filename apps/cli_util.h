@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -49,5 +51,28 @@ class ProgressBar {
   int last_ = -1;
   bool drawn_ = false;
 };
+
+#ifndef NETCATCH_APPS_DIR
+#define NETCATCH_APPS_DIR "apps"
+#endif
+
+/// Runs apps/<script> <out_dir> when python3 with numpy + matplotlib is available (the picture
+/// is optional: says so and carries on otherwise). Returns true when the script succeeded.
+inline bool RunPlotScript(const std::string& script, const std::string& out_dir, const std::string& picture,
+                          bool quiet) {
+  const std::filesystem::path path = std::filesystem::path(NETCATCH_APPS_DIR) / script;
+  if (!std::filesystem::exists(path)) {
+    if (!quiet) std::cout << "  picture: skipped (" << path.string() << " not found)\n";
+    return false;
+  }
+  if (std::system("python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0) {
+    if (!quiet) std::cout << "  picture: skipped (python3 with numpy + matplotlib not available)\n";
+    return false;
+  }
+  const std::string cmd = "python3 '" + path.string() + "' '" + out_dir + "' >/dev/null";
+  const bool ok = std::system(cmd.c_str()) == 0;
+  if (!quiet) std::cout << (ok ? "  picture: " + out_dir + "/" + picture + "\n" : "  picture: " + script + " failed\n");
+  return ok;
+}
 
 }  // namespace netcatch::apps

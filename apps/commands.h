@@ -24,6 +24,22 @@ struct ShootCommandArgs {
 };
 int RunShootCommand(const ShootCommandArgs& a);
 
+struct EnvelopeBuildArgs {
+  std::string config;                  // empty = data/scenarios/envelope_default.yaml
+  std::vector<std::string> overrides;
+  std::string out;                     // empty = data/envelope/<name>.json
+  bool quiet = false;
+};
+int RunEnvelopeBuild(const EnvelopeBuildArgs& a);
+
+struct EnvelopeValidateArgs {
+  std::string config;                  // empty = data/scenarios/envelope_validate.yaml
+  std::vector<std::string> overrides;
+  std::string out;                     // empty = print only
+  bool quiet = false;
+};
+int RunEnvelopeValidate(const EnvelopeValidateArgs& a);
+
 struct BenchNetArgs {
   std::string json;        // write figures here too
   bool quick = false;      // fewer repeats and a shorter flight (for smoke tests)

@@ -32,6 +32,23 @@ int main(int argc, char** argv) {
   cshoot->add_option("--out", shoot.out, "output folder (default: out/<scenario name>)");
   cshoot->add_flag("--quiet", shoot.quiet, "print only errors");
 
+  auto* cenv = app.add_subcommand("envelope", "lookup tables of the flying envelope and their validation");
+  cenv->require_subcommand(1);
+  netcatch::apps::EnvelopeBuildArgs ebuild;
+  auto* cebuild = cenv->add_subcommand("build", "sweep the launch grid with the full net and write a table");
+  cebuild->add_option("config", ebuild.config, "table YAML (default: data/scenarios/envelope_default.yaml)");
+  cebuild->add_option("--set", ebuild.overrides, "override a config key: key.path=value (repeatable)")
+      ->allow_extra_args(false);
+  cebuild->add_option("--out", ebuild.out, "table file (default: data/envelope/<name>.json)");
+  cebuild->add_flag("--quiet", ebuild.quiet, "print only errors");
+  netcatch::apps::EnvelopeValidateArgs evalid;
+  auto* cevalid = cenv->add_subcommand("validate", "envelope decisions against the full net + contact verdict");
+  cevalid->add_option("config", evalid.config, "validation YAML (default: data/scenarios/envelope_validate.yaml)");
+  cevalid->add_option("--set", evalid.overrides, "override a config key: key.path=value (repeatable)")
+      ->allow_extra_args(false);
+  cevalid->add_option("--out", evalid.out, "output folder: summary.json, draws.csv, envelope.png");
+  cevalid->add_flag("--quiet", evalid.quiet, "print only errors");
+
   auto* cbench = app.add_subcommand("bench", "benchmarks (figures printed, never asserted)");
   cbench->require_subcommand(1);
   netcatch::apps::BenchNetArgs bnet;
@@ -77,6 +94,8 @@ int main(int argc, char** argv) {
   try {
     if (cnet->parsed()) return netcatch::apps::RunNetCommand(net);
     if (cshoot->parsed()) return netcatch::apps::RunShootCommand(shoot);
+    if (cebuild->parsed()) return netcatch::apps::RunEnvelopeBuild(ebuild);
+    if (cevalid->parsed()) return netcatch::apps::RunEnvelopeValidate(evalid);
     if (cbnet->parsed()) return netcatch::apps::RunBenchNet(bnet);
     if (crun->parsed()) return netcatch::apps::RunPursuitCommand(run);
     if (cbatch->parsed()) return netcatch::apps::RunBatchCommand(batch);

@@ -136,6 +136,12 @@ py::object PyDictWriter::ToPython(const AutoDouble& v) {
   return py::float_(v.value);
 }
 
+py::object PyDictWriter::ToPython(const std::vector<double>& v) {
+  py::list l;
+  for (double x : v) l.append(py::float_(x));
+  return l;
+}
+
 py::object PyDictWriter::ToPython(const IntLists& v) {
   py::list l;
   for (const auto& row : v) {

@@ -69,6 +69,7 @@ class PyDictWriter {
     return l;
   }
   static py::object ToPython(const IntLists& v);
+  static py::object ToPython(const std::vector<double>& v);
 
  private:
   py::dict& out_;

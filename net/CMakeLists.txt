@@ -10,7 +10,9 @@ add_library(netcatch_net
   src/envelope.cc
   src/contact.cc
   src/capture.cc
-  src/shoot.cc)
+  src/shoot.cc
+  src/envelope_table.cc
+  src/envelope_validation.cc)
 add_library(netcatch::net ALIAS netcatch_net)
 set_target_properties(netcatch_net PROPERTIES EXPORT_NAME net OUTPUT_NAME netcatch_net)
 target_include_directories(netcatch_net PUBLIC

@@ -59,6 +59,12 @@ std::string FormatValue(const IntLists& v) {
   return s;
 }
 
+std::string FormatValue(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + FormatValue(v[i]);
+  return s + "]";
+}
+
 YAML::Node ToNode(double v) { return YAML::Node(FormatValue(v)); }
 YAML::Node ToNode(int v) { return YAML::Node(v); }
 YAML::Node ToNode(bool v) { return YAML::Node(v); }
@@ -71,6 +77,12 @@ YAML::Node ToNode(const Vec3d& v) {
   return n;
 }
 YAML::Node ToNode(const AutoDouble& v) { return YAML::Node(FormatValue(v)); }
+YAML::Node ToNode(const std::vector<double>& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (double x : v) n.push_back(ToNode(x));
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
 YAML::Node ToNode(const IntLists& v) {
   YAML::Node n(YAML::NodeType::Sequence);
   for (const auto& row : v) {
@@ -161,6 +173,10 @@ void CheckField(const std::string& key, const std::vector<std::string>& v, const
   for (std::size_t i = 0; i < v.size(); ++i) CheckField(key + "[" + std::to_string(i) + "]", v[i], f);
 }
 
+void CheckField(const std::string& key, const std::vector<double>& v, const Field& f) {
+  for (std::size_t i = 0; i < v.size(); ++i) CheckField(key + "[" + std::to_string(i) + "]", v[i], f);
+}
+
 void CheckField(const std::string& key, const IntLists& v, const Field& f) {
   for (std::size_t i = 0; i < v.size(); ++i)
     for (int x : v[i]) {
@@ -248,6 +264,13 @@ void Parse(const std::string& key, const YAML::Node& n, std::vector<std::string>
       throw ConfigError(key + "[" + std::to_string(i) + "]", YamlReader::Dump(n[i]), "must be a single word or string");
     out.push_back(n[i].Scalar());
   }
+}
+
+void Parse(const std::string& key, const YAML::Node& n, std::vector<double>& out, const Field& f) {
+  if (!n.IsSequence()) throw ConfigError(key, YamlReader::Dump(n), "must be a list of numbers, e.g. [-2, 0, 2]");
+  std::vector<double> v(n.size());
+  for (std::size_t i = 0; i < n.size(); ++i) Parse(key + "[" + std::to_string(i) + "]", n[i], v[i], f);
+  out = std::move(v);
 }
 
 void Parse(const std::string& key, const YAML::Node& n, IntLists& out, const Field& f) {

@@ -5,6 +5,7 @@
 
 #include "netcatch/core/config.h"
 #include "netcatch/net/envelope.h"
+#include "netcatch/net/envelope_table.h"
 #include "netcatch/net/net_dynamics.h"
 #include "netcatch/net/net_shot.h"
 
@@ -105,6 +106,49 @@ void BM_EnvelopeTimeOfFlight(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_EnvelopeTimeOfFlight);
+
+// The decisions through the shipped lookup table (data/envelope/default.json), interpolation
+// included: each query interpolates at its own launch conditions (varying, off-node; 3 of the 4
+// axes vary -> 8 nodes per query), as a pursuer's control step does.
+const netcatch::EnvelopeTable& Table() {
+  static const netcatch::EnvelopeTable t =
+      netcatch::EnvelopeTable::Load(netcatch::DataDir() + "/envelope/default.json");
+  return t;
+}
+
+std::vector<netcatch::LaunchConditions> Conditions() {
+  std::vector<netcatch::LaunchConditions> c;
+  for (int i = 0; i < 64; ++i) c.push_back({-1.7 + 0.11 * i, -1.5 + 0.047 * i, 1.9 - 0.059 * i, 0.0});
+  return c;
+}
+
+void BM_TableStatic(benchmark::State& st) {
+  const auto& t = Table();
+  const auto p = Targets();
+  const auto c = Conditions();
+  std::size_t i = 0;
+  int hits = 0;
+  for (auto _ : st) {
+    hits += t.CapturableStatic(c[(i * 5) & 63], p[i & 63]);
+    ++i;
+    benchmark::DoNotOptimize(hits);
+  }
+}
+BENCHMARK(BM_TableStatic);
+
+void BM_TableTimeOfFlight(benchmark::State& st) {
+  const auto& t = Table();
+  const auto p = Targets();
+  const auto c = Conditions();
+  std::size_t i = 0;
+  double acc = 0;
+  for (auto _ : st) {
+    acc += t.CaptureTimeOfFlight(c[(i * 5) & 63], p[i & 63], Eigen::Vector3d(-2.0 + 0.1 * (i & 15), 1.0, 0.0));
+    ++i;
+    benchmark::DoNotOptimize(acc);
+  }
+}
+BENCHMARK(BM_TableTimeOfFlight);
 
 }  // namespace
 

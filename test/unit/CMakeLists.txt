@@ -24,3 +24,8 @@ netcatch_gtest(pursuit_loop_test unit pursuit_loop_test.cc)
 target_link_libraries(pursuit_loop_test PRIVATE netcatch_pursuit)
 netcatch_gtest(pursuit_estimation_test unit pursuit_estimation_test.cc)
 target_link_libraries(pursuit_estimation_test PRIVATE netcatch_pursuit)
+netcatch_gtest(envelope_table_test unit envelope_table_test.cc)
+netcatch_gtest(envelope_validation_test validation envelope_validation_test.cc)
+# The full validation draw (2,000 targets, ~2-3 minutes on 2 cores): not in CI's default run.
+add_test(NAME envelope_validation_full COMMAND envelope_validation_test --gtest_filter=*BetterVariant*)
+set_tests_properties(envelope_validation_full PROPERTIES LABELS long ENVIRONMENT NETCATCH_VALIDATION_DRAWS=2000 TIMEOUT 1800)

@@ -86,6 +86,7 @@ std::string FormatValue(const Vec3d& v);
 std::string FormatValue(const AutoDouble& v);
 std::string FormatValue(const std::vector<std::string>& v);
 std::string FormatValue(const IntLists& v);
+std::string FormatValue(const std::vector<double>& v);
 
 /// A value as a YAML node (numbers in shortest round-trip form).
 YAML::Node ToNode(double v);
@@ -97,6 +98,7 @@ YAML::Node ToNode(const Vec3d& v);
 YAML::Node ToNode(const AutoDouble& v);
 YAML::Node ToNode(const std::vector<std::string>& v);
 YAML::Node ToNode(const IntLists& v);
+YAML::Node ToNode(const std::vector<double>& v);
 
 /// Checks the field's constraint; throws ConfigError on violation.
 void CheckField(const std::string& key, double v, const Field& f);
@@ -106,6 +108,8 @@ void CheckField(const std::string& key, const Vec3d& v, const Field& f);
 void CheckField(const std::string& key, const AutoDouble& v, const Field& f);
 /// IntLists: NonNegative() / AtLeast(n) / Range(lo, hi) apply to every element.
 void CheckField(const std::string& key, const IntLists& v, const Field& f);
+/// A list of numbers: the bound applies to every element (key[i] named).
+void CheckField(const std::string& key, const std::vector<double>& v, const Field& f);
 inline void CheckField(const std::string&, bool, const Field&) {}
 inline void CheckField(const std::string&, std::uint64_t, const Field&) {}
 /// Lists of words: every element checked against the field's choices.
@@ -122,6 +126,7 @@ void Parse(const std::string& key, const YAML::Node& n, AutoDouble& out, const F
 /// A YAML list of strings (an empty list is allowed).
 void Parse(const std::string& key, const YAML::Node& n, std::vector<std::string>& out, const Field& f);
 void Parse(const std::string& key, const YAML::Node& n, IntLists& out, const Field& f);
+void Parse(const std::string& key, const YAML::Node& n, std::vector<double>& out, const Field& f);
 
 /// Reads a YAML map into a schema struct. Keys absent from the map keep their defaults; keys the
 /// schema does not know are rejected.

@@ -1,0 +1,147 @@
+// `netcatch envelope build` (lookup tables of the flying envelope from the full net) and
+// `netcatch envelope validate` (the envelope's decision against the full net + contact verdict).
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "netcatch/core/config.h"
+#include "netcatch/core/output.h"
+#include "netcatch/net/envelope_validation.h"
+#include "netcatch/net/shoot.h"
+
+namespace netcatch::apps {
+namespace fs = std::filesystem;
+
+int RunEnvelopeBuild(const EnvelopeBuildArgs& a) {
+  const std::string path =
+      a.config.empty() ? (fs::path(DataDir()) / "scenarios" / "envelope_default.yaml").string() : a.config;
+  EnvelopeBuildConfig cfg;
+  try {
+    cfg = LoadConfig<EnvelopeBuildConfig>(path, a.overrides);
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch envelope build: config error: " << e.what() << "\n";
+    return 2;
+  }
+  std::string out = a.out;
+  if (out.empty()) {
+    std::string stem = fs::path(path).stem().string();
+    if (stem.rfind("envelope_", 0) == 0) stem = stem.substr(9);
+    out = (fs::path(DataDir()) / "envelope" / (stem + ".json")).string();
+  }
+  if (fs::is_directory(out)) {
+    std::cerr << "netcatch envelope build: config error: --out: '" << out << "' is a folder, expected a file\n";
+    return 2;
+  }
+  if (!a.quiet) {
+    std::cout << "netcatch envelope build: " << path << "\n";
+    PrintDiffFromDefaults(cfg);
+  }
+  ProgressBar bar("full-net shots", a.quiet);
+  EnvelopeTable table;
+  try {
+    table = EnvelopeTable::Build(cfg, [&](int done, int total) {
+      bar.Update(double(done) / total, std::to_string(done) + "/" + std::to_string(total));
+    });
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch envelope build: config error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "netcatch envelope build: " << e.what() << "\n";
+    return 3;
+  }
+  bar.Done();
+  if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
+  table.Write(out);
+  if (!a.quiet)
+    std::printf("  %d grid nodes x %zu samples; hash %s\n  table: %s\n", table.num_nodes(), table.times().size(),
+                table.hash().c_str(), out.c_str());
+  return 0;
+}
+
+namespace {
+void PrintScore(const VariantScore& s) {
+  std::printf("  %-15s n %4d  accuracy %.4f  false fire %.4f  missed opportunity %.4f", s.name.c_str(), s.n,
+              s.accuracy(), s.false_fire_rate(), s.missed_opportunity_rate());
+  if (s.name != "static") std::printf("  (capture_fraction %.3f)", s.capture_fraction);
+  std::printf("\n                  confusion: fire & captured %d, fire & not %d, hold & captured %d, hold & not %d\n",
+              s.tp, s.fp, s.fn, s.tn);
+}
+}  // namespace
+
+int RunEnvelopeValidate(const EnvelopeValidateArgs& a) {
+  const std::string path =
+      a.config.empty() ? (fs::path(DataDir()) / "scenarios" / "envelope_validate.yaml").string() : a.config;
+  ValidationConfig cfg;
+  EnvelopeTable table;
+  try {
+    cfg = LoadConfig<ValidationConfig>(path, a.overrides);
+    table = EnvelopeTable::Load(ResolveDataPath(cfg.validation.table));
+    LoadTargetMesh(cfg.target_mesh);
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch envelope validate: config error: " << e.what() << "\n";
+    return 2;
+  }
+  if (!a.out.empty() && fs::exists(a.out) && !fs::is_directory(a.out)) {
+    std::cerr << "netcatch envelope validate: config error: --out: '" << a.out << "' exists and is not a folder\n";
+    return 2;
+  }
+  if (!a.quiet) {
+    std::cout << "netcatch envelope validate: " << path << "\n";
+    PrintDiffFromDefaults(cfg);
+    std::printf("  table %s (hash %s, %d nodes)\n", cfg.validation.table.c_str(), table.hash().c_str(), table.num_nodes());
+  }
+  ProgressBar bar("truth shots", a.quiet);
+  const ValidationResult r = ValidateEnvelope(cfg, table, [&](int done, int total) {
+    bar.Update(double(done) / total, std::to_string(done) + "/" + std::to_string(total));
+  });
+  bar.Done();
+  if (!a.quiet) {
+    std::printf("  truth (full net + contact): %d captured, %d grazed, %d missed of %zu (%d runs not complete); %.1f s\n",
+                r.truth_captured, r.truth_grazed, r.truth_missed, r.draws.size(), r.failed, r.wall_seconds);
+    for (const auto& s : r.variants) PrintScore(s);
+    std::printf("  better variant: %s\n", r.Summary()["better_variant"].get<std::string>().c_str());
+  }
+  if (!a.out.empty()) {
+    fs::create_directories(a.out);
+    WriteText((fs::path(a.out) / "config.resolved.yaml").string(), ToYaml(cfg));
+    WriteJson((fs::path(a.out) / "summary.json").string(), r.Summary());
+    std::vector<std::string> cols = {"x_S", "y_S", "z_S", "vx_S", "vy_S", "vz_S", "shooter_vx", "shooter_vy",
+                                     "shooter_vz", "wind_x", "truth", "first_contact_time", "fire_static",
+                                     "fire_tof_corners", "fire_tof", "fire_tof_refit", "calibration"};
+    {  // (scoped: the files are complete before the picture reads them)
+    CsvWriter csv((fs::path(a.out) / "draws.csv").string(), cols);
+    double f_cal = 1;
+    for (const auto& s : r.variants)
+      if (s.name == "tof_refit") f_cal = s.capture_fraction;
+    std::size_t k_cal = 0;
+    for (std::size_t k = 0; k < r.fractions.size(); ++k)
+      if (r.fractions[k] == f_cal) k_cal = k;
+    for (const auto& d : r.draws)
+      csv.Row({d.p_S.x(), d.p_S.y(), d.p_S.z(), d.v_S.x(), d.v_S.y(), d.v_S.z(), d.conditions.shooter_vx,
+               d.conditions.shooter_vy, d.conditions.shooter_vz, d.conditions.wind_x, static_cast<double>(d.truth),
+               d.first_contact_time, d.fire_static ? 1.0 : 0.0, d.tof[0] >= 0 ? 1.0 : 0.0,
+               d.tof_table >= 0 ? 1.0 : 0.0, d.tof[k_cal] >= 0 ? 1.0 : 0.0, d.calibration ? 1.0 : 0.0});
+    }
+    // The envelope at the grid's centre conditions, for the picture: corner tracks in S.
+    const auto& ax = table.axes();
+    const LaunchConditions mid{0.5 * (ax[0].front() + ax[0].back()), 0.5 * (ax[1].front() + ax[1].back()),
+                               0.5 * (ax[2].front() + ax[2].back()), 0.5 * (ax[3].front() + ax[3].back())};
+    const CornerTrack tr = table.TrackAt(mid);
+    {
+    CsvWriter ct((fs::path(a.out) / "corners_S.csv").string(),
+                 {"t", "c0_x", "c0_y", "c0_z", "c1_x", "c1_y", "c1_z", "c2_x", "c2_y", "c2_z", "c3_x", "c3_y", "c3_z"});
+    for (std::size_t k = 0; k < tr.t.size(); ++k) {
+      std::vector<double> row = {tr.t[k]};
+      for (const auto& p : tr.c[k]) row.insert(row.end(), {p.x(), p.y(), p.z()});
+      ct.Row(row);
+    }
+    }
+    if (!a.quiet) std::printf("  outputs: %s/{summary.json, draws.csv, corners_S.csv, config.resolved.yaml}\n", a.out.c_str());
+    RunPlotScript("plot_envelope.py", a.out, "envelope.png", a.quiet);
+  }
+  return 0;
+}
+
+}  // namespace netcatch::apps

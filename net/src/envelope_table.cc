@@ -1,0 +1,463 @@
+// Envelope lookup tables: build from the full net, write/load, interpolate. See envelope_table.h.
+#include "netcatch/net/envelope_table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "netcatch/core/output.h"
+#include "netcatch/net/net_shot.h"
+
+namespace netcatch {
+
+using Eigen::Vector3d;
+
+namespace {
+
+const char* const kAxisNames[EnvelopeTable::kAxes] = {"shooter_vx", "shooter_vy", "shooter_vz", "wind_x"};
+
+// Keys a table's data does not depend on (the axes are stored; the rest are per-run settings).
+bool HashExcluded(const std::string& key) {
+  static const std::set<std::string> excluded = {
+      "table.shooter_vx", "table.shooter_vy", "table.shooter_vz", "table.wind_x", "table.capture_fraction",
+      "launch.muzzle_position", "launch.direction", "launch.shooter_velocity", "net.wind", "seed",
+      "solver.timeout", "output.nodes"};
+  return excluded.count(key) > 0;
+}
+
+std::vector<FlatField> HashedFields(const EnvelopeBuildConfig& cfg) {
+  std::vector<FlatField> rows;
+  Flattener flat(rows);
+  const_cast<EnvelopeBuildConfig&>(cfg).Visit(flat);
+  std::vector<FlatField> kept;
+  for (auto& r : rows)
+    if (!HashExcluded(r.key)) kept.push_back(r);
+  return kept;
+}
+
+std::array<double, EnvelopeTable::kAxes> AxisValues(const LaunchConditions& c) {
+  return {c.shooter_vx, c.shooter_vy, c.shooter_vz, c.wind_x};
+}
+
+double QuadArea(const std::array<Vector3d, 4>& c) { return 0.5 * (c[2] - c[0]).cross(c[3] - c[1]).norm(); }
+
+}  // namespace
+
+void EnvelopeBuildConfig::Validate() const {
+  NetShotConfig::Validate();
+  const std::vector<double>* axes[] = {&table.shooter_vx, &table.shooter_vy, &table.shooter_vz, &table.wind_x};
+  for (int a = 0; a < EnvelopeTable::kAxes; ++a) {
+    const auto& v = *axes[a];
+    const std::string key = std::string("table.") + kAxisNames[a];
+    if (v.empty()) throw ConfigError(key, "[]", "at least one value");
+    for (std::size_t i = 1; i < v.size(); ++i)
+      if (!(v[i] > v[i - 1])) throw ConfigError(key, FormatValue(v), "strictly increasing values");
+  }
+}
+
+const std::array<Vector3d, EnvelopeTable::kDirections>& EnvelopeTable::Directions() {
+  static const std::array<Vector3d, kDirections> dirs = [] {
+    std::array<Vector3d, kDirections> d;
+    int n = 0;
+    for (int x = -1; x <= 1; ++x)
+      for (int y = -1; y <= 1; ++y)
+        for (int z = -1; z <= 1; ++z)
+          if (x || y || z) d[n++] = Vector3d(x, y, z).normalized();
+    return d;
+  }();
+  return dirs;
+}
+
+LaunchParams TableLaunch(const EnvelopeBuildConfig& cfg, const LaunchConditions& c) {
+  LaunchParams l = cfg.launch;
+  const double p = cfg.table.mount_pitch_deg * std::numbers::pi / 180.0;
+  l.muzzle_position = {0, 0, 0};
+  l.direction = {std::cos(p), 0.0, -std::sin(p)};
+  l.shooter_velocity = {c.shooter_vx, c.shooter_vy, c.shooter_vz};
+  return l;
+}
+
+std::string EnvelopeTableHash(const EnvelopeBuildConfig& cfg) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64
+  auto mix = [&](const std::string& s) {
+    for (unsigned char ch : s) {
+      h ^= ch;
+      h *= 1099511628211ULL;
+    }
+  };
+  mix("netcatch-envelope-table/" + std::to_string(EnvelopeTable::kFormatVersion) + "\n");
+  for (const auto& r : HashedFields(cfg)) mix(r.key + "=" + r.value + "\n");
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+EnvelopeTable EnvelopeTable::Build(const EnvelopeBuildConfig& cfg, const std::function<void(int, int)>& progress) {
+  EnvelopeTable t;
+  t.config_ = cfg;
+  t.hash_ = EnvelopeTableHash(cfg);
+  t.resolved_yaml_ = ToYaml(cfg);
+  t.axes_ = {cfg.table.shooter_vx, cfg.table.shooter_vy, cfg.table.shooter_vz, cfg.table.wind_x};
+  t.times_ = OutputTimes(cfg.duration, cfg.output.rate_hz);
+  int total = 1;
+  for (const auto& a : t.axes_) total *= static_cast<int>(a.size());
+  const auto& dirs = Directions();
+  for (int node = 0; node < total; ++node) {
+    // Row-major index -> per-axis indices (last axis fastest).
+    std::array<int, kAxes> idx{};
+    for (int a = kAxes - 1, rest = node; a >= 0; --a) {
+      idx[a] = rest % static_cast<int>(t.axes_[a].size());
+      rest /= static_cast<int>(t.axes_[a].size());
+    }
+    LaunchConditions c{t.axes_[0][idx[0]], t.axes_[1][idx[1]], t.axes_[2][idx[2]], t.axes_[3][idx[3]]};
+    NetShotConfig shot = cfg;
+    shot.launch = TableLaunch(cfg, c);
+    shot.net.wind = {c.wind_x, 0.0, 0.0};
+    shot.output.nodes = false;
+    const NetShotResult r = SimulateNet(shot);
+    if (!r.status.ok())
+      throw std::runtime_error("envelope table: the shot at node " + std::to_string(node) + " ended with " +
+                               r.status.name() + ": " + r.status.message);
+    const CornerTrack track = CornerTrackFromShot(r, shot.launch);
+    if (track.t.size() != t.times_.size()) throw std::runtime_error("envelope table: unexpected sample count");
+    for (const auto& q : track.c)
+      for (const auto& p : q)
+        for (int d = 0; d < 3; ++d) t.corners_.push_back(p[d]);
+    // t_open / t_close as in EnvelopeModel; the supports of A (corners over [0, t_close]) and B
+    // (muzzle and corners over [0, t_open]).
+    std::size_t k_max = 0;
+    for (std::size_t k = 0; k < track.c.size(); ++k)
+      if (QuadArea(track.c[k]) > QuadArea(track.c[k_max])) k_max = k;
+    const double a_open = cfg.table.open_fraction * QuadArea(track.c[k_max]);
+    std::size_t k_open = k_max, k_close = k_max;
+    while (k_open > 0 && QuadArea(track.c[k_open - 1]) >= a_open) --k_open;
+    while (k_close + 1 < track.c.size() && QuadArea(track.c[k_close + 1]) >= a_open) ++k_close;
+    t.t_open_.push_back(track.t[k_open]);
+    t.t_close_.push_back(track.t[k_close]);
+    for (const auto& n : dirs) {
+      double hA = -1e300, hB = 0.0;  // B contains the muzzle (origin)
+      for (std::size_t k = 0; k <= k_close; ++k)
+        for (const auto& p : track.c[k]) {
+          hA = std::max(hA, n.dot(p));
+          if (k <= k_open) hB = std::max(hB, n.dot(p));
+        }
+      t.support_A_.push_back(hA);
+      t.support_B_.push_back(hB);
+    }
+    if (progress) progress(node + 1, total);
+  }
+  t.ComputePlanes();
+  return t;
+}
+
+void EnvelopeTable::ComputePlanes() {
+  const std::size_t ns = times_.size();
+  plane_.assign(static_cast<std::size_t>(num_nodes()) * ns * 4, 0.0);
+  for (int node = 0; node < num_nodes(); ++node)
+    for (std::size_t k = 0; k < ns; ++k) {
+      const double* c = corners_.data() + (node * ns + k) * 12;
+      std::array<Vector3d, 4> q;
+      for (int i = 0; i < 4; ++i) q[i] = Vector3d(c[3 * i], c[3 * i + 1], c[3 * i + 2]);
+      Vector3d n = (q[2] - q[0]).cross(q[3] - q[1]);
+      if (n.x() < 0) n = -n;
+      const double len = n.norm();
+      n = len > 0 ? Vector3d(n / len) : Vector3d::UnitX();
+      double* p = plane_.data() + (node * ns + k) * 4;
+      p[0] = n.x();
+      p[1] = n.y();
+      p[2] = n.z();
+      p[3] = n.dot(0.25 * (q[0] + q[1] + q[2] + q[3]));
+    }
+}
+
+void EnvelopeTable::Write(const std::string& path) const {
+  nlohmann::json j;
+  j["format"] = "netcatch-envelope-table";
+  j["version"] = kFormatVersion;
+  j["hash"] = hash_;
+  j["config"] = resolved_yaml_;
+  nlohmann::json axes;
+  for (int a = 0; a < kAxes; ++a) axes[kAxisNames[a]] = axes_[a];
+  j["axes"] = axes;
+  j["axis_order"] = std::vector<std::string>(kAxisNames, kAxisNames + kAxes);
+  j["times"] = times_;
+  nlohmann::json dirs = nlohmann::json::array();
+  for (const auto& n : Directions()) dirs.push_back({n.x(), n.y(), n.z()});
+  j["directions"] = dirs;
+  nlohmann::json nodes = nlohmann::json::array();
+  const std::size_t per = times_.size() * 12;
+  for (int i = 0; i < num_nodes(); ++i) {
+    nlohmann::json nd;
+    nd["t_open"] = t_open_[i];
+    nd["t_close"] = t_close_[i];
+    nd["corners"] = std::vector<double>(corners_.begin() + i * per, corners_.begin() + (i + 1) * per);
+    nd["support_A"] = std::vector<double>(support_A_.begin() + i * kDirections, support_A_.begin() + (i + 1) * kDirections);
+    nd["support_B"] = std::vector<double>(support_B_.begin() + i * kDirections, support_B_.begin() + (i + 1) * kDirections);
+    nodes.push_back(nd);
+  }
+  j["nodes"] = nodes;
+  WriteText(path, j.dump(1) + "\n");
+}
+
+EnvelopeTable EnvelopeTable::Load(const std::string& path, const EnvelopeBuildConfig* expected) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("envelope.table", path, "an existing envelope table file (netcatch envelope build)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw ConfigError("envelope.table", path, std::string("a JSON envelope table: ") + e.what());
+  }
+  EnvelopeTable t;
+  try {
+    if (j.at("format") != "netcatch-envelope-table")
+      throw ConfigError("envelope.table", path, "a netcatch envelope table (format netcatch-envelope-table)");
+    if (j.at("version").get<int>() != kFormatVersion)
+      throw ConfigError("envelope.table", path,
+                        "table format version " + std::to_string(kFormatVersion) + " (this file has " +
+                            std::to_string(j.at("version").get<int>()) + "; rebuild it)");
+    t.resolved_yaml_ = j.at("config").get<std::string>();
+    t.config_ = ReadConfig<EnvelopeBuildConfig>(YAML::Load(t.resolved_yaml_));
+    t.hash_ = j.at("hash").get<std::string>();
+    if (t.hash_ != EnvelopeTableHash(t.config_))
+      throw ConfigError("envelope.table", path, "a consistent table (its hash does not match its own config)");
+    for (int a = 0; a < kAxes; ++a) t.axes_[a] = j.at("axes").at(kAxisNames[a]).get<std::vector<double>>();
+    t.times_ = j.at("times").get<std::vector<double>>();
+    for (const auto& nd : j.at("nodes")) {
+      t.t_open_.push_back(nd.at("t_open").get<double>());
+      t.t_close_.push_back(nd.at("t_close").get<double>());
+      const auto c = nd.at("corners").get<std::vector<double>>();
+      const auto a = nd.at("support_A").get<std::vector<double>>();
+      const auto b = nd.at("support_B").get<std::vector<double>>();
+      if (c.size() != t.times_.size() * 12 || a.size() != kDirections || b.size() != kDirections)
+        throw ConfigError("envelope.table", path, "a well-formed table (node array sizes)");
+      t.corners_.insert(t.corners_.end(), c.begin(), c.end());
+      t.support_A_.insert(t.support_A_.end(), a.begin(), a.end());
+      t.support_B_.insert(t.support_B_.end(), b.begin(), b.end());
+    }
+    std::size_t total = 1;
+    for (const auto& ax : t.axes_) total *= ax.size();
+    if (total != t.t_open_.size()) throw ConfigError("envelope.table", path, "a well-formed table (node count)");
+    t.ComputePlanes();
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError("envelope.table", path, std::string("a well-formed envelope table: ") + e.what());
+  }
+  if (expected) {
+    const std::string want = EnvelopeTableHash(*expected);
+    if (want != t.hash_) {
+      std::string diff;
+      const auto mine = HashedFields(t.config_), theirs = HashedFields(*expected);
+      for (const auto& a : theirs)
+        for (const auto& b : mine)
+          if (a.key == b.key && a.value != b.value)
+            diff += (diff.empty() ? "" : ", ") + a.key + " = " + a.value + " (table: " + b.value + ")";
+      throw ConfigError("envelope.table", path,
+                        "a table built for these net and launch parameters (table hash " + t.hash_ + ", wanted " + want +
+                            (diff.empty() ? "" : "; differing: " + diff) + "); rebuild it with netcatch envelope build");
+    }
+  }
+  return t;
+}
+
+EnvelopeTable::Weights EnvelopeTable::Interpolate(const LaunchConditions& c) const {
+  const auto x = AxisValues(c);
+  // Per axis: lower index and fraction (clamped).
+  std::array<int, kAxes> lo{};
+  std::array<double, kAxes> fr{};
+  std::array<int, kAxes> stride{};
+  int s = 1;
+  for (int a = kAxes - 1; a >= 0; --a) {
+    stride[a] = s;
+    s *= static_cast<int>(axes_[a].size());
+  }
+  int varying = 0;
+  std::array<int, kAxes> vary_axis{};
+  for (int a = 0; a < kAxes; ++a) {
+    const auto& ax = axes_[a];
+    const int n = static_cast<int>(ax.size());
+    if (n == 1 || x[a] <= ax.front()) {
+      lo[a] = 0;
+      fr[a] = 0;
+    } else if (x[a] >= ax.back()) {
+      lo[a] = n - 2;
+      fr[a] = 1;
+    } else {
+      const int i = static_cast<int>(std::upper_bound(ax.begin(), ax.end(), x[a]) - ax.begin()) - 1;
+      lo[a] = i;
+      fr[a] = (x[a] - ax[i]) / (ax[i + 1] - ax[i]);
+    }
+    if (n > 1) vary_axis[varying++] = a;
+  }
+  Weights w;
+  int base = 0;
+  for (int a = 0; a < kAxes; ++a) base += lo[a] * stride[a];
+  w.n = 1 << varying;
+  for (int m = 0; m < w.n; ++m) {
+    int node = base;
+    double wt = 1;
+    for (int b = 0; b < varying; ++b) {
+      const int a = vary_axis[b];
+      const bool up = (m >> b) & 1;
+      node += up ? stride[a] : 0;
+      wt *= up ? fr[a] : 1 - fr[a];
+    }
+    w.node[m] = node;
+    w.w[m] = wt;
+  }
+  return w;
+}
+
+bool EnvelopeTable::InGrid(const LaunchConditions& c) const {
+  const auto x = AxisValues(c);
+  for (int a = 0; a < kAxes; ++a)
+    if (x[a] < axes_[a].front() - 1e-12 || x[a] > axes_[a].back() + 1e-12) return false;
+  return true;
+}
+
+bool EnvelopeTable::CapturableStatic(const LaunchConditions& c, const Vector3d& p) const {
+  const Weights w = Interpolate(c);
+  const auto& dirs = Directions();
+  // Outside B on some direction, and inside A on every direction.
+  bool outside_B = false;
+  for (int k = 0; k < kDirections && !outside_B; ++k) {
+    double h = 0;
+    for (int m = 0; m < w.n; ++m) h += w.w[m] * support_B_[w.node[m] * kDirections + k];
+    outside_B = dirs[k].dot(p) > h;
+  }
+  if (!outside_B) return false;
+  for (int k = 0; k < kDirections; ++k) {
+    double h = 0;
+    for (int m = 0; m < w.n; ++m) h += w.w[m] * support_A_[w.node[m] * kDirections + k];
+    if (dirs[k].dot(p) > h) return false;
+  }
+  return true;
+}
+
+bool EnvelopeTable::InsideA(const LaunchConditions& c, const Vector3d& p) const {
+  const Weights w = Interpolate(c);
+  for (int k = 0; k < kDirections; ++k) {
+    double h = 0;
+    for (int m = 0; m < w.n; ++m) h += w.w[m] * support_A_[w.node[m] * kDirections + k];
+    if (Directions()[k].dot(p) > h) return false;
+  }
+  return true;
+}
+
+bool EnvelopeTable::InsideB(const LaunchConditions& c, const Vector3d& p) const {
+  const Weights w = Interpolate(c);
+  for (int k = 0; k < kDirections; ++k) {
+    double h = 0;
+    for (int m = 0; m < w.n; ++m) h += w.w[m] * support_B_[w.node[m] * kDirections + k];
+    if (Directions()[k].dot(p) > h) return false;
+  }
+  return true;
+}
+
+void EnvelopeTable::CornersAt(const Weights& w, std::size_t k, std::array<Vector3d, 4>& q) const {
+  const std::size_t per = times_.size() * 12;
+  for (auto& v : q) v.setZero();
+  for (int m = 0; m < w.n; ++m) {
+    const double* c = corners_.data() + w.node[m] * per + k * 12;
+    for (int i = 0; i < 4; ++i) q[i] += w.w[m] * Vector3d(c[3 * i], c[3 * i + 1], c[3 * i + 2]);
+  }
+}
+
+std::pair<double, double> EnvelopeTable::OpenCloseAt(const LaunchConditions& c) const {
+  const Weights w = Interpolate(c);
+  double o = 0, cl = 0;
+  for (int m = 0; m < w.n; ++m) {
+    o += w.w[m] * t_open_[w.node[m]];
+    cl += w.w[m] * t_close_[w.node[m]];
+  }
+  return {o, cl};
+}
+
+namespace {
+// Point p in the convex quadrilateral q (same plane), all edge cross products one way.
+bool InsideQuad(const std::array<Vector3d, 4>& c, const Vector3d& p) {
+  const Vector3d nrm = (c[2] - c[0]).cross(c[3] - c[1]);
+  int sign = 0;
+  for (int i = 0; i < 4; ++i) {
+    const double s = (c[(i + 1) % 4] - c[i]).cross(p - c[i]).dot(nrm);
+    const int sg = s > 0 ? 1 : (s < 0 ? -1 : 0);
+    if (sg == 0) continue;
+    if (sign == 0) sign = sg;
+    if (sg != sign) return false;
+  }
+  return true;
+}
+}  // namespace
+
+double EnvelopeTable::CaptureTimeOfFlight(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v,
+                                          double kappa) const {
+  const Weights w = Interpolate(c);
+  double to = 0, tc = 0;
+  for (int m = 0; m < w.n; ++m) {
+    to += w.w[m] * t_open_[w.node[m]];
+    tc += w.w[m] * t_close_[w.node[m]];
+  }
+  const double dt = times_[1] - times_[0];
+  const std::size_t ko = static_cast<std::size_t>(std::lround(to / dt));
+  const std::size_t kc = std::min(times_.size() - 1, static_cast<std::size_t>(std::lround(tc / dt)));
+  if (kc <= ko) return -1;
+  // Signed distance of the target ahead of the net at sample k: the weighted mean of its distance
+  // from each node's plane (unit normal along +x_S through the quad's centroid, precomputed).
+  const std::size_t ns = times_.size();
+  auto dist = [&](std::size_t k) {
+    const Vector3d x = p0 + v * times_[k];
+    double s = 0;
+    for (int m = 0; m < w.n; ++m) {
+      const double* pl = plane_.data() + (w.node[m] * ns + k) * 4;
+      s += w.w[m] * (pl[0] * x.x() + pl[1] * x.y() + pl[2] * x.z() - pl[3]);
+    }
+    return s;
+  };
+  // The net overtakes the target once (it flies at ~20 m/s, targets at <= 6 m/s): bisect for the
+  // first sample at or behind the plane.
+  const double d_open = dist(ko);
+  if (d_open <= 0 || dist(kc) > 0) return -1;
+  std::size_t a = ko, b = kc;  // dist(a) > 0 >= dist(b)
+  double da = d_open, db = 0;
+  while (b - a > 1) {
+    const std::size_t mid = (a + b) / 2;
+    const double dm = dist(mid);
+    if (dm > 0) {
+      a = mid;
+      da = dm;
+    } else {
+      b = mid;
+    }
+  }
+  db = dist(b);
+  const double f = da / (da - db);
+  const double t = times_[a] + f * (times_[b] - times_[a]);
+  std::array<Vector3d, 4> qa, q;
+  CornersAt(w, a, qa);
+  CornersAt(w, b, q);
+  std::array<Vector3d, 4> qt;
+  Vector3d centre = Vector3d::Zero();
+  for (int i = 0; i < 4; ++i) {
+    qt[i] = (1 - f) * qa[i] + f * q[i];
+    centre += 0.25 * qt[i];
+  }
+  for (int i = 0; i < 4; ++i) qt[i] = centre + kappa * (qt[i] - centre);
+  return InsideQuad(qt, p0 + v * t) ? t : -1.0;
+}
+
+CornerTrack EnvelopeTable::TrackAt(const LaunchConditions& c) const {
+  const Weights w = Interpolate(c);
+  CornerTrack tr;
+  tr.t = times_;
+  tr.c.resize(times_.size());
+  for (std::size_t k = 0; k < times_.size(); ++k) CornersAt(w, k, tr.c[k]);
+  return tr;
+}
+
+}  // namespace netcatch

@@ -1,0 +1,191 @@
+// Validation of the envelope decision against the full net + contact verdict. See
+// envelope_validation.h.
+#include "netcatch/net/envelope_validation.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <numbers>
+#include <random>
+#include <thread>
+
+#include "netcatch/core/rng.h"
+#include "netcatch/net/shoot.h"
+
+namespace netcatch {
+
+using Eigen::Vector3d;
+
+std::string ResolveDataPath(const std::string& p) {
+  namespace fs = std::filesystem;
+  if (fs::path(p).is_absolute() || fs::exists(p)) return p;
+  return (fs::path(DataDir()) / p).string();
+}
+
+void ValidationConfig::Validate() const {
+  for (int d = 0; d < 3; ++d)
+    if (!(validation.box_max[d] > validation.box_min[d]))
+      throw ConfigError("validation.box_max", FormatValue(validation.box_max),
+                        "greater than validation.box_min " + FormatValue(validation.box_min) + " on every axis");
+}
+
+nlohmann::json VariantScore::ToJson() const {
+  return {{"n", n},
+          {"accuracy", accuracy()},
+          {"false_fire_rate", false_fire_rate()},
+          {"missed_opportunity_rate", missed_opportunity_rate()},
+          {"capture_fraction", capture_fraction},
+          {"confusion", {{"fire_captured", tp}, {"fire_not_captured", fp}, {"hold_captured", fn}, {"hold_not_captured", tn}}}};
+}
+
+nlohmann::json ValidationResult::Summary() const {
+  nlohmann::json j;
+  j["draws"] = draws.size();
+  j["truth"] = {{"captured", truth_captured}, {"grazed", truth_grazed}, {"missed", truth_missed}, {"failed", failed}};
+  j["wall_seconds"] = wall_seconds;
+  nlohmann::json v;
+  for (const auto& s : variants) v[s.name] = s.ToJson();
+  j["variants"] = v;
+  const VariantScore* best = nullptr;
+  for (const auto& s : variants)
+    if (!best || s.accuracy() > best->accuracy()) best = &s;
+  if (best) j["better_variant"] = best->name;
+  // Every candidate capture fraction on all draws (train and test together): the calibration curve.
+  nlohmann::json scan = nlohmann::json::array();
+  for (std::size_t f = 0; f < fractions.size(); ++f) {
+    int tp = 0, fp = 0, fn = 0, tn = 0;
+    for (const auto& d : draws) {
+      const bool truth = d.truth == CaptureVerdict::Outcome::kCaptured, fire = d.tof[f] >= 0;
+      (fire ? (truth ? tp : fp) : (truth ? fn : tn))++;
+    }
+    const double n = static_cast<double>(draws.size());
+    scan.push_back({{"capture_fraction", fractions[f]}, {"accuracy", (tp + tn) / n}, {"false_fire_rate", fp / n},
+                    {"missed_opportunity_rate", fn / n}});
+  }
+  j["capture_fraction_scan"] = scan;
+  return j;
+}
+
+ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTable& table,
+                                  const std::function<void(int, int)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const ValidationParams& vp = cfg.validation;
+  ValidationResult res;
+  res.fractions = {1.0, 0.8, 0.6, 0.5, 0.4, 0.3, 0.25, 0.2, 0.15, 0.1, 0.075, 0.05};
+  // The draw, sequential in one seeded stream (independent of the number of jobs).
+  std::mt19937_64 rng = RngStreams(cfg.seed).Stream("envelope-validation");
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const auto& ax = table.axes();
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * u01(rng); };
+  res.draws.resize(vp.draws);
+  const int n_cal = static_cast<int>(std::lround(vp.calibration_fraction * vp.draws));
+  for (int i = 0; i < vp.draws; ++i) {
+    ValidationDraw& d = res.draws[i];
+    d.conditions = {uniform(ax[0].front(), ax[0].back()), uniform(ax[1].front(), ax[1].back()),
+                    uniform(ax[2].front(), ax[2].back()), uniform(ax[3].front(), ax[3].back())};
+    for (int k = 0; k < 3; ++k) d.p_S[k] = uniform(vp.box_min[k], vp.box_max[k]);
+    // Uniform in the ball: direction uniform on the sphere, radius ~ cube root.
+    Vector3d dir;
+    do {
+      dir = Vector3d(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+    } while (dir.squaredNorm() > 1 || dir.squaredNorm() < 1e-6);
+    d.v_S = dir.normalized() * vp.max_speed * std::cbrt(u01(rng));
+    d.yaw = uniform(0, 2 * std::numbers::pi);
+    d.calibration = i < n_cal;
+  }
+
+  // The truth shots.
+  const TriangleMesh mesh = LoadTargetMesh(cfg.target_mesh);
+  const EnvelopeBuildConfig& tc = table.config();
+  std::atomic<int> next{0}, done{0};
+  std::mutex progress_mutex;
+  auto worker = [&] {
+    for (int i = next++; i < vp.draws; i = next++) {
+      ValidationDraw& d = res.draws[i];
+      ShootConfig s;
+      static_cast<NetShotConfig&>(s) = tc;
+      s.launch = TableLaunch(tc, d.conditions);
+      s.net.wind = {d.conditions.wind_x, 0.0, 0.0};
+      s.duration = vp.window;
+      s.output.rate_hz = vp.output_rate_hz;
+      s.output.nodes = false;
+      s.contact = cfg.contact;
+      s.capture = cfg.capture;
+      s.capture.stop_at_verdict = true;
+      s.target.mesh = cfg.target_mesh;
+      s.target.motion = "kinematic";
+      const Eigen::Matrix3d R_WS = ShooterFrame(s.launch);
+      const Vector3d p_W = R_WS * d.p_S, v_W = R_WS * d.v_S;
+      s.target.position = {p_W.x(), p_W.y(), p_W.z()};
+      s.target.velocity = {v_W.x(), v_W.y(), v_W.z()};
+      s.target.yaw = d.yaw;
+      const ShotResult r = SimulateShot(s, mesh);
+      d.status = r.net.status.name();
+      d.truth = r.verdict.outcome;
+      d.first_contact_time = r.verdict.first_contact_time;
+      d.fire_static = table.CapturableStatic(d.conditions, d.p_S);
+      for (double f : res.fractions) d.tof.push_back(table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S, f));
+      d.tof_table = table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S);
+      const int k = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        progress(k, vp.draws);
+      }
+    }
+  };
+  int jobs = vp.jobs > 0 ? vp.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  jobs = std::min(jobs, vp.draws);
+  std::vector<std::thread> threads;
+  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+
+  for (const auto& d : res.draws) {
+    if (d.status != "complete") ++res.failed;
+    if (d.truth == CaptureVerdict::Outcome::kCaptured) ++res.truth_captured;
+    else if (d.truth == CaptureVerdict::Outcome::kGrazed) ++res.truth_grazed;
+    else ++res.truth_missed;
+  }
+  auto score = [&](const std::string& name, double fraction, bool test_only, auto fires) {
+    VariantScore s;
+    s.name = name;
+    s.capture_fraction = fraction;
+    for (const auto& d : res.draws) {
+      if (test_only && d.calibration) continue;
+      const bool truth = d.truth == CaptureVerdict::Outcome::kCaptured;
+      const bool fire = fires(d);
+      ++s.n;
+      (fire ? (truth ? s.tp : s.fp) : (truth ? s.fn : s.tn))++;
+    }
+    return s;
+  };
+  res.variants.push_back(score("static", 1.0, false, [](const ValidationDraw& d) { return d.fire_static; }));
+  res.variants.push_back(score("tof_corners", 1.0, false, [](const ValidationDraw& d) { return d.tof[0] >= 0; }));
+  res.variants.push_back(score("tof", table.config().table.capture_fraction, false,
+                               [](const ValidationDraw& d) { return d.tof_table >= 0; }));
+  // Calibration: the fraction with the best accuracy on the training draws (ties: fewer false fires).
+  std::size_t best = 0;
+  int best_right = -1, best_fp = 0;
+  for (std::size_t f = 0; f < res.fractions.size(); ++f) {
+    int right = 0, fp = 0;
+    for (const auto& d : res.draws) {
+      if (!d.calibration) continue;
+      const bool truth = d.truth == CaptureVerdict::Outcome::kCaptured, fire = d.tof[f] >= 0;
+      right += fire == truth;
+      fp += fire && !truth;
+    }
+    if (right > best_right || (right == best_right && fp < best_fp)) {
+      best = f;
+      best_right = right;
+      best_fp = fp;
+    }
+  }
+  res.variants.push_back(score("tof_refit", res.fractions[best], true,
+                               [best](const ValidationDraw& d) { return d.tof[best] >= 0; }));
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+}  // namespace netcatch

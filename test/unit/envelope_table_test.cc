@@ -1,0 +1,173 @@
+// Envelope lookup tables (envelope_table.h): exact at the grid nodes (against EnvelopeModel built
+// from the node's own full-net shot), multilinear between them, the 26-DOP contains the exact
+// hull, byte-reproducible builds (including the shipped data/envelope/default.json), and tables
+// built for other net parameters are refused with the differing key named.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "netcatch/core/config.h"
+#include "netcatch/net/envelope_table.h"
+#include "netcatch/net/net_shot.h"
+
+namespace netcatch {
+namespace {
+
+using Eigen::Vector3d;
+
+EnvelopeBuildConfig SmallSpec() {
+  EnvelopeBuildConfig cfg = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
+  cfg.table.shooter_vx = {0.0, 4.0};
+  cfg.table.shooter_vy = {0.0};
+  cfg.table.shooter_vz = {-2.0, 2.0};
+  return cfg;
+}
+
+const EnvelopeTable& Small() {
+  static const EnvelopeTable t = EnvelopeTable::Build(SmallSpec());
+  return t;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The node's own shot, independently: SimulateNet at the node's launch.
+CornerTrack NodeTrack(const EnvelopeBuildConfig& cfg, const LaunchConditions& c) {
+  NetShotConfig shot = cfg;
+  shot.launch = TableLaunch(cfg, c);
+  const NetShotResult r = SimulateNet(shot);
+  return CornerTrackFromShot(r, shot.launch);
+}
+
+TEST(EnvelopeTable, ExactAtNodesAgainstEnvelopeModel) {
+  const EnvelopeTable& t = Small();
+  ASSERT_EQ(t.num_nodes(), 4);
+  const LaunchConditions c{4.0, 0.0, -2.0, 0.0};
+  const CornerTrack ref = NodeTrack(SmallSpec(), c);
+  const CornerTrack got = t.TrackAt(c);
+  ASSERT_EQ(got.t.size(), ref.t.size());
+  for (std::size_t k = 0; k < ref.t.size(); ++k)
+    for (int i = 0; i < 4; ++i) EXPECT_EQ((got.c[k][i] - ref.c[k][i]).norm(), 0.0) << k << " " << i;
+  // Decisions against the exact-hull EnvelopeModel of the same track.
+  EnvelopeParams ep;
+  ep.open_fraction = SmallSpec().table.open_fraction;
+  ep.hull_samples = static_cast<int>(ref.t.size());  // every sample: the same point set as the DOP
+  const EnvelopeModel model(ref, ep);
+  const auto oc = t.OpenCloseAt(c);
+  EXPECT_DOUBLE_EQ(oc.first, model.t_open());
+  EXPECT_DOUBLE_EQ(oc.second, model.t_close());
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ux(0.5, 16.0), uy(-2.0, 2.0), uv(-6.0, 6.0);
+  int tof_agree = 0, tof_n = 0, in_hull = 0, in_hull_and_dop = 0, static_consistent = 0;
+  for (int s = 0; s < 4000; ++s) {
+    const Vector3d p(ux(rng), uy(rng), uy(rng)), v(uv(rng), uv(rng), uv(rng));
+    const double a = model.CaptureTimeOfFlight(p, v), b = t.CaptureTimeOfFlight(c, p, v, 1.0);
+    ++tof_n;
+    tof_agree += (a >= 0) == (b >= 0) && (a < 0 || std::abs(a - b) < 1e-9);
+    // The 26-DOPs contain the exact hulls, and the static test is "in A's DOP and not in B's".
+    if (model.A().Contains(p)) {
+      ++in_hull;
+      in_hull_and_dop += t.InsideA(c, p);
+    }
+    if (model.B().Contains(p)) in_hull_and_dop += t.InsideB(c, p) ? 0 : -1000000;
+    static_consistent += t.CapturableStatic(c, p) == (t.InsideA(c, p) && !t.InsideB(c, p));
+  }
+  EXPECT_EQ(tof_agree, tof_n);
+  EXPECT_GT(in_hull, 100);
+  EXPECT_EQ(in_hull_and_dop, in_hull);
+  EXPECT_EQ(static_consistent, tof_n);
+}
+
+TEST(EnvelopeTable, MultilinearBetweenNodes) {
+  const EnvelopeTable& t = Small();
+  const CornerTrack a = t.TrackAt({0.0, 0.0, -2.0, 0.0}), b = t.TrackAt({4.0, 0.0, -2.0, 0.0});
+  const CornerTrack c = t.TrackAt({4.0, 0.0, 2.0, 0.0}), d = t.TrackAt({0.0, 0.0, 2.0, 0.0});
+  const CornerTrack mid = t.TrackAt({1.0, 0.0, 1.0, 0.0});  // 1/4 along vx, 3/4 along vz
+  for (std::size_t k = 0; k < mid.t.size(); k += 7)
+    for (int i = 0; i < 4; ++i) {
+      const Vector3d want = 0.75 * 0.25 * a.c[k][i] + 0.25 * 0.25 * b.c[k][i] + 0.25 * 0.75 * c.c[k][i] +
+                            0.75 * 0.75 * d.c[k][i];
+      EXPECT_LT((mid.c[k][i] - want).norm(), 1e-12);
+    }
+  // Outside the grid the query is clamped and says so.
+  EXPECT_TRUE(t.InGrid({2.0, 0.0, 0.0, 0.0}));
+  EXPECT_FALSE(t.InGrid({9.0, 0.0, 0.0, 0.0}));
+  const CornerTrack clamped = t.TrackAt({9.0, 0.0, -2.0, 0.0});
+  EXPECT_EQ((clamped.c[50][2] - b.c[50][2]).norm(), 0.0);
+}
+
+TEST(EnvelopeTable, BuildsAreByteReproducibleAndShippedTableIsCurrent) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string p1 = (dir / "netcatch_table_a.json").string(), p2 = (dir / "netcatch_table_b.json").string();
+  Small().Write(p1);
+  EnvelopeTable::Build(SmallSpec()).Write(p2);
+  EXPECT_EQ(Slurp(p1), Slurp(p2));
+  // The shipped table is what its config builds today (rebuild: netcatch envelope build).
+  const EnvelopeBuildConfig shipped =
+      LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
+  const std::string p3 = (dir / "netcatch_table_default.json").string();
+  EnvelopeTable::Build(shipped).Write(p3);
+  EXPECT_TRUE(Slurp(p3) == Slurp(DataDir() + "/envelope/default.json"))
+      << "data/envelope/default.json is stale: run `netcatch envelope build`";
+  // Round trip through the file: the same decisions.
+  const EnvelopeBuildConfig spec = SmallSpec();
+  const EnvelopeTable back = EnvelopeTable::Load(p1, &spec);
+  EXPECT_EQ(back.hash(), Small().hash());
+  const LaunchConditions c{1.3, 0.0, 0.4, 0.0};
+  for (double x = 2; x < 12; x += 0.37) {
+    const Vector3d p(x, 0.1, -0.2), v(-1.0, 0.5, 0.2);
+    EXPECT_EQ(back.CapturableStatic(c, p), Small().CapturableStatic(c, p));
+    EXPECT_EQ(back.CaptureTimeOfFlight(c, p, v), Small().CaptureTimeOfFlight(c, p, v));
+  }
+}
+
+TEST(EnvelopeTable, RefusesOtherNetParametersAndBadFiles) {
+  const std::string p = (std::filesystem::temp_directory_path() / "netcatch_table_c.json").string();
+  Small().Write(p);
+  EnvelopeBuildConfig other = SmallSpec();
+  other.net.young_modulus *= 1.2;
+  try {
+    EnvelopeTable::Load(p, &other);
+    FAIL() << "a table for another Young's modulus was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "envelope.table");
+    EXPECT_NE(std::string(e.what()).find("net.young_modulus"), std::string::npos) << e.what();
+  }
+  // Axes and per-run settings are not part of the hash.
+  EnvelopeBuildConfig same = SmallSpec();
+  same.table.shooter_vx = {-1.0, 0.0, 1.0};
+  same.solver.timeout = 5;
+  EXPECT_NO_THROW(EnvelopeTable::Load(p, &same));
+  // Missing, not JSON, not a table.
+  auto expect_error = [](const std::string& path) {
+    try {
+      EnvelopeTable::Load(path);
+      ADD_FAILURE() << path << " loaded";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key(), "envelope.table");
+    }
+  };
+  expect_error("/nonexistent/table.json");
+  const std::string junk = (std::filesystem::temp_directory_path() / "netcatch_table_junk.json").string();
+  std::ofstream(junk) << "{ not json";
+  expect_error(junk);
+  std::ofstream(junk, std::ios::trunc) << R"({"format": "something else", "version": 1})";
+  expect_error(junk);
+  // Non-increasing axes are a config error naming the axis.
+  try {
+    LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {"table.shooter_vz=[0, 0]"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "table.shooter_vz");
+  }
+}
+
+}  // namespace
+}  // namespace netcatch

@@ -1,0 +1,69 @@
+// Validation of envelope accuracy (issue 3, deliverable 7): a reduced, seeded draw of target
+// states relative to the shooter, each shot with the full net + contact verdict (the truth), and
+// the envelope's decisions through the shipped table. The better variant (time-of-flight with the
+// table's calibrated capture fraction, declared domain: the draw box of
+// data/scenarios/envelope_validate.yaml, speeds <= 6 m/s, launch conditions inside the table's
+// grid) must reach accuracy >= 95 % with false fires <= 3 %. The seed differs from the one the
+// capture fraction was calibrated on (1), so this is an out-of-sample check.
+// NETCATCH_VALIDATION_DRAWS overrides the number of draws (the `long` ctest runs the full 2,000).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "netcatch/core/config.h"
+#include "netcatch/net/envelope_validation.h"
+
+namespace netcatch {
+namespace {
+
+TEST(EnvelopeValidation, BetterVariantMeetsAccuracyOnItsDomain) {
+  ValidationConfig cfg = LoadConfig<ValidationConfig>(DataDir() + "/scenarios/envelope_validate.yaml", {});
+  const char* env = std::getenv("NETCATCH_VALIDATION_DRAWS");
+  cfg.validation.draws = env ? std::atoi(env) : 200;
+  cfg.seed = env ? 3 : 2;
+  const EnvelopeBuildConfig built =
+      LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
+  const EnvelopeTable table = EnvelopeTable::Load(ResolveDataPath(cfg.validation.table), &built);
+  const ValidationResult r = ValidateEnvelope(cfg, table);
+  ASSERT_EQ(static_cast<int>(r.draws.size()), cfg.validation.draws);
+  EXPECT_EQ(r.failed, 0);
+  EXPECT_GT(r.truth_captured, 0) << "the draw must contain captures to say anything";
+  const VariantScore* tof = nullptr;
+  const VariantScore* stat = nullptr;
+  for (const auto& v : r.variants) {
+    if (v.name == "tof") tof = &v;
+    if (v.name == "static") stat = &v;
+    std::cout << "[ validation ] " << v.name << ": n " << v.n << ", accuracy " << v.accuracy() << ", false fire "
+              << v.false_fire_rate() << ", missed opportunity " << v.missed_opportunity_rate() << "\n";
+  }
+  ASSERT_TRUE(tof && stat);
+  EXPECT_GE(tof->accuracy(), 0.95);
+  EXPECT_LE(tof->false_fire_rate(), 0.03);
+  EXPECT_GE(tof->tp, 1) << "an envelope that never fires is not a result";
+  // The finding: the paper's static test over-fires for this net (the net's capture region is
+  // its bunched centre, far smaller than the corner hull).
+  EXPECT_GT(stat->false_fire_rate(), tof->false_fire_rate());
+  // Summary keys of summary.json.
+  const auto s = r.Summary();
+  for (const char* k : {"n", "accuracy", "false_fire_rate", "missed_opportunity_rate", "confusion"})
+    EXPECT_TRUE(s["variants"]["tof"].contains(k)) << k;
+}
+
+TEST(EnvelopeValidation, SameSeedSameDraw) {
+  ValidationConfig cfg = LoadConfig<ValidationConfig>(DataDir() + "/scenarios/envelope_validate.yaml", {});
+  cfg.validation.draws = 12;
+  const EnvelopeTable table = EnvelopeTable::Load(ResolveDataPath(cfg.validation.table));
+  cfg.validation.jobs = 1;
+  const ValidationResult a = ValidateEnvelope(cfg, table);
+  cfg.validation.jobs = 2;
+  const ValidationResult b = ValidateEnvelope(cfg, table);
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_EQ(a.draws[i].p_S, b.draws[i].p_S);
+    EXPECT_EQ(a.draws[i].truth, b.draws[i].truth);
+    EXPECT_EQ(a.draws[i].first_contact_time, b.draws[i].first_contact_time);
+    EXPECT_EQ(a.draws[i].tof, b.draws[i].tof);
+  }
+}
+
+}  // namespace
+}  // namespace netcatch
