@@ -165,9 +165,9 @@ summary_of() {  # the summary line ctest printed into log $1
 LOG_DIR="$(mktemp -d "${TMPDIR:-/tmp}/netcatch-bootstrap.XXXXXX")"
 trap 'rm -rf "$LOG_DIR"' EXIT
 
-phase "ctest: the whole suite in $BUILD_DIR (-j$JOBS)"
+phase "ctest: the whole suite in $BUILD_DIR (-j$JOBS), except the long validation sweeps (label long)"
 main_rc=0
-ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j"$JOBS" --timeout 900 2>&1 |
+ctest --test-dir "$BUILD_DIR" -LE long --output-on-failure --no-tests=error -j"$JOBS" --timeout 900 2>&1 |
   tee "$LOG_DIR/main.log" || main_rc=$?
 phase_done
 
@@ -202,8 +202,24 @@ if [[ "${NETCATCH_SKIP_ASAN:-0}" != 1 ]]; then
   fi
 fi
 
+# The long validation sweeps (label long: the full 2,000-target envelope validation) run when the
+# time so far leaves room for them (NETCATCH_LONG=1 forces them, NETCATCH_LONG=0 skips them).
+long_rc=0
+long_summary="skipped"
+if [[ "${NETCATCH_LONG:-auto}" == 1 || ( "${NETCATCH_LONG:-auto}" == auto && $((SECONDS - T0)) -lt 1200 ) ]]; then
+  phase "ctest -L long in $BUILD_DIR (the full validation draws)"
+  ctest --test-dir "$BUILD_DIR" -L long --output-on-failure --no-tests=ignore -j"$JOBS" --timeout 1800 2>&1 |
+    tee "$LOG_DIR/long.log" || long_rc=$?
+  long_summary="$(summary_of "$LOG_DIR/long.log")"
+  phase_done
+  [[ $long_rc -ne 0 ]] && main_rc=$long_rc
+else
+  long_summary="skipped (${NETCATCH_LONG:+NETCATCH_LONG=$NETCATCH_LONG; }$((SECONDS - T0)) s used so far)"
+fi
+
 echo
 echo "==> [bootstrap test] summary ($((SECONDS - T0))s)"
+echo "    long validation sweeps (ctest -L long): $long_summary"
 main_line="    whole suite ($BUILD_DIR, ctest):"
 asan_line="    sanitizer unit tests ($ASAN_DIR, ctest -L unit):"
 if [[ $main_rc -ne 0 || $asan_rc -ne 0 ]]; then

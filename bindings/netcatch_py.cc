@@ -13,6 +13,7 @@
 namespace netcatch::py_bindings {
 void BindNetShot(py::module_& m);  // net_shot_py.cc
 void BindPursuit(py::module_& m);  // pursuit_py.cc
+void BindEnvelope(py::module_& m);  // envelope_py.cc
 }  // namespace netcatch::py_bindings
 
 namespace {
@@ -58,6 +59,9 @@ PYBIND11_MODULE(netcatch, m) {
       "  resolve_config(config=None, overrides=None, **kwargs)      the checked config, without running\n"
       "  run(scenario=None, overrides=None, seed=None) -> dict     one closed-loop pursuit trial\n"
       "  batch(scenario=None, overrides=None, trials=100, jobs=1, seed=None) -> dict   Monte Carlo\n"
+      "  EnvelopeTable(path='envelope/default.json')                a flying-envelope lookup table\n"
+      "  envelope_build(config=None, overrides=None, out=None)      build a table with the full net\n"
+      "  envelope_validate(config=None, overrides=None) -> dict     envelope vs the full net + contact\n"
       "  ConfigError(ValueError)                                    bad configuration input";
   m.attr("__version__") = NETCATCH_VERSION;
 
@@ -74,4 +78,5 @@ PYBIND11_MODULE(netcatch, m) {
         "nested dict like defaults(). Raises ConfigError like net_shot.");
   netcatch::py_bindings::BindNetShot(m);
   netcatch::py_bindings::BindPursuit(m);
+  netcatch::py_bindings::BindEnvelope(m);
 }
