@@ -1,0 +1,34 @@
+# render: the gimbal camera's offscreen renderer (OSMesa or EGL surfaceless, GL 3.3 core), the
+# classical OpenCV detector with the paper's global-local search, neighbour elimination and the
+# box -> bearing conversion (paper section IV-A/B/C). Depends on core only.
+#
+# STACK.md: never link OpenGL::GL / -lGL into an OSMesa target (frames come back black). Nothing here
+# links libGL or libOpenGL: GL entry points are fetched through OSMesaGetProcAddress or
+# eglGetProcAddress (src/gl_api.h), so both backends live in one library.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+add_library(netcatch_render
+  src/camera.cc
+  src/scene.cc
+  src/gl_renderer.cc
+  src/osmesa_context.cc
+  src/egl_context.cc
+  src/detector.cc
+  src/neighbours.cc
+  src/vision_pipeline.cc
+  src/vision_scenes.cc)
+add_library(netcatch::render ALIAS netcatch_render)
+set_target_properties(netcatch_render PROPERTIES EXPORT_NAME render OUTPUT_NAME netcatch_render)
+target_include_directories(netcatch_render PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# OpenCV is PUBLIC: detector.h and the image helpers take cv::Mat.
+target_link_libraries(netcatch_render
+  PUBLIC netcatch_core ${OpenCV_LIBS}
+  PRIVATE PkgConfig::OSMESA PkgConfig::EGL $<BUILD_INTERFACE:netcatch_warnings>)
+target_include_directories(netcatch_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+install(TARGETS netcatch_render EXPORT netcatchTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
