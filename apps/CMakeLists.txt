@@ -2,6 +2,11 @@
 add_executable(netcatch main.cc net_command.cc bench_net.cc)
 find_package(CLI11 REQUIRED)
 target_link_libraries(netcatch PRIVATE netcatch_net CLI11::CLI11 netcatch_warnings)
+if(TARGET netcatch_render)
+  target_sources(netcatch PRIVATE vision_command.cc bench_vision.cc)
+  target_link_libraries(netcatch PRIVATE netcatch_render)
+  target_compile_definitions(netcatch PRIVATE NETCATCH_HAS_RENDER=1)
+endif()
 install(TARGETS netcatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The generator of the shipped vehicle meshes (data/meshes/*.obj): netcatch_make_meshes data/meshes

@@ -25,4 +25,29 @@ struct BenchNetArgs {
 };
 int RunBenchNet(const BenchNetArgs& a);
 
+struct VisionCommandArgs {
+  std::string config;                  // empty = data/scenarios/vision_default.yaml
+  std::vector<std::string> overrides;  // key.path=value
+  std::string out;                     // empty = out/vision_eval
+  bool quiet = false;
+};
+int RunVisionEval(const VisionCommandArgs& a);
+
+struct VisionDatasetArgs {
+  std::string config;                  // empty = data/scenarios/vision_default.yaml
+  std::vector<std::string> overrides;
+  std::string out;                     // empty = out/vision_dataset
+  int frames = 100;                    // images to write
+  bool quiet = false;
+};
+int RunVisionDataset(const VisionDatasetArgs& a);
+
+struct BenchVisionArgs {
+  std::string json;                 // write figures here too
+  bool quick = false;               // fewer repeats (smoke tests)
+  int threads = 1;                  // LP_NUM_THREADS for llvmpipe (-1: leave the environment alone)
+  std::string backend = "osmesa";   // osmesa | egl
+};
+int RunBenchVision(const BenchVisionArgs& a);
+
 }  // namespace netcatch::apps

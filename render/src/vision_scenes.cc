@@ -48,8 +48,9 @@ std::vector<SceneSample> GenerateSequence(const SceneConfig& cfg, const Intrinsi
   std::normal_distribution<double> N(0.0, 1.0);
   auto uni = [&](double lo, double hi) { return lo + (hi - lo) * U(rng); };
 
-  const int n_sky = static_cast<int>(std::lround(cfg.sky_fraction * cfg.sequences));
-  const bool sky = index < n_sky;  // stratified: the first n_sky sequences look at the sky
+  // Stratified: sequence i looks at the sky when floor((i + 1) f) > floor(i f), so any run of
+  // sequences has the fraction f of sky ones, evenly interleaved.
+  const bool sky = std::floor((index + 1) * cfg.sky_fraction + 1e-9) > std::floor(index * cfg.sky_fraction + 1e-9);
   const double hfov = 2 * std::atan(0.5 * K.width / K.fx);
   const double vfov = 2 * std::atan(0.5 * K.height / K.fy);
 

@@ -15,6 +15,7 @@
 #include "netcatch/core/config.h"
 #include "netcatch/render/camera.h"
 #include "netcatch/render/scene.h"
+#include "netcatch/render/vision_pipeline.h"
 
 namespace netcatch::render {
 
@@ -65,6 +66,40 @@ struct SceneSample {
   SceneSnapshot scene;                         // observer = 0
   CameraPose cam;
   std::vector<Eigen::Vector3d> neighbours_W;   // positions of pursuers 1.. with comms noise
+};
+
+/// How `netcatch vision eval` scores the pipeline.
+struct EvalConfig {
+  int example_frames = 6;   // frames saved as PNG with their boxes drawn
+  double match_iou = 0.3;   // a detection matches a truth box at this IoU, or when its centre lies inside it
+
+  template <class V>
+  void Visit(V& v) {
+    v("example_frames", example_frames, Field{"-", "frames saved as PNG with boxes drawn"}.AtLeast(0));
+    v("match_iou", match_iou, Field{"-", "IoU at which a detection matches a truth box"}.Range(0, 1));
+  }
+};
+
+/// The whole config of `netcatch vision eval` and `netcatch vision dataset`
+/// (data/scenarios/vision_default.yaml): the vision sensor's sections at the top level, then the
+/// scene sequences and the scoring.
+struct VisionRunConfig {
+  std::uint64_t seed = 1;
+  VisionConfig vision;
+  SceneConfig scenes;
+  EvalConfig eval;
+
+  template <class V>
+  void Visit(V& v) {
+    v("seed", seed, Field{"-", "run seed (every random draw comes from a stream named after it)"});
+    vision.Visit(v);
+    v.Section("scenes", scenes);
+    v.Section("eval", eval);
+  }
+  void Validate() const {
+    vision.Validate("");
+    scenes.Validate("scenes");
+  }
 };
 
 /// The frames of sequence `index` (deterministic in seed and index).
