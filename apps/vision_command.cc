@@ -118,7 +118,7 @@ int RunVisionEval(const VisionCommandArgs& a) {
               << (Env("LP_NUM_THREADS").empty() ? "unset" : Env("LP_NUM_THREADS")) << ")\n  " << cfg.scenes.sequences
               << " sequences x " << cfg.scenes.frames << " frames at " << K.width << "x" << K.height << std::endl;
 
-  const std::vector<double> edges = {0, 6, 12, 24, 48, 96, 1e9};
+  const std::vector<double> edges = {0, 3, 6, 12, 24, 48, 96, 1e9};
   std::vector<Tally> bins(edges.size() - 1);
   Tally all, sky, ground, sky_ge12;
   long fp_invisible = 0, pursuer_chosen = 0, frames_total = 0;

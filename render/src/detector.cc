@@ -22,10 +22,16 @@ cv::Mat AsMat(const Image& image) {
 }
 
 // A blob found on a coarse level has a box quantised to 2^level pixels: redo its contrast at full
-// resolution against the same (enlarged) background and take the box of the blob's pixels there.
-std::optional<PixelBox> ClassicalDetector::Refine(const cv::Mat& base, int level, cv::Rect blob, cv::Point offset) const {
+// resolution against the same (enlarged) background and take the box of the blob's pixels there
+// (contrast above `low`: the configured low threshold, or a quarter of the blob's peak if higher,
+// so a soft background edge next to a strong object does not join it).
+std::optional<PixelBox> ClassicalDetector::Refine(const cv::Mat& base, int level, cv::Rect blob, cv::Point offset,
+                                                  double low) const {
   const int s = 1 << level;
-  cv::Rect rl(blob.x - 1, blob.y - 1, blob.width + 2, blob.height + 2);
+  // The blob's box grown by a quarter of its size and a level pixel (thin parts of the object,
+  // diluted on the coarse level, may reach beyond it), at full resolution.
+  const int gx = 1 + blob.width / 4, gy = 1 + blob.height / 4;
+  cv::Rect rl(blob.x - gx, blob.y - gy, blob.width + 2 * gx, blob.height + 2 * gy);
   rl &= cv::Rect(0, 0, bg_.cols, bg_.rows);
   cv::Rect r(rl.x * s, rl.y * s, rl.width * s, rl.height * s);
   r &= cv::Rect(0, 0, base.cols, base.rows);
@@ -33,7 +39,7 @@ std::optional<PixelBox> ClassicalDetector::Refine(const cv::Mat& base, int level
   cv::resize(bg_(rl), refine_bg_, r.size(), 0, 0, cv::INTER_LINEAR);
   cv::absdiff(base(r), refine_bg_, refine_diff_);
   cv::transform(refine_diff_, refine_contrast_, cv::Matx13f(0.5f, 0.5f, 0.5f));
-  cv::threshold(refine_contrast_, refine_mask_, cfg_.low_threshold, 255, cv::THRESH_BINARY);
+  cv::threshold(refine_contrast_, refine_mask_, low, 255, cv::THRESH_BINARY);
   const int n = cv::connectedComponentsWithStats(refine_mask_, refine_labels_, refine_stats_, refine_centroids_, 8, CV_32S);
   int largest = 0;
   for (int k = 1; k < n; ++k) largest = std::max(largest, refine_stats_.at<int>(k, cv::CC_STAT_AREA));
@@ -62,69 +68,92 @@ void ClassicalDetector::DetectLevel(const cv::Mat& base, const cv::Mat& img, int
   // 2. colour contrast.
   cv::absdiff(img, bg_, diff_);
   cv::transform(diff_, contrast_, cv::Matx13f(0.5f, 0.5f, 0.5f));
-  // 3. hysteresis: components of D > low that reach D > high.
-  cv::threshold(contrast_, low_, cfg_.low_threshold, 255, cv::THRESH_BINARY);
-  const int n = cv::connectedComponentsWithStats(low_, labels_, stats_, centroids_, 8, CV_32S);
+  gray_ready_ = false;
+  Blobs(base, img, level, levels_run, scale, offset, cv::Rect(0, 0, img.cols, img.rows), cfg_.low_threshold, 0, out);
+}
+
+// 3.-4. Components of contrast > low inside `region` (level pixels) that reach the seed threshold,
+// through the shape filters. A blob that fails only for its size or shape but has a strong peak is
+// usually an object merged with a background edge (a cloud rim at a coarse level): it is split once
+// by re-thresholding its box at 40% of its peak (adaptive hysteresis).
+void ClassicalDetector::Blobs(const cv::Mat& base, const cv::Mat& img, int level, int levels_run, double scale,
+                              cv::Point offset, cv::Rect region, double low, int depth, std::vector<Detection>& out) const {
+  cv::Mat mask, labels, stats, centroids;
+  cv::threshold(contrast_(region), mask, low, 255, cv::THRESH_BINARY);
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   if (n <= 1) return;
   // Per blob: peak contrast and the number of its pixels above the seed threshold (its core).
   std::vector<int> peak(n, 0), core(n, 0);
-  const int high = static_cast<int>(std::ceil(cfg_.threshold));
-  for (int y = 0; y < labels_.rows; ++y) {
-    const int* lab = labels_.ptr<int>(y);
-    const unsigned char* d = contrast_.ptr<unsigned char>(y);
-    for (int x = 0; x < labels_.cols; ++x)
+  const int high = static_cast<int>(std::ceil(std::max(cfg_.threshold, low)));
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* lab = labels.ptr<int>(y);
+    const unsigned char* d = contrast_.ptr<unsigned char>(region.y + y) + region.x;
+    for (int x = 0; x < labels.cols; ++x)
       if (lab[x]) {
         if (d[x] > peak[lab[x]]) peak[lab[x]] = d[x];
         if (d[x] >= high) ++core[lab[x]];
       }
   }
-  bool gray_ready = false;
+  const int bs = cfg_.background_scale;
   const double max_side = cfg_.max_size_fraction * std::min(img.cols, img.rows);
   for (int k = 1; k < n; ++k) {
     if (peak[k] < cfg_.threshold) continue;
-    const int x = stats_.at<int>(k, cv::CC_STAT_LEFT), y = stats_.at<int>(k, cv::CC_STAT_TOP);
-    const int w = stats_.at<int>(k, cv::CC_STAT_WIDTH), h = stats_.at<int>(k, cv::CC_STAT_HEIGHT);
-    const int area = stats_.at<int>(k, cv::CC_STAT_AREA);
-    // 4. shape filters.
+    const int lx = stats.at<int>(k, cv::CC_STAT_LEFT), ly = stats.at<int>(k, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+    const int x = region.x + lx, y = region.y + ly;
+    const int area = stats.at<int>(k, cv::CC_STAT_AREA);
     if (area < cfg_.min_area) continue;
-    if (std::max(w, h) > cfg_.max_aspect * std::min(w, h)) continue;
-    if (area < cfg_.min_fill * w * h) continue;
+    // 4. shape filters. Size and shape failures may be merged blobs: split them (once).
+    const bool bad_shape = std::max(w, h) > cfg_.max_aspect * std::min(w, h) || area < cfg_.min_fill * w * h ||
+                           std::max(w, h) > max_side;
+    // A level models objects up to about half its median window; larger blobs belong to a coarser
+    // level (their own darkness leaks into this level's background and inflates them).
+    const bool too_big_here = level + 1 < levels_run && std::max(w, h) > 0.6 * bs * cfg_.background_median;
+    if (bad_shape || too_big_here) {
+      if (depth == 0 && peak[k] * 0.4 > low && (bad_shape || !too_big_here))
+        Blobs(base, img, level, levels_run, scale, offset, cv::Rect(x, y, w, h), 0.4 * peak[k], 1, out);
+      continue;
+    }
     // A solid object has sharp edges: most of its pixels are well above the seed threshold. A soft
     // background feature (a gap between clouds) ramps slowly through the hysteresis band.
     if (core[k] < cfg_.min_core * area) continue;
-    if (std::max(w, h) > max_side) continue;
-    // A level models objects up to about half its median window; larger blobs belong to a coarser
-    // level (their own darkness leaks into this level's background and inflates them).
-    if (level + 1 < levels_run && std::max(w, h) > 0.6 * bs * cfg_.background_median) continue;
     // A coarse level only reports what the finer level cannot hold (large blobs).
     if (level > 0 && std::max(w, h) < 4) continue;
-    if (!gray_ready) {
+    if (!gray_ready_) {
       cv::cvtColor(img, gray_, cv::COLOR_RGB2GRAY);
       cv::cvtColor(bg_, gray_bg_, cv::COLOR_RGB2GRAY);
-      gray_ready = true;
+      gray_ready_ = true;
     }
-    double sum_i = 0, sum_b = 0, sum_blue = 0;
+    double sum_i = 0, sum_b = 0, sum_blue = 0, sum_bg_blue = 0;
     int cnt = 0;
-    for (int yy = y; yy < y + h; ++yy) {
-      const int* lab = labels_.ptr<int>(yy);
-      const cv::Vec3b* px = img.ptr<cv::Vec3b>(yy);
-      for (int xx = x; xx < x + w; ++xx)
+    for (int yy = ly; yy < ly + h; ++yy) {
+      const int* lab = labels.ptr<int>(yy);
+      const cv::Vec3b* px = img.ptr<cv::Vec3b>(region.y + yy) + region.x;
+      const cv::Vec3b* pb = bg_.ptr<cv::Vec3b>(region.y + yy) + region.x;
+      const unsigned char* gi = gray_.ptr<unsigned char>(region.y + yy) + region.x;
+      const unsigned char* gb = gray_bg_.ptr<unsigned char>(region.y + yy) + region.x;
+      for (int xx = lx; xx < lx + w; ++xx)
         if (lab[xx] == k) {
-          sum_i += gray_.at<unsigned char>(yy, xx);
-          sum_b += gray_bg_.at<unsigned char>(yy, xx);
+          sum_i += gi[xx];
+          sum_b += gb[xx];
           sum_blue += px[xx][2] - px[xx][0];
+          sum_bg_blue += pb[xx][2] - pb[xx][0];
           ++cnt;
         }
     }
     const double mean_i = sum_i / cnt, mean_b = sum_b / cnt;
     if (mean_i > mean_b && mean_i > cfg_.bright_reject) continue;  // the sun, a cloud
-    if (sum_blue / cnt > cfg_.max_blueness) continue;               // a patch of blue sky between clouds
+    // Bluer than a sky-coloured background (B - R > 15): a patch of clear sky between clouds (a
+    // grey drone against the sky is less blue than its background; over the green and brown ground
+    // it is bluer, so the test applies to sky backgrounds only).
+    if (sum_bg_blue / cnt > 15 && (sum_blue - sum_bg_blue) / cnt > cfg_.max_blueness) continue;
     // Pixel i of this level covers full-resolution pixels [i s, (i + 1) s - 1]: continuous box.
     Detection d;
     d.box = {offset.x + x * scale - 0.5, offset.y + y * scale - 0.5, offset.x + (x + w) * scale - 0.5,
              offset.y + (y + h) * scale - 0.5};
     if (level > 0)
-      if (const auto refined = Refine(base, level, cv::Rect(x, y, w, h), offset)) d.box = *refined;
+      if (const auto refined = Refine(base, level, cv::Rect(x, y, w, h), offset, std::max(cfg_.low_threshold, 0.25 * peak[k])))
+        d.box = *refined;
     d.score = std::min(1.0, peak[k] / 128.0);
     d.level = level;
     out.push_back(d);

@@ -17,3 +17,10 @@ netcatch_gtest(contact_test unit contact_test.cc)
 target_compile_definitions(mesh_test PRIVATE NETCATCH_MAKE_MESHES_EXE="$<TARGET_FILE:netcatch_make_meshes>")
 add_dependencies(mesh_test netcatch_make_meshes)
 netcatch_gtest(envelope_test unit envelope_test.cc)
+# render/: the renderer (both backends), detector, neighbour elimination, bearing pipeline.
+# Golden image: test/unit/golden/render_fixed_160x120.png (regenerate: NETCATCH_REGEN_GOLDEN=1).
+if(TARGET netcatch_render)
+  netcatch_gtest(render_test unit render_test.cc)
+  target_link_libraries(render_test PRIVATE netcatch_render)
+  target_compile_definitions(render_test PRIVATE NETCATCH_TEST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+endif()

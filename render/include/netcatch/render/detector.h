@@ -8,11 +8,14 @@
 //      and enlarged back (bilinear);
 //   2. contrast D = (|R - R_bg| + |G - G_bg| + |B - B_bg|) / 2 per pixel (colour, so a grey drone on
 //      green fields stands out as well as a dark one on the sky);
-//   3. hysteresis: connected components of D > low_threshold that reach D > threshold;
+//   3. hysteresis: connected components of D > low_threshold that reach D > threshold; a blob
+//      that fails the size/shape filters with a strong peak is split once by re-thresholding it at
+//      40% of its peak (an object merged with a cloud rim);
 //   4. shape filters: area, aspect ratio, fill of the box, core (the fraction of the blob above the
 //      seed threshold: solid objects have sharp edges, cloud gaps do not), size; blobs
 //      brighter than their background and brighter than `bright_reject` (the sun, clouds) are
-//      rejected, and so are blue blobs (mean B - R > max_blueness: sky between clouds): a drone is
+//      rejected, and so are blobs bluer than their background (B - R above the background's by
+//      max_blueness: clear sky between clouds): a drone is
 //      a dark or mid-grey object, and seen from below it is darker than the sky;
 //   5. all of it on an image pyramid (levels 0..levels-1, each half the previous) so large, close
 //      targets are found on a coarse level (and their box re-measured at full resolution); a box
@@ -43,7 +46,7 @@ struct DetectorConfig {
   double min_core = 0.3;         // blob pixels above threshold / blob pixels (sharp edges)
   double max_size_fraction = 0.6;  // box side / window side, larger blobs are background
   double bright_reject = 185;    // grey level: brighter-than-background blobs above it are rejected
-  double max_blueness = 40;      // mean B - R of a blob above which it is blue sky, not a grey drone
+  double max_blueness = 12;      // blob B - R minus its background's B - R above which it is clear sky
   int local_window = 320;        // px, side of the local search window (paper: 320x320)
   int max_misses = 3;            // consecutive misses in local mode before going global
 
@@ -60,7 +63,8 @@ struct DetectorConfig {
     v("min_core", min_core, Field{"-", "smallest fraction of a blob above the seed threshold"}.Range(0, 1));
     v("max_size_fraction", max_size_fraction, Field{"-", "largest box side / window side"}.Range(0.01, 1));
     v("bright_reject", bright_reject, Field{"grey", "bright blobs above this are the sun or cloud rims"}.Range(0, 256));
-    v("max_blueness", max_blueness, Field{"grey", "blobs with mean B - R above this are sky"}.Range(-256, 256));
+    v("max_blueness", max_blueness,
+      Field{"grey", "blobs whose B - R exceeds their background's by this are clear sky"}.Range(-256, 256));
     v("local_window", local_window, Field{"px", "side of the local search window"}.AtLeast(32));
     v("max_misses", max_misses, Field{"-", "misses in local mode before the global search resumes"}.AtLeast(0));
   }
@@ -89,10 +93,13 @@ class ClassicalDetector {
  private:
   void DetectLevel(const cv::Mat& base, const cv::Mat& img, int level, int levels_run, double scale, cv::Point offset,
                    std::vector<Detection>& out) const;
-  std::optional<PixelBox> Refine(const cv::Mat& base, int level, cv::Rect blob, cv::Point offset) const;
+  void Blobs(const cv::Mat& base, const cv::Mat& img, int level, int levels_run, double scale, cv::Point offset,
+             cv::Rect region, double low, int depth, std::vector<Detection>& out) const;
+  std::optional<PixelBox> Refine(const cv::Mat& base, int level, cv::Rect blob, cv::Point offset, double low) const;
   DetectorConfig cfg_;
   // Scratch images reused between calls (the detector is not thread-safe).
-  mutable cv::Mat small_, median_, bg_, diff_, contrast_, low_, labels_, stats_, centroids_, gray_, gray_bg_;
+  mutable cv::Mat small_, median_, bg_, diff_, contrast_, gray_, gray_bg_;
+  mutable bool gray_ready_ = false;
   mutable cv::Mat refine_bg_, refine_diff_, refine_contrast_, refine_mask_, refine_labels_, refine_stats_, refine_centroids_;
 };
 
