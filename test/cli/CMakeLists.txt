@@ -46,3 +46,19 @@ add_test(NAME cli.install_consumer
 set_tests_properties(cli.install_consumer PROPERTIES
   LABELS regression
   TIMEOUT 600)
+
+# The vision commands (render/ built): test_vision_cli.py, one ctest per group.
+if(TARGET netcatch_render)
+  foreach(group vision_bad_config vision_good_run vision_bench)
+    add_test(NAME cli.${group}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -c "${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
+              --rootdir "${CMAKE_CURRENT_SOURCE_DIR}"
+              --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
+              -k "test_${group}_" "${CMAKE_CURRENT_SOURCE_DIR}/test_vision_cli.py"
+      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+    set_tests_properties(cli.${group} PROPERTIES
+      LABELS regression
+      TIMEOUT 600
+      ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
