@@ -35,6 +35,12 @@ set_target_properties(netcatch_python PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON)
 target_compile_definitions(netcatch_python PRIVATE NETCATCH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(netcatch_python PRIVATE netcatch::net netcatch_warnings)
+# The vision functions (render_view, detect, Renderer) when render/ is built.
+if(TARGET netcatch_render)
+  target_sources(netcatch_python PRIVATE vision_py.cc)
+  target_link_libraries(netcatch_python PRIVATE netcatch_render)
+  target_compile_definitions(netcatch_python PRIVATE NETCATCH_HAS_RENDER=1)
+endif()
 
 # Installed into <prefix>/lib/python3.X/site-packages unless told otherwise; an RPATH reaches the
 # netcatch libraries in <prefix>/lib should they be built shared.

@@ -12,6 +12,9 @@
 
 namespace netcatch::py_bindings {
 void BindNetShot(py::module_& m);  // net_shot_py.cc
+#ifdef NETCATCH_HAS_RENDER
+void BindVision(py::module_& m);   // vision_py.cc
+#endif
 }  // namespace netcatch::py_bindings
 
 namespace {
@@ -70,4 +73,7 @@ PYBIND11_MODULE(netcatch, m) {
         "The config net_shot would run with the same arguments, read and checked but not run, as a\n"
         "nested dict like defaults(). Raises ConfigError like net_shot.");
   netcatch::py_bindings::BindNetShot(m);
+#ifdef NETCATCH_HAS_RENDER
+  netcatch::py_bindings::BindVision(m);
+#endif
 }
