@@ -122,6 +122,7 @@ TEST(Renderer, TruthBoxMatchesTheDrawnPixels) {
   auto r = MakeRenderer(Cfg());
   const Intrinsics K = Intrinsics::FromHorizontalFov(640, 480, 40 * kDeg);
   int checked = 0;
+  double mean_x = 0, mean_y = 0, shift_x = 0, shift_y = 0;
   for (const auto& [range, el, ox, oy] : {std::tuple{6.0, 20.0, 0.05, -0.03}, std::tuple{15.0, -30.0, -0.1, 0.08},
                                           std::tuple{25.0, 35.0, 0.0, 0.0}, std::tuple{9.0, -45.0, 0.12, 0.1}}) {
     Shot s = LookAtTarget(range, el, 30, ox, oy);
@@ -139,9 +140,19 @@ TEST(Renderer, TruthBoxMatchesTheDrawnPixels) {
     EXPECT_NEAR(d.x + d.width - 0.5, t.box.x1, 1.0) << range;
     EXPECT_NEAR(d.y - 0.5, t.box.y0, 1.0) << range;
     EXPECT_NEAR(d.y + d.height - 0.5, t.box.y1, 1.0) << range;
+    // Without a systematic shift: edges inside the box by a fraction of a pixel on average.
+    mean_x += (d.x - 0.5 - t.box.x0) - (d.x + d.width - 0.5 - t.box.x1);
+    mean_y += (d.y - 0.5 - t.box.y0) - (d.y + d.height - 0.5 - t.box.y1);
+    shift_x += (d.x - 0.5 - t.box.x0) + (d.x + d.width - 0.5 - t.box.x1);
+    shift_y += (d.y - 0.5 - t.box.y0) + (d.y + d.height - 0.5 - t.box.y1);
     ++checked;
   }
   EXPECT_EQ(checked, 4);
+  // A half-pixel error of the projection (pixel centres vs corners) would move every edge by 0.5.
+  EXPECT_LT(std::abs(shift_x / (2 * checked)), 0.25);
+  EXPECT_LT(std::abs(shift_y / (2 * checked)), 0.25);
+  EXPECT_LT(std::abs(mean_x / (2 * checked)), 0.4);
+  EXPECT_LT(std::abs(mean_y / (2 * checked)), 0.4);
 }
 
 TEST(Renderer, TruthBoxIsClippedAndFlagsObjectsBehind) {
