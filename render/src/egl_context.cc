@@ -26,27 +26,20 @@ class EglContext final : public GlContext {
     const EGLint cfg_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig cfg = nullptr;
     EGLint n = 0;
-    if (!eglChooseConfig(dpy_, cfg_attribs, &cfg, 1, &n) || n < 1) {
-      eglTerminate(dpy_);
+    if (!eglChooseConfig(dpy_, cfg_attribs, &cfg, 1, &n) || n < 1)
       throw std::runtime_error("EGL: no config with EGL_OPENGL_BIT");
-    }
-    if (!eglBindAPI(EGL_OPENGL_API)) {
-      eglTerminate(dpy_);
-      throw std::runtime_error("EGL: eglBindAPI(EGL_OPENGL_API) failed");
-    }
+    if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error("EGL: eglBindAPI(EGL_OPENGL_API) failed");
     const EGLint ctx_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
                                   EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     ctx_ = eglCreateContext(dpy_, cfg, EGL_NO_CONTEXT, ctx_attribs);
-    if (ctx_ == EGL_NO_CONTEXT) {
-      eglTerminate(dpy_);
-      throw std::runtime_error("EGL: eglCreateContext (GL 3.3 core) failed");
-    }
+    if (ctx_ == EGL_NO_CONTEXT) throw std::runtime_error("EGL: eglCreateContext (GL 3.3 core) failed");
     MakeCurrent();
   }
+  // The display is not terminated: eglGetPlatformDisplay returns the same display to every
+  // renderer of the process, and eglTerminate would pull it from under the others.
   ~EglContext() override {
     eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(dpy_, ctx_);
-    eglTerminate(dpy_);
   }
   void MakeCurrent() override {
     if (!eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_))

@@ -21,7 +21,10 @@ class OsmesaContext final : public GlContext {
     if (!ctx_) throw std::runtime_error("OSMesaCreateContextAttribs failed (no GL 3.3 core context)");
     MakeCurrent();
   }
-  ~OsmesaContext() override { OSMesaDestroyContext(ctx_); }
+  ~OsmesaContext() override {
+    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);  // release the frame buffer before the context
+    OSMesaDestroyContext(ctx_);
+  }
   void MakeCurrent() override {
     if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, 16, 16))
       throw std::runtime_error("OSMesaMakeCurrent failed");

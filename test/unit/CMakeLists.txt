@@ -20,7 +20,9 @@ netcatch_gtest(envelope_test unit envelope_test.cc)
 # render/: the renderer (both backends), detector, neighbour elimination, bearing pipeline.
 # Golden image: test/unit/golden/render_fixed_160x120.png (regenerate: NETCATCH_REGEN_GOLDEN=1).
 if(TARGET netcatch_render)
-  netcatch_gtest(render_test unit render_test.cc)
-  target_link_libraries(render_test PRIVATE netcatch_render)
+  add_executable(render_test render_test.cc)
+  target_link_libraries(render_test PRIVATE netcatch_render GTest::gtest_main netcatch_warnings)
+  gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_render.supp")
   target_compile_definitions(render_test PRIVATE NETCATCH_TEST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 endif()

@@ -217,6 +217,19 @@ void CompareWithGolden(const char* backend) {
 TEST(Renderer, GoldenImageOsmesa) { CompareWithGolden("osmesa"); }
 TEST(Renderer, GoldenImageEgl) { CompareWithGolden("egl"); }
 
+// Several renderers of one backend live side by side, and one's end does not break another.
+TEST(Renderer, RenderersOfOneBackendCoexist) {
+  for (const char* backend : {"osmesa", "egl"}) {
+    auto a = MakeRenderer(Cfg(backend));
+    const Frame fa = FixedScene(*a);
+    {
+      auto b = MakeRenderer(Cfg(backend));
+      EXPECT_EQ(FixedScene(*b).image.rgb, fa.image.rgb) << backend;
+    }
+    EXPECT_EQ(FixedScene(*a).image.rgb, fa.image.rgb) << backend;
+  }
+}
+
 TEST(Renderer, BadMeshAndBackendNameTheKey) {
   RenderConfig c;
   c.target_mesh = "meshes/no_such_mesh.obj";
