@@ -19,8 +19,8 @@ render:
   texture_seed: 7
   background_cell: 16   # px, sky/ground shading grid
 detector:
-  threshold: 36
-  low_threshold: 18
+  threshold: 30         # chosen on seeds 1-2 (64 sequences each), checked on seed 3
+  low_threshold: 15
   levels: 4
   local_window: 320     # px (paper: 320x320)
   max_misses: 3

@@ -110,7 +110,7 @@ void ClassicalDetector::Blobs(const cv::Mat& base, const cv::Mat& img, int level
     // level (their own darkness leaks into this level's background and inflates them).
     const bool too_big_here = level + 1 < levels_run && std::max(w, h) > 0.6 * bs * cfg_.background_median;
     if (bad_shape || too_big_here) {
-      if (depth == 0 && peak[k] * 0.4 > low && (bad_shape || !too_big_here))
+      if (depth == 0 && peak[k] * 0.4 > low)
         Blobs(base, img, level, levels_run, scale, offset, cv::Rect(x, y, w, h), 0.4 * peak[k], 1, out);
       continue;
     }
@@ -184,19 +184,29 @@ std::vector<Detection> ClassicalDetector::Detect(const cv::Mat& rgb, cv::Rect ro
     if (a.box.area() != b.box.area()) return a.box.area() > b.box.area();
     return a.score > b.score;
   });
-  // A smaller box found on a finer level that fills much of a coarse box is the better measurement
-  // of the same object (the coarse background lets some of the object's darkness leak around it).
-  std::vector<Detection> kept;
+  // Boxes inside a larger box found on a coarser level: several of them are fragments of the
+  // object the coarse box holds whole (keep the coarse box); a single one from a finer level that
+  // fills much of the coarse box is the better measurement of the same object (the coarse
+  // background lets some of the object's darkness leak around it: keep the finer box).
+  struct Kept {
+    Detection coarse, best;
+    int inside = 0;
+  };
+  std::vector<Kept> groups;
   for (const Detection& d : all) {
-    bool inside = false;
-    for (Detection& k : kept)
-      if (IntersectionArea(d.box, k.box) > 0.5 * d.box.area()) {
-        inside = true;
-        if (d.level < k.level && d.box.area() >= 0.35 * k.box.area()) k = d;
-        break;
-      }
-    if (!inside) kept.push_back(d);
+    Kept* host = nullptr;
+    for (Kept& k : groups)
+      if (IntersectionArea(d.box, k.coarse.box) > 0.5 * d.box.area()) { host = &k; break; }
+    if (!host) {
+      groups.push_back({d, d, 0});
+      continue;
+    }
+    ++host->inside;
+    const bool better = d.level < host->coarse.level && d.box.area() >= 0.35 * host->coarse.box.area();
+    host->best = (host->inside == 1 && better) ? d : host->coarse;
   }
+  std::vector<Detection> kept;
+  for (const Kept& k : groups) kept.push_back(k.best);
   std::stable_sort(kept.begin(), kept.end(), [](const Detection& a, const Detection& b) { return a.score > b.score; });
   return kept;
 }

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <random>
+#include <sstream>
 
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
@@ -320,15 +321,28 @@ TEST(Neighbours, EliminationRemovesAPursuerBesideTheTarget) {
     ASSERT_TRUE(f.truth[0].visible && f.truth[1].visible);
     ClassicalDetector det{DetectorConfig{}};
     const std::vector<Detection> d = det.Detect(AsMat(f.image));
-    ASSERT_EQ(d.size(), 2u);
+    // The pursuer (about 100 px) may come as more than one box (rotor discs apart from the body).
+    auto inside = [](const PixelBox& b, const PixelBox& t) {
+      return b.x0 >= t.x0 - 2 && b.x1 <= t.x1 + 2 && b.y0 >= t.y0 - 2 && b.y1 <= t.y1 + 2;
+    };
+    int on_target = 0, on_pursuer = 0;
+    for (const Detection& x : d) {
+      on_target += Matches(x.box, f.truth[0].box);
+      on_pursuer += inside(x.box, f.truth[1].box);
+    }
+    ASSERT_EQ(on_target, 1) << el;
+    ASSERT_GE(on_pursuer, 1) << el;
+    std::ostringstream boxes;
+    for (const Detection& x : d) boxes << " (" << x.box.x0 << ", " << x.box.y0 << ", " << x.box.x1 << ", " << x.box.y1 << ")";
+    ASSERT_EQ(on_target + on_pursuer, static_cast<int>(d.size())) << el << ": a detection on neither:" << boxes.str();
     NeighbourConfig nc;
     std::vector<Detection> removed;
     const Eigen::Vector3d heard = p.p_W + Eigen::Vector3d(0.15, -0.1, 0.1);  // comms position error
     const std::vector<Detection> kept = EliminateNeighbours(d, K, s.cam, {heard}, nc, &removed);
-    ASSERT_EQ(kept.size(), 1u);
-    ASSERT_EQ(removed.size(), 1u);
+    ASSERT_EQ(kept.size(), 1u) << el;
     EXPECT_TRUE(Matches(kept[0].box, f.truth[0].box));
-    EXPECT_TRUE(Matches(removed[0].box, f.truth[1].box));
+    EXPECT_EQ(static_cast<int>(removed.size()), on_pursuer);
+    for (const Detection& x : removed) EXPECT_TRUE(inside(x.box, f.truth[1].box));
     // The projected neighbour (K g / e3^T g) lies inside the pursuer's truth box.
     const NeighbourProjection np = ProjectNeighbour(K, s.cam, p.p_W, nc);
     EXPECT_GT(np.pixel.x(), f.truth[1].box.x0);

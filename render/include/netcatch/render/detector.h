@@ -35,8 +35,8 @@
 namespace netcatch::render {
 
 struct DetectorConfig {
-  double threshold = 36;         // contrast units (see header), seed of a blob
-  double low_threshold = 18;     // contrast units, extent of a blob (hysteresis)
+  double threshold = 30;         // contrast units (see header), seed of a blob
+  double low_threshold = 15;     // contrast units, extent of a blob (hysteresis)
   int background_scale = 8;      // px per background cell
   int background_median = 5;     // cells, median window of the background (odd)
   int levels = 4;                // pyramid levels (1 = full resolution only)
