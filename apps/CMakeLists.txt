@@ -6,6 +6,11 @@ target_link_libraries(netcatch PRIVATE netcatch_net CLI11::CLI11 netcatch_warnin
 target_sources(netcatch PRIVATE pursuit_command.cc)
 target_link_libraries(netcatch PRIVATE netcatch_pursuit)
 target_compile_definitions(netcatch PRIVATE NETCATCH_APPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+if(TARGET netcatch_render)
+  target_sources(netcatch PRIVATE vision_command.cc bench_vision.cc)
+  target_link_libraries(netcatch PRIVATE netcatch_render)
+  target_compile_definitions(netcatch PRIVATE NETCATCH_HAS_RENDER=1)
+endif()
 install(TARGETS netcatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The generator of the shipped vehicle meshes (data/meshes/*.obj): netcatch_make_meshes data/meshes

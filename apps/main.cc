@@ -6,6 +6,9 @@
 //   netcatch run [SCENARIO] [--seed N] [--set k=v ...] [--out DIR]   one closed-loop pursuit trial
 //   netcatch batch [SCENARIO] --trials N [--jobs J] [--out DIR]      Monte Carlo pursuit trials
 //   netcatch bench pursuit [--json FILE]                             pursuit-loop speed
+//   netcatch vision eval [CONFIG.yaml] [--set k=v] [--out DIR]      detector/bearing evaluation
+//   netcatch vision dataset [CONFIG.yaml] --frames N --out DIR      YOLO-labelled renders
+//   netcatch bench vision [--json FILE] [--threads N]               render / detect frames per second
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -84,6 +87,29 @@ int main(int argc, char** argv) {
   cbpur->add_flag("--quick", bpur.quick, "short run (smoke test)");
   cbpur->add_option("--trials", bpur.trials, "paper_field batch trials")->check(CLI::PositiveNumber);
   cbpur->add_option("--jobs", bpur.jobs, "paper_field batch threads")->check(CLI::PositiveNumber);
+#ifdef NETCATCH_HAS_RENDER
+  netcatch::apps::VisionCommandArgs veval;
+  netcatch::apps::VisionDatasetArgs vdata;
+  auto* cvision = app.add_subcommand("vision", "the vision pipeline: renderer, detector, bearings");
+  cvision->require_subcommand(1);
+  auto* cveval = cvision->add_subcommand("eval", "detection recall/precision, bearing error and fps on seeded sequences");
+  cveval->add_option("config", veval.config, "config YAML (default: data/scenarios/vision_default.yaml)");
+  cveval->add_option("--set", veval.overrides, "override a config key: key.path=value (repeatable)")->allow_extra_args(false);
+  cveval->add_option("--out", veval.out, "output folder (default: out/vision_eval)");
+  cveval->add_flag("--quiet", veval.quiet, "print only errors");
+  auto* cvdata = cvision->add_subcommand("dataset", "rendered images with YOLO labels and a dataset YAML");
+  cvdata->add_option("config", vdata.config, "config YAML (default: data/scenarios/vision_default.yaml)");
+  cvdata->add_option("--set", vdata.overrides, "override a config key: key.path=value (repeatable)")->allow_extra_args(false);
+  cvdata->add_option("--frames", vdata.frames, "number of images");
+  cvdata->add_option("--out", vdata.out, "output folder (default: out/vision_dataset)");
+  cvdata->add_flag("--quiet", vdata.quiet, "print only errors");
+  netcatch::apps::BenchVisionArgs bvis;
+  auto* cbvis = cbench->add_subcommand("vision", "renderer and detector frames per second");
+  cbvis->add_option("--json", bvis.json, "also write the figures to this JSON file");
+  cbvis->add_flag("--quick", bvis.quick, "short run (smoke test)");
+  cbvis->add_option("--threads", bvis.threads, "LP_NUM_THREADS for llvmpipe (default 1; -1 keeps the environment's)");
+  cbvis->add_option("--backend", bvis.backend, "osmesa | egl")->check(CLI::IsMember({"osmesa", "egl"}));
+#endif
 
   try {
     app.parse(argc, argv);
@@ -100,6 +126,11 @@ int main(int argc, char** argv) {
     if (crun->parsed()) return netcatch::apps::RunPursuitCommand(run);
     if (cbatch->parsed()) return netcatch::apps::RunBatchCommand(batch);
     if (cbpur->parsed()) return netcatch::apps::RunBenchPursuit(bpur);
+#ifdef NETCATCH_HAS_RENDER
+    if (cveval->parsed()) return netcatch::apps::RunVisionEval(veval);
+    if (cvdata->parsed()) return netcatch::apps::RunVisionDataset(vdata);
+    if (cbvis->parsed()) return netcatch::apps::RunBenchVision(bvis);
+#endif
   } catch (const std::exception& e) {
     std::cerr << "netcatch: internal error: " << e.what() << "\n";
     return 1;

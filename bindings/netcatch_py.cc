@@ -14,6 +14,9 @@ namespace netcatch::py_bindings {
 void BindNetShot(py::module_& m);  // net_shot_py.cc
 void BindPursuit(py::module_& m);  // pursuit_py.cc
 void BindEnvelope(py::module_& m);  // envelope_py.cc
+#ifdef NETCATCH_HAS_RENDER
+void BindVision(py::module_& m);   // vision_py.cc
+#endif
 }  // namespace netcatch::py_bindings
 
 namespace {
@@ -79,4 +82,7 @@ PYBIND11_MODULE(netcatch, m) {
   netcatch::py_bindings::BindNetShot(m);
   netcatch::py_bindings::BindPursuit(m);
   netcatch::py_bindings::BindEnvelope(m);
+#ifdef NETCATCH_HAS_RENDER
+  netcatch::py_bindings::BindVision(m);
+#endif
 }

@@ -29,3 +29,12 @@ netcatch_gtest(envelope_validation_test validation envelope_validation_test.cc)
 # The full validation draw (2,000 targets, ~2-3 minutes on 2 cores): not in CI's default run.
 add_test(NAME envelope_validation_full COMMAND envelope_validation_test --gtest_filter=*BetterVariant*)
 set_tests_properties(envelope_validation_full PROPERTIES LABELS long ENVIRONMENT NETCATCH_VALIDATION_DRAWS=2000 TIMEOUT 1800)
+# render/: the renderer (both backends), detector, neighbour elimination, bearing pipeline.
+# Golden image: test/unit/golden/render_fixed_160x120.png (regenerate: NETCATCH_REGEN_GOLDEN=1).
+if(TARGET netcatch_render)
+  add_executable(render_test render_test.cc)
+  target_link_libraries(render_test PRIVATE netcatch_render GTest::gtest_main netcatch_warnings)
+  gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_render.supp")
+  target_compile_definitions(render_test PRIVATE NETCATCH_TEST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+endif()
