@@ -40,6 +40,12 @@ struct EnvelopeValidateArgs {
 };
 int RunEnvelopeValidate(const EnvelopeValidateArgs& a);
 
+struct BenchShootArgs {
+  std::string json;    // write figures here too
+  bool quick = false;  // one repetition
+};
+int RunBenchShoot(const BenchShootArgs& a);
+
 struct BenchNetArgs {
   std::string json;        // write figures here too
   bool quick = false;      // fewer repeats and a shorter flight (for smoke tests)

@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
   auto* cbench = app.add_subcommand("bench", "benchmarks (figures printed, never asserted)");
   cbench->require_subcommand(1);
   netcatch::apps::BenchNetArgs bnet;
+  netcatch::apps::BenchShootArgs bshoot;
+  auto* cbshoot = cbench->add_subcommand("shoot", "the cost of contact: shots at a target vs the free flight");
+  cbshoot->add_option("--json", bshoot.json, "also write the figures to this JSON file");
+  cbshoot->add_flag("--quick", bshoot.quick, "one repetition (smoke test)");
   auto* cbnet = cbench->add_subcommand("net", "RHS/Jacobian cost and 1 s of the default shot per integrator");
   cbnet->add_option("--json", bnet.json, "also write the figures to this JSON file");
   cbnet->add_flag("--quick", bnet.quick, "short run (smoke test)");
@@ -122,6 +126,7 @@ int main(int argc, char** argv) {
     if (cshoot->parsed()) return netcatch::apps::RunShootCommand(shoot);
     if (cebuild->parsed()) return netcatch::apps::RunEnvelopeBuild(ebuild);
     if (cevalid->parsed()) return netcatch::apps::RunEnvelopeValidate(evalid);
+    if (cbshoot->parsed()) return netcatch::apps::RunBenchShoot(bshoot);
     if (cbnet->parsed()) return netcatch::apps::RunBenchNet(bnet);
     if (crun->parsed()) return netcatch::apps::RunPursuitCommand(run);
     if (cbatch->parsed()) return netcatch::apps::RunBatchCommand(batch);
