@@ -38,6 +38,16 @@ void ToShooter(const ShooterFrameW& s, const Vec3& p_W, const Vec3& v_W, Vec3& p
   v_S = s.R_WS.transpose() * (v_W - s.v_W);
 }
 
+bool Capturable(const Envelope& env, const std::string& test, const ShooterFrameW& s, const Mat3& R_WB,
+                const Vec3& p_W, const Vec3& v_W) {
+  if (!env.table) return Capturable(*env.model, test, s, p_W, v_W);
+  const Vec3 v_B = R_WB.transpose() * s.v_W;
+  const LaunchConditions c{v_B.x(), v_B.y(), v_B.z(), 0.0};
+  const Vec3 p = s.R_WS.transpose() * (p_W - s.muzzle_W);
+  if (test == "static") return env.table->CapturableStatic(c, p);
+  return env.table->CaptureTimeOfFlight(c, p, s.R_WS.transpose() * v_W) >= 0;
+}
+
 bool Capturable(const EnvelopeModel& env, const std::string& test, const ShooterFrameW& s, const Vec3& p_W,
                 const Vec3& v_W) {
   Vec3 p, v;
@@ -58,6 +68,27 @@ std::string ShotVerdict::Name(Kind k) {
 Envelope BuildEnvelope(const FireParams& fire, const GunParams& gun, const std::string& prefix) {
   namespace fs = std::filesystem;
   const auto t0 = std::chrono::steady_clock::now();
+  if (fire.table != "none") {
+    const std::string key = JoinKey(prefix, "table");
+    fs::path tpath = fire.table;
+    if (tpath.is_relative() && !fs::exists(tpath)) tpath = fs::path(DataDir()) / tpath;
+    Envelope e;
+    try {
+      e.table = std::make_shared<const EnvelopeTable>(EnvelopeTable::Load(tpath.string()));
+    } catch (const ConfigError& err) {
+      throw ConfigError(key, "'" + fire.table + "'", err.expected());
+    }
+    if (std::abs(e.table->config().table.mount_pitch_deg - gun.pitch_deg) > 1e-9)
+      throw ConfigError(key, "'" + fire.table + "'",
+                        "a table built for gun.pitch_deg = " + FormatValue(gun.pitch_deg) + " (it was built for " +
+                            FormatValue(e.table->config().table.mount_pitch_deg) + "); rebuild it or use table: none");
+    EnvelopeParams ep;
+    ep.open_fraction = e.table->config().table.open_fraction;
+    e.model = std::make_shared<const EnvelopeModel>(e.table->TrackAt(LaunchConditions{}), ep);
+    e.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    e.net_scenario = tpath.string();
+    return e;
+  }
   fs::path path = fire.net_scenario;
   if (path.is_relative() && !fs::exists(path)) path = fs::path(DataDir()) / path;
   const std::string key = JoinKey(prefix, "net_scenario");

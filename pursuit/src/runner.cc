@@ -332,8 +332,8 @@ PursuitResult RunPursuit(const PursuitScenario& cfg, const RunOptions& opt) {
       // Envelope test in the shooter frame (logged for everyone; fires only when armed).
       const VehicleSnapshot snap = p.s.Snapshot();
       const ShooterFrameW frame = ShooterAt(snap, cfg.gun);
-      const bool capt_true = Capturable(*env->model, cfg.fire.test, frame, ts.p, ts.v);
-      const bool capt_est = init && Capturable(*env->model, cfg.fire.test, frame, xhat.head<3>(), xhat.tail<3>());
+      const bool capt_true = Capturable(*env, cfg.fire.test, frame, snap.R_WB, ts.p, ts.v);
+      const bool capt_est = init && Capturable(*env, cfg.fire.test, frame, snap.R_WB, xhat.head<3>(), xhat.tail<3>());
       any_capturable = any_capturable || capt_true;
       const bool decide = cfg.fire.decision_state == "truth" ? capt_true : capt_est;
       const bool tracked_long = truth_ref || (p.initialised_since != kNever && t - p.initialised_since >= cfg.fire.min_track_time);

@@ -7,9 +7,13 @@
 // net inherits the shooter's velocity) and asks the envelope model (paper section V-D) whether the
 // target is capturable; netcatch::FireDecision fires after the dwell (paper: 0.5 s).
 //
-// The envelope is built once per run (or once per batch) from one full-net shot launched along the
-// gun axis of a level pursuer: CornerTrackFromShot(SimulateNet(...)). Lookup tables over launch
-// conditions (shooter velocity, wind, tilt) are issue 3's and are not used yet.
+// The envelope comes from the lookup table `fire.table` (net/envelope_table.h: built from the full
+// net over the shooter's body-frame velocity; the decision interpolates at the pursuer's own
+// velocity, with the target's absolute velocity in S since the table's net already carries the
+// shooter's). The table's mount pitch must equal gun.pitch_deg, and its net the one it was built for
+// (its hash). `fire.table: none` builds a single model instead from one full-net shot of
+// `fire.net_scenario` along the gun axis of a level pursuer at rest (the target's velocity is then
+// taken relative to the shooter).
 //
 // Scoring is behind ShotScorer: given the shooter at fire time and the target's true trajectory over
 // the scorer's window, it returns captured / grazed / missed and the time of first contact.
@@ -26,6 +30,7 @@
 
 #include "netcatch/core/config.h"
 #include "netcatch/net/envelope.h"
+#include "netcatch/net/envelope_table.h"
 #include "netcatch/pursuit/interfaces.h"
 #include "netcatch/pursuit/target_motion.h"
 
@@ -46,7 +51,8 @@ struct FireParams {
   std::string test = "static";               // static (paper: inside A, outside B) | time_of_flight
   double dwell = 0.5;                        // s, capturable this long without interruption before firing
   std::string decision_state = "estimate";   // estimate (the pursuer's own) | truth (oracle, for studies)
-  std::string net_scenario = "scenarios/net_default.yaml";  // net shot the envelope is built from
+  std::string table = "envelope/default.json";  // lookup table (data-relative or path) | none
+  std::string net_scenario = "scenarios/net_default.yaml";  // net shot the envelope is built from (table: none)
   double open_fraction = 0.5;                // -, EnvelopeParams::open_fraction
   std::string after_miss = "end";            // end: the first verdict ends the trial | continue: others may shoot
   double min_track_time = 0.0;               // s, an estimate must be initialised this long before arming counts
@@ -56,7 +62,8 @@ struct FireParams {
     v("test", test, Field{"-", "envelope test"}.OneOf({"static", "time_of_flight"}));
     v("dwell", dwell, Field{"s", "capturable dwell before firing"}.NonNegative());
     v("decision_state", decision_state, Field{"-", "target state the decision uses"}.OneOf({"estimate", "truth"}));
-    v("net_scenario", net_scenario, Field{"-", "net-shot YAML the envelope is built from (data-relative or path)"});
+    v("table", table, Field{"-", "envelope lookup table (data-relative or path), or none"});
+    v("net_scenario", net_scenario, Field{"-", "net-shot YAML the envelope is built from when table is none"});
     v("open_fraction", open_fraction, Field{"-", "envelope open fraction"}.Range(0.01, 1));
     v("after_miss", after_miss, Field{"-", "what a miss does"}.OneOf({"end", "continue"}));
     v("min_track_time", min_track_time, Field{"s", "initialised this long before the envelope counts"}.NonNegative());
@@ -114,7 +121,8 @@ class ShotScorer {
 
 /// The envelope model the decision (and the envelope scorer) uses.
 struct Envelope {
-  std::shared_ptr<const EnvelopeModel> model;
+  std::shared_ptr<const EnvelopeTable> table;  // the lookup table (null with fire.table: none)
+  std::shared_ptr<const EnvelopeModel> model;  // the table at a shooter at rest, or the single shot's
   double build_seconds = 0;   // wall time of the full-net shot + model
   std::string net_scenario;   // resolved path
 };
@@ -122,7 +130,12 @@ struct Envelope {
 /// fire.net_scenario for a missing/bad file, std::runtime_error if the shot fails.
 Envelope BuildEnvelope(const FireParams& fire, const GunParams& gun, const std::string& key_prefix = "fire");
 
-/// Capturability of a target state (world) for a shooter under the configured test.
+/// Capturability of a target state (world) for a shooter under the configured test: through the
+/// table when there is one (interpolated at the shooter's body-frame velocity R_WB^T v), else the
+/// single model.
+bool Capturable(const Envelope& env, const std::string& test, const ShooterFrameW& s, const Mat3& R_WB,
+                const Vec3& p_W, const Vec3& v_W);
+/// Capturability with a single model (the target's velocity relative to the shooter).
 bool Capturable(const EnvelopeModel& env, const std::string& test, const ShooterFrameW& s, const Vec3& p_W,
                 const Vec3& v_W);
 
