@@ -61,7 +61,9 @@ BAD_CASES = [
     ("bad_inertia", ["pursuers.vehicle.inertia=[0.1, 0.1, 0.5]"], "pursuers.vehicle.inertia"),
     ("bad_comms", ["comms.topology=listed", "comms.neighbours=[[1]]"], "comms.neighbours"),
     ("bad_compare", ['output.compare_estimators=["kalman"]'], "output.compare_estimators"),
-    ("missing_net", ["fire.net_scenario=nets/nope.yaml"], "fire.net_scenario"),
+    ("missing_net", ["fire.table=none", "fire.net_scenario=nets/nope.yaml"], "fire.net_scenario"),
+    ("missing_table", ["fire.table=envelope/nope.json"], "fire.table"),
+    ("table_for_other_gun", ["gun.pitch_deg=30"], "fire.table"),
     ("wrong_type", ["duration=long"], "duration"),
 ]
 
