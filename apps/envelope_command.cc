@@ -64,7 +64,7 @@ namespace {
 void PrintScore(const VariantScore& s) {
   std::printf("  %-15s n %4d  accuracy %.4f  false fire %.4f  missed opportunity %.4f", s.name.c_str(), s.n,
               s.accuracy(), s.false_fire_rate(), s.missed_opportunity_rate());
-  if (s.name != "static") std::printf("  (capture_fraction %.3f)", s.capture_fraction);
+  if (s.name != "static" && s.capture_fraction > 0) std::printf("  (capture_fraction %.3f)", s.capture_fraction);
   std::printf("\n                  confusion: fire & captured %d, fire & not %d, hold & captured %d, hold & not %d\n",
               s.tp, s.fp, s.fn, s.tn);
 }
@@ -101,7 +101,9 @@ int RunEnvelopeValidate(const EnvelopeValidateArgs& a) {
     std::printf("  truth (full net + contact): %d captured, %d grazed, %d missed of %zu (%d runs not complete); %.1f s\n",
                 r.truth_captured, r.truth_grazed, r.truth_missed, r.draws.size(), r.failed, r.wall_seconds);
     for (const auto& s : r.variants) PrintScore(s);
-    std::printf("  better variant: %s\n", r.Summary()["better_variant"].get<std::string>().c_str());
+    std::printf("  tof_refit_by_time fractions (crossing time s: fraction):");
+    for (const auto& [t, f] : r.fraction_by_time) std::printf(" %.3f:%.3f", t, f);
+    std::printf("\n  better variant: %s\n", r.Summary()["better_variant"].get<std::string>().c_str());
   }
   if (!a.out.empty()) {
     fs::create_directories(a.out);

@@ -27,6 +27,7 @@ const char* const kAxisNames[EnvelopeTable::kAxes] = {"shooter_vx", "shooter_vy"
 bool HashExcluded(const std::string& key) {
   static const std::set<std::string> excluded = {
       "table.shooter_vx", "table.shooter_vy", "table.shooter_vz", "table.wind_x", "table.capture_fraction",
+      "table.capture_fraction_times", "table.capture_fractions",
       "launch.muzzle_position", "launch.direction", "launch.shooter_velocity", "net.wind", "seed",
       "solver.timeout", "output.nodes"};
   return excluded.count(key) > 0;
@@ -52,6 +53,14 @@ double QuadArea(const std::array<Vector3d, 4>& c) { return 0.5 * (c[2] - c[0]).c
 
 void EnvelopeBuildConfig::Validate() const {
   NetShotConfig::Validate();
+  if (table.capture_fraction_times.size() != table.capture_fractions.size())
+    throw ConfigError("table.capture_fractions", FormatValue(table.capture_fractions),
+                      "as many values as table.capture_fraction_times (" +
+                          std::to_string(table.capture_fraction_times.size()) + ")");
+  for (std::size_t i = 1; i < table.capture_fraction_times.size(); ++i)
+    if (!(table.capture_fraction_times[i] > table.capture_fraction_times[i - 1]))
+      throw ConfigError("table.capture_fraction_times", FormatValue(table.capture_fraction_times),
+                        "strictly increasing times");
   const std::vector<double>* axes[] = {&table.shooter_vx, &table.shooter_vy, &table.shooter_vz, &table.wind_x};
   for (int a = 0; a < EnvelopeTable::kAxes; ++a) {
     const auto& v = *axes[a];
@@ -395,8 +404,28 @@ bool InsideQuad(const std::array<Vector3d, 4>& c, const Vector3d& p) {
 }
 }  // namespace
 
+double EnvelopeTable::CaptureFractionAt(double t) const {
+  const auto& ts = config_.table.capture_fraction_times;
+  const auto& ks = config_.table.capture_fractions;
+  if (ks.empty()) return config_.table.capture_fraction;
+  if (t <= ts.front()) return ks.front();
+  if (t >= ts.back()) return ks.back();
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin()) - 1;
+  const double f = (t - ts[i]) / (ts[i + 1] - ts[i]);
+  return (1 - f) * ks[i] + f * ks[i + 1];
+}
+
+double EnvelopeTable::CaptureTimeOfFlight(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v) const {
+  return CaptureTimeOfFlight(c, p0, v, config_.table.capture_fraction, this);
+}
+
 double EnvelopeTable::CaptureTimeOfFlight(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v,
                                           double kappa) const {
+  return CaptureTimeOfFlight(c, p0, v, kappa, nullptr);
+}
+
+double EnvelopeTable::CaptureTimeOfFlight(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v,
+                                          double kappa_const, const EnvelopeTable* by_time) const {
   const Weights w = Interpolate(c);
   double to = 0, tc = 0;
   for (int m = 0; m < w.n; ++m) {
@@ -447,6 +476,7 @@ double EnvelopeTable::CaptureTimeOfFlight(const LaunchConditions& c, const Vecto
     qt[i] = (1 - f) * qa[i] + f * q[i];
     centre += 0.25 * qt[i];
   }
+  const double kappa = by_time ? by_time->CaptureFractionAt(t) : kappa_const;
   for (int i = 0; i < 4; ++i) qt[i] = centre + kappa * (qt[i] - centre);
   return InsideQuad(qt, p0 + v * t) ? t : -1.0;
 }

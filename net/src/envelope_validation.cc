@@ -65,6 +65,9 @@ nlohmann::json ValidationResult::Summary() const {
                     {"missed_opportunity_rate", fn / n}});
   }
   j["capture_fraction_scan"] = scan;
+  nlohmann::json byt = nlohmann::json::array();
+  for (const auto& [t, f] : fraction_by_time) byt.push_back({{"t", t}, {"capture_fraction", f}});
+  j["capture_fraction_by_time"] = byt;
   return j;
 }
 
@@ -184,6 +187,35 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
   }
   res.variants.push_back(score("tof_refit", res.fractions[best], true,
                                [best](const ValidationDraw& d) { return d.tof[best] >= 0; }));
+  // By crossing time: the crossing does not depend on the fraction (the quads are nested), so each
+  // draw the corner quad passes falls in one time bin; per bin, the fraction with the best accuracy
+  // on the training draws (a time-dependent capture region, as the net bunches and spreads).
+  const std::vector<double> edges = {0.0, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 2.0};
+  auto bin_of = [&](const ValidationDraw& d) {
+    if (d.tof[0] < 0) return -1;
+    int b = 0;
+    while (b + 2 < static_cast<int>(edges.size()) && d.tof[0] >= edges[b + 1]) ++b;
+    return b;
+  };
+  std::vector<std::size_t> best_by_bin(edges.size() - 1, 0);
+  for (std::size_t b = 0; b + 1 < edges.size(); ++b) {
+    int best_right_b = -1;
+    for (std::size_t f = 0; f < res.fractions.size(); ++f) {
+      int right = 0;
+      for (const auto& d : res.draws)
+        if (d.calibration && bin_of(d) == static_cast<int>(b))
+          right += (d.tof[f] >= 0) == (d.truth == CaptureVerdict::Outcome::kCaptured);
+      if (right > best_right_b) {
+        best_right_b = right;
+        best_by_bin[b] = f;
+      }
+    }
+    res.fraction_by_time.push_back({0.5 * (edges[b] + std::min(edges[b + 1], 1.0)), res.fractions[best_by_bin[b]]});
+  }
+  res.variants.push_back(score("tof_refit_by_time", -1, true, [&](const ValidationDraw& d) {
+    const int b = bin_of(d);
+    return b >= 0 && d.tof[best_by_bin[b]] >= 0;
+  }));
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }

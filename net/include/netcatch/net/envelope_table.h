@@ -48,6 +48,9 @@ struct EnvelopeTableSpec {
   double open_fraction = 0.5;     // -, quad area / its maximum that counts as open
   double capture_fraction = 1.0;  // -, time-of-flight test: the corner quad scaled about its
                                   //    centroid by this (1 = the corner quadrilateral itself)
+  std::vector<double> capture_fraction_times{};  // s, flight times of a time-dependent fraction ...
+  std::vector<double> capture_fractions{};       // -, ... and its values (linear, clamped); empty:
+                                                 //    the constant capture_fraction
 
   template <class V>
   void Visit(V& v) {
@@ -58,6 +61,8 @@ struct EnvelopeTableSpec {
     v("mount_pitch_deg", mount_pitch_deg, Field{"deg", "gun axis below the body x axis"}.Range(0, 89));
     v("open_fraction", open_fraction, Field{"-", "quad area fraction that counts as open"}.Range(0.01, 1.0));
     v("capture_fraction", capture_fraction, Field{"-", "time-of-flight quad scale about its centroid"}.Range(0.01, 1.0));
+    v("capture_fraction_times", capture_fraction_times, Field{"s", "flight times of a time-dependent capture fraction"}.NonNegative());
+    v("capture_fractions", capture_fractions, Field{"-", "capture fraction at those times (empty: constant)"}.Range(0.01, 1.0));
   }
 };
 
@@ -112,9 +117,13 @@ class EnvelopeTable {
   /// crossing time (s) or a negative number when not capturable.
   double CaptureTimeOfFlight(const LaunchConditions& c, const Eigen::Vector3d& p0_S, const Eigen::Vector3d& v_S,
                              double capture_fraction) const;
-  double CaptureTimeOfFlight(const LaunchConditions& c, const Eigen::Vector3d& p0_S, const Eigen::Vector3d& v_S) const {
-    return CaptureTimeOfFlight(c, p0_S, v_S, config_.table.capture_fraction);
-  }
+  /// The general form: the fraction as a function of the crossing time (nullptr: constant kappa).
+  double CaptureTimeOfFlight(const LaunchConditions& c, const Eigen::Vector3d& p0_S, const Eigen::Vector3d& v_S,
+                             double kappa, const EnvelopeTable* fraction_by_time) const;
+  /// With the table's capture fraction (constant, or by the crossing time).
+  double CaptureTimeOfFlight(const LaunchConditions& c, const Eigen::Vector3d& p0_S, const Eigen::Vector3d& v_S) const;
+  /// The table's capture fraction at flight time t.
+  double CaptureFractionAt(double t) const;
   /// True when c lies inside the grid on every axis (else the query was clamped).
   bool InGrid(const LaunchConditions& c) const;
   /// The interpolated corner track at c (for plots and tests).

@@ -11,7 +11,8 @@
 //   tof             the same with the table's capture_fraction (the quadrilateral scaled about its
 //                   centroid; calibrated once on a separate draw and stored with the table);
 //   tof_refit       the fraction refitted on this draw: the one that maximises accuracy on the
-//                   first `calibration_fraction` of the draws (train), scored on the rest only.
+//                   first `calibration_fraction` of the draws (train), scored on the rest only;
+//   tof_refit_by_time  the same per bin of the crossing time (a time-dependent fraction).
 // Rates are fractions of the scored draws: false fire = envelope fires, truth not captured;
 // missed opportunity = envelope holds, truth captured; accuracy = 1 - the two.
 #pragma once
@@ -100,6 +101,7 @@ struct VariantScore {
 struct ValidationResult {
   std::vector<ValidationDraw> draws;
   std::vector<double> fractions;      // candidate capture fractions
+  std::vector<std::pair<double, double>> fraction_by_time;  // (bin centre s, fitted fraction)
   std::vector<VariantScore> variants; // static, tof_corners, tof, tof_refit
   int truth_captured = 0, truth_grazed = 0, truth_missed = 0, failed = 0;
   double wall_seconds = 0;
