@@ -10,6 +10,7 @@ add_library(netcatch_pursuit
   src/target_motion.cc
   src/modes.cc
   src/autofire.cc
+  src/full_net_scorer.cc
   src/scenario.cc
   src/runner.cc
   src/run_output.cc

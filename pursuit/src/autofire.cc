@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "netcatch/net/net_shot.h"
+#include "netcatch/pursuit/full_net_scorer.h"
 
 namespace netcatch::pursuit {
 
@@ -132,10 +133,9 @@ std::unique_ptr<ShotScorer> MakeShotScorer(const ScorerParams& p, const Envelope
     auto it = Registry().find(p.kind);
     if (it != Registry().end()) f = it->second;
   }
+  if (!f && p.kind == "full_net") return MakeFullNetScorer(env, p, prefix);
   if (!f)
-    throw ConfigError(JoinKey(prefix, "kind"), "'" + p.kind + "'",
-                      "is not available in this build (the full-net + contact scorer is registered by the integrator "
-                      "with RegisterShotScorer); use envelope");
+    throw ConfigError(JoinKey(prefix, "kind"), "'" + p.kind + "'", "is not available in this build; use envelope or full_net");
   return f(env, p);
 }
 

@@ -39,7 +39,10 @@ nlohmann::json SummaryJson(const PursuitResult& r) {
   j["scorer_note"] = r.scorer == "envelope"
                          ? "verdicts are the envelope model's opinion (its time-of-flight test on the true target), "
                            "not the full net + contact physics"
-                         : "verdicts from the " + r.scorer + " scorer";
+                         : r.scorer == "full_net"
+                               ? "verdicts from the full net + contact shot on the true target state at fire time "
+                                 "(target on a constant-acceleration path over the shot)"
+                               : "verdicts from the " + r.scorer + " scorer";
   j["t_capture"] = NumberOrNull(r.t_capture >= 0 ? r.t_capture : NAN);
   j["t_first_fire"] = NumberOrNull(r.t_first_fire >= 0 ? r.t_first_fire : NAN);
   j["shots_fired"] = r.shots;
@@ -211,7 +214,8 @@ nlohmann::json BatchJson(const BatchResult& b) {
   j["valid_trials"] = b.valid;
   j["scorer"] = b.scorer;
   j["scorer_note"] = b.scorer == "envelope" ? "captures are the envelope model's opinion, not the full net + contact physics"
-                                            : "captures scored by " + b.scorer;
+                                            : b.scorer == "full_net" ? "captures scored by the full net + contact shot"
+                                                                     : "captures scored by " + b.scorer;
   j["mean_time_to_capture"] = NumberOrNull(b.mean_time_to_capture >= 0 ? b.mean_time_to_capture : NAN);
   j["mean_shots_fired"] = b.mean_shots;
   nlohmann::json rows = nlohmann::json::array();

@@ -207,7 +207,9 @@ PursuitResult RunPursuit(const PursuitScenario& cfg, const RunOptions& opt) {
       Vec3 vS;
       ToShooter(it->rec.frame, it->rec.target.front().p, it->rec.target.front().v, o.p_S_true, vS);
       event(t, o.shooter, "verdict", ShotVerdict::Name(o.verdict.kind) + " (scorer " + o.verdict.scorer + "): " + o.verdict.detail);
-      if (res.verdict != "captured") res.verdict = ShotVerdict::Name(o.verdict.kind);
+      // The trial's verdict is its best shot's: captured > grazed > missed.
+      if (res.verdict == "none" || res.verdict == "missed" || (res.verdict == "grazed" && o.verdict.kind == ShotVerdict::Kind::kCaptured))
+        res.verdict = ShotVerdict::Name(o.verdict.kind);
       if (o.verdict.kind == ShotVerdict::Kind::kCaptured && res.t_capture < 0)
         res.t_capture = o.verdict.t_contact >= 0 ? o.verdict.t_contact : o.t_fire;
       if (o.verdict.kind == ShotVerdict::Kind::kCaptured || cfg.fire.after_miss == "end") trial_over = true;

@@ -24,3 +24,6 @@ netcatch_gtest(pursuit_loop_test unit pursuit_loop_test.cc)
 target_link_libraries(pursuit_loop_test PRIVATE netcatch_pursuit)
 netcatch_gtest(pursuit_estimation_test unit pursuit_estimation_test.cc)
 target_link_libraries(pursuit_estimation_test PRIVATE netcatch_pursuit)
+# scorer: full_net (pursuit/full_net_scorer.h): the full net + contact verdict of a fired shot.
+netcatch_gtest(full_net_scorer_test unit full_net_scorer_test.cc)
+target_link_libraries(full_net_scorer_test PRIVATE netcatch_pursuit)

@@ -15,8 +15,9 @@
 // the scorer's window, it returns captured / grazed / missed and the time of first contact.
 //   scorer: envelope — the envelope's own time-of-flight test on the TRUE target state at fire time
 //            (the envelope's opinion, never the physics' verdict; it never says "grazed").
-//   scorer: full_net — the full net + FCL contact shot (`netcatch shoot`, built on main); it is
-//            plugged in by the application through RegisterShotScorer("full_net", ...).
+//   scorer: full_net — the full net + FCL contact shot (`netcatch shoot`) on the true target state
+//            at fire time: the physics' verdict (full_net_scorer.h). Built in; a factory registered
+//            with RegisterShotScorer("full_net", ...) takes precedence (tests probe the runner so).
 #pragma once
 
 #include <functional>
@@ -25,6 +26,8 @@
 #include <vector>
 
 #include "netcatch/core/config.h"
+#include "netcatch/net/capture.h"
+#include "netcatch/net/contact.h"
 #include "netcatch/net/envelope.h"
 #include "netcatch/pursuit/interfaces.h"
 #include "netcatch/pursuit/target_motion.h"
@@ -64,13 +67,30 @@ struct FireParams {
 };
 
 struct ScorerParams {
-  std::string kind = "envelope";  // envelope | full_net (registered by the application)
-  double window = 0.0;            // s, target trajectory recorded after the shot; 0 = auto (envelope t_close)
+  std::string kind = "envelope";  // envelope | full_net (full_net_scorer.h)
+  double window = 0.0;            // s, target trajectory recorded after the shot (and the full-net shot's
+                                  // duration); 0 = auto: envelope t_close / the net scenario's duration
+  // full_net only (full_net_scorer.h):
+  std::string mesh = "meshes/target_mavic.obj";  // target mesh (data folder or path)
+  std::string target_motion = "kinematic";       // kinematic (constant-acceleration path) | free (0.9 kg rigid body)
+  double rate_hz = 200;                          // Hz, output rate of the shot (the verdict's hold sampling)
+  ContactParams contact;                         // net-target penalty contact (net/contact.h)
+  CaptureParams capture = StopAtVerdict();       // verdict criterion (net/capture.h); ends at the verdict
 
   template <class V>
   void Visit(V& v) {
     v("kind", kind, Field{"-", "who scores a shot"}.OneOf({"envelope", "full_net"}));
-    v("window", window, Field{"s", "trajectory window after the shot, 0 = envelope t_close"}.NonNegative());
+    v("window", window, Field{"s", "trajectory window after the shot, 0 = auto"}.NonNegative());
+    v("mesh", mesh, Field{"-", "full_net: target mesh file (data folder or path)"});
+    v("target_motion", target_motion, Field{"-", "full_net: target body in the shot"}.OneOf({"kinematic", "free"}));
+    v("rate_hz", rate_hz, Field{"Hz", "full_net: shot output rate"}.Positive());
+    v.Section("contact", contact);
+    v.Section("capture", capture);
+  }
+  static CaptureParams StopAtVerdict() {
+    CaptureParams c;
+    c.stop_at_verdict = true;
+    return c;
   }
 };
 
@@ -139,7 +159,8 @@ class EnvelopeScorer final : public ShotScorer {
   double window_;
 };
 
-/// Application hook for other scorers (e.g. "full_net"): factory(envelope, scorer params).
+/// Application hook for other scorers: factory(envelope, scorer params). A registered factory takes
+/// precedence over the built-in full_net; registering nullptr removes it.
 using ShotScorerFactory = std::function<std::unique_ptr<ShotScorer>(const Envelope&, const ScorerParams&)>;
 void RegisterShotScorer(const std::string& kind, ShotScorerFactory f);
 /// The configured scorer; throws ConfigError naming scorer.kind when it is not available.

@@ -59,7 +59,7 @@ struct ShotOutcome {
 struct PursuitResult {
   RunStatus status;
   std::uint64_t seed = 0;
-  std::string verdict = "none";   // captured | grazed | missed | none (no shot scored)
+  std::string verdict = "none";   // the best shot's: captured > grazed > missed; none (no shot scored)
   std::string scorer;             // which scorer gave the verdicts ("envelope": the envelope's opinion)
   double t_capture = -1;          // s, time of first contact of the capturing shot (-1 = none)
   double t_first_fire = -1;       // s

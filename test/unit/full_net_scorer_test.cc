@@ -1,0 +1,170 @@
+// scorer: full_net (pursuit/full_net_scorer.h):
+//  * the shot it runs is the one geometry says (muzzle p_WB + R_WB dp_gun, gun axis 45 deg below
+//    body x, shooter velocity, target's true p/v/a, heading along its velocity): its verdict equals
+//    a SimulateShot of a config assembled independently in the test;
+//  * a hovering target where the net's bunched centre passes is captured (the +x reference shot of
+//    shoot_test has its centre at (8, 0.05, -0.75) from the muzzle at t ~ 0.39 s: in the gun frame
+//    8 x_S + 0.05 y_S, plus the world gravity drop of 0.75 m);
+//  * Galilean check: shooter and target moving with the same velocity give the same verdict and
+//    first contact (the net inherits the shooter's velocity; the target path is p0 + v t);
+//  * a target 3 m off the axis is missed;
+//  * MakeShotScorer builds it (window = the net scenario's 1 s) and a bad mesh is a ConfigError
+//    naming scorer.mesh.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "netcatch/core/config.h"
+#include "netcatch/pursuit/full_net_scorer.h"
+
+namespace netcatch::pursuit {
+namespace {
+
+NetShotConfig BaseNet() { return LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_default.yaml", {}); }
+
+FullNetScorer MakeScorer() {
+  return FullNetScorer(BaseNet(), ScorerParams{}, SharedTargetMesh("meshes/target_mavic.obj", "scorer.mesh"));
+}
+
+// A level shooter at (1, 2, 12) heading 0.7 rad, moving at v; target at offset (a, b) in the gun
+// frame plus the 0.75 m gravity drop, moving at v_target.
+ShotRecord Shot(double along, double side, const Vec3& v_shooter = Vec3::Zero(), const Vec3& v_target = Vec3::Zero()) {
+  VehicleSnapshot s;
+  s.p_W = Vec3(1, 2, 12);
+  s.R_WB = Eigen::AngleAxisd(0.7, Vec3::UnitZ()).toRotationMatrix();
+  s.v_W = v_shooter;
+  ShotRecord rec;
+  rec.shooter = 1;
+  rec.t_fire = 10.0;
+  rec.shooter_state = s;
+  rec.frame = ShooterAt(s, GunParams{});
+  TargetState ts;
+  ts.p = rec.frame.muzzle_W + along * rec.frame.R_WS.col(0) + side * rec.frame.R_WS.col(1) - Vec3(0, 0, 0.75);
+  ts.v = v_target;
+  // The true trajectory at the physics rate over the window (the runner records it so).
+  for (int k = 0; k <= 500; ++k) {
+    rec.t.push_back(rec.t_fire + k * 0.002);
+    TargetState x = ts;
+    x.p = ts.p + ts.v * (k * 0.002);
+    rec.target.push_back(x);
+  }
+  return rec;
+}
+
+TEST(FullNetScorer, ShotConfigIsTheGeometry) {
+  const Vec3 v_sh(1.0, -0.5, 0.2);
+  ShotRecord rec = Shot(6.0, 0.0, v_sh, Vec3(0, 3, 0));
+  rec.target.front().a = Vec3(-0.3, 0, 0.1);
+  const ShootConfig c = FullNetShotConfig(BaseNet(), ScorerParams{}, rec);
+  // Independent: muzzle p + R dp_gun (dp_gun = (0.25, 0, -0.15)), axis R (cos 45, 0, -sin 45).
+  const Mat3 R = rec.shooter_state.R_WB;
+  const Vec3 muzzle = Vec3(1, 2, 12) + R * Vec3(0.25, 0, -0.15);
+  const Vec3 axis = R * Vec3(std::cos(M_PI / 4), 0, -std::sin(M_PI / 4));
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_NEAR(c.launch.muzzle_position[d], muzzle[d], 1e-12);
+    EXPECT_NEAR(c.launch.direction[d], axis[d], 1e-12);
+    EXPECT_EQ(c.launch.shooter_velocity[d], v_sh[d]);
+    EXPECT_EQ(c.target.position[d], rec.target.front().p[d]);
+    EXPECT_EQ(c.target.acceleration[d], rec.target.front().a[d]);
+  }
+  EXPECT_EQ(c.target.velocity[1], 3.0);
+  EXPECT_NEAR(c.target.yaw, M_PI / 2, 1e-12);  // heading along the velocity
+  // Turning at (v x a)_z / |v|^2 = (0 * 0 - 3 * -0.3) / 9 = 0.1 rad/s.
+  EXPECT_NEAR(c.target.angular_velocity[2], 0.1, 1e-12);
+  EXPECT_EQ(c.target.motion, "kinematic");
+  EXPECT_EQ(c.target.mesh, "meshes/target_mavic.obj");
+  EXPECT_TRUE(c.capture.stop_at_verdict);
+  EXPECT_EQ(c.duration, 1.0);  // the net scenario's
+  EXPECT_EQ(c.net.nodes_per_side, 19);
+  EXPECT_NO_THROW(c.Validate());
+}
+
+TEST(FullNetScorer, CentredHitCapturedAndGalilean) {
+  FullNetScorer scorer = MakeScorer();
+  const ShotRecord rec = Shot(8.0, 0.05);
+  const ShotVerdict v = scorer.Score(rec);
+  EXPECT_EQ(v.scorer, "full_net");
+  ASSERT_EQ(v.kind, ShotVerdict::Kind::kCaptured) << v.detail;
+  // The net's front reaches the target after ~(8 - 0.5) / 20 s, before the centre passes at 0.39 s.
+  EXPECT_GT(v.t_contact, rec.t_fire + 0.3);
+  EXPECT_LT(v.t_contact, rec.t_fire + 0.41);
+  EXPECT_TRUE(scorer.last().net.status.ok());
+  // The shot stopped at the verdict, not at the end of the window.
+  EXPECT_LT(scorer.last().target.t.back(), 0.6);
+
+  // The same shot assembled by hand and simulated directly: identical verdict.
+  ShootConfig hand = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
+  static_cast<NetShotConfig&>(hand) = BaseNet();
+  for (int d = 0; d < 3; ++d) {
+    hand.launch.muzzle_position[d] = rec.frame.muzzle_W[d];
+    hand.launch.direction[d] = rec.frame.R_WS(d, 0);
+    hand.target.position[d] = rec.target.front().p[d];
+  }
+  hand.target.yaw = 0;
+  hand.output.rate_hz = 200;
+  hand.capture.stop_at_verdict = true;
+  const ShotResult direct = SimulateShot(hand, LoadTargetMesh("meshes/target_mavic.obj"));
+  EXPECT_EQ(direct.verdict.outcome, CaptureVerdict::Outcome::kCaptured);
+  EXPECT_EQ(rec.t_fire + direct.verdict.first_contact_time, v.t_contact);
+  EXPECT_EQ(direct.verdict.enclosure_depth, scorer.last().verdict.enclosure_depth);
+
+  // Shooter and target both moving at (2, 0, 0.5) m/s: the relative motion is that of the shot
+  // above (the target's heading along its velocity is 0, as for the hovering one).
+  const Vec3 u(2.0, 0.0, 0.5);
+  const ShotVerdict w = scorer.Score(Shot(8.0, 0.05, u, u));
+  EXPECT_EQ(w.kind, ShotVerdict::Kind::kCaptured) << w.detail;
+  // Not bit-equal: the absolute positions differ, so round-off differs, and the opened net is
+  // chaotic (README: a 1e-9 launch perturbation moves the corners 5 mm by 0.25 s). Measured
+  // 0.32 ms (6 mm of net travel); a net that did not inherit the shooter's velocity would be
+  // 0.8 m behind (u * 0.39 s). Bound: 1 ms = 2 cm of travel.
+  EXPECT_NEAR(w.t_contact, v.t_contact, 1e-3);
+}
+
+TEST(FullNetScorer, FarOffAxisIsMissed) {
+  FullNetScorer scorer = MakeScorer();
+  const ShotVerdict v = scorer.Score(Shot(8.0, 3.0));
+  EXPECT_EQ(v.kind, ShotVerdict::Kind::kMissed) << v.detail;
+  EXPECT_EQ(v.t_contact, -1);
+  EXPECT_EQ(scorer.last().contact_queries, 0);  // culled by the broad phase throughout
+  EXPECT_NEAR(scorer.last().target.t.back(), 1.0, 1e-12);  // flew the whole window
+}
+
+TEST(FullNetScorer, BuiltIntoMakeShotScorer) {
+  FireParams f;
+  Envelope env = BuildEnvelope(f, GunParams{});
+  ScorerParams p;
+  p.kind = "full_net";
+  const auto s = MakeShotScorer(p, env);
+  EXPECT_EQ(s->name(), "full_net");
+  EXPECT_EQ(s->window(), 1.0);
+  p.window = 0.7;
+  EXPECT_EQ(MakeShotScorer(p, env)->window(), 0.7);
+  p.mesh = "meshes/no_such_mesh.obj";
+  try {
+    MakeShotScorer(p, env);
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "scorer.mesh");
+  }
+  // A net scenario that cannot take a target (Bullet) is named as fire.net_scenario.
+  p.mesh = "meshes/target_mavic.obj";
+  const std::string path = (std::filesystem::temp_directory_path() / "netcatch_full_net_bullet.yaml").string();
+  {
+    std::ofstream(path) << "includes: [" << DataDir() << "/scenarios/net_default.yaml]\nsolver:\n  method: bullet\n";
+  }
+  Envelope bad = env;
+  bad.net_scenario = path;
+  try {
+    MakeShotScorer(p, bad);
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "fire.net_scenario");
+    EXPECT_NE(std::string(e.what()).find("bullet"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace netcatch::pursuit
