@@ -57,6 +57,10 @@ fire:
   dwell: 0.5
   after_miss: end
 scorer:
-  kind: envelope
+  kind: full_net               # every shot scored by the full net + contact on the true target at fire
+                               # time (pursuit/full_net_scorer.h); envelope: the envelope's opinion
+  window: 0                    # s, 0 = the net scenario's duration (1 s); the shot stops at the verdict
+  mesh: meshes/target_mavic.obj
+  target_motion: kinematic     # the true p, v, a at fire time held over the shot
 output:
   compare_estimators: [plkf, ckf]

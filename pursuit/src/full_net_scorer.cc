@@ -100,12 +100,12 @@ ShotVerdict FullNetScorer::Score(const ShotRecord& shot) {
   if (cv.first_contact_time >= 0)
     std::snprintf(buf, sizeof buf,
                   "target in S [%.2f, %.2f, %.2f] m; first contact +%.3f s, held %s, enclosure depth %.3f m; "
-                  "path dev %.3f m; shot wall %.2f s",
+                  "path dev %.3f m",
                   p_S.x(), p_S.y(), p_S.z(), cv.first_contact_time, cv.contact_held ? "yes" : "no",
-                  cv.enclosure_depth, dev, last_.net.wall_seconds);
+                  cv.enclosure_depth, dev);
   else
-    std::snprintf(buf, sizeof buf, "target in S [%.2f, %.2f, %.2f] m; no contact in %.2f s; path dev %.3f m; shot wall %.2f s",
-                  p_S.x(), p_S.y(), p_S.z(), cv.window_end, dev, last_.net.wall_seconds);
+    std::snprintf(buf, sizeof buf, "target in S [%.2f, %.2f, %.2f] m; no contact in %.2f s; path dev %.3f m",
+                  p_S.x(), p_S.y(), p_S.z(), cv.window_end, dev);
   v.detail = buf;
   if (!last_.net.status.ok()) v.detail += "; shot status " + last_.net.status.name() + ": " + last_.net.status.message;
   if (!cv.note.empty()) v.detail += "; " + cv.note;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -170,6 +171,27 @@ PursuitResult RunPursuit(const PursuitScenario& cfg, const RunOptions& opt) {
     }
   };
 
+  // Scores one shot and folds its verdict into the trial's.
+  auto score_shot = [&](const PendingShot& sh, double t_now, const std::string& note) {
+    ShotOutcome o;
+    o.shooter = sh.rec.shooter;
+    o.t_fire = sh.rec.t_fire;
+    o.t_verdict = t_now;
+    o.verdict = scorer->Score(sh.rec);
+    if (!note.empty()) o.verdict.detail += "; " + note;
+    o.p_S_estimate = sh.p_S_est;
+    Vec3 vS;
+    ToShooter(sh.rec.frame, sh.rec.target.front().p, sh.rec.target.front().v, o.p_S_true, vS);
+    event(t_now, o.shooter, "verdict", ShotVerdict::Name(o.verdict.kind) + " (scorer " + o.verdict.scorer + "): " + o.verdict.detail);
+    // The trial's verdict is its best shot's: captured > grazed > missed.
+    if (res.verdict == "none" || res.verdict == "missed" || (res.verdict == "grazed" && o.verdict.kind == ShotVerdict::Kind::kCaptured))
+      res.verdict = ShotVerdict::Name(o.verdict.kind);
+    if (o.verdict.kind == ShotVerdict::Kind::kCaptured && res.t_capture < 0)
+      res.t_capture = o.verdict.t_contact >= 0 ? o.verdict.t_contact : o.t_fire;
+    if (o.verdict.kind == ShotVerdict::Kind::kCaptured || cfg.fire.after_miss == "end") trial_over = true;
+    res.shot_list.push_back(o);
+  };
+
   for (long c = 0; c <= steps; ++c) {
     t = c * dt_c;
     if (opt.cancel && opt.cancel->load()) {
@@ -198,22 +220,7 @@ PursuitResult RunPursuit(const PursuitScenario& cfg, const RunOptions& opt) {
         ++it;
         continue;
       }
-      ShotOutcome o;
-      o.shooter = it->rec.shooter;
-      o.t_fire = it->rec.t_fire;
-      o.t_verdict = t;
-      o.verdict = scorer->Score(it->rec);
-      o.p_S_estimate = it->p_S_est;
-      Vec3 vS;
-      ToShooter(it->rec.frame, it->rec.target.front().p, it->rec.target.front().v, o.p_S_true, vS);
-      event(t, o.shooter, "verdict", ShotVerdict::Name(o.verdict.kind) + " (scorer " + o.verdict.scorer + "): " + o.verdict.detail);
-      // The trial's verdict is its best shot's: captured > grazed > missed.
-      if (res.verdict == "none" || res.verdict == "missed" || (res.verdict == "grazed" && o.verdict.kind == ShotVerdict::Kind::kCaptured))
-        res.verdict = ShotVerdict::Name(o.verdict.kind);
-      if (o.verdict.kind == ShotVerdict::Kind::kCaptured && res.t_capture < 0)
-        res.t_capture = o.verdict.t_contact >= 0 ? o.verdict.t_contact : o.t_fire;
-      if (o.verdict.kind == ShotVerdict::Kind::kCaptured || cfg.fire.after_miss == "end") trial_over = true;
-      res.shot_list.push_back(o);
+      score_shot(*it, t, "");
       it = pending.erase(it);
     }
     if (trial_over && pending.empty()) break;
@@ -420,6 +427,15 @@ PursuitResult RunPursuit(const PursuitScenario& cfg, const RunOptions& opt) {
     }
   }
 
+  // Shots still in flight when the run ends (fired within a scoring window of `duration`): both
+  // scorers judge from the true state at fire time, so they are scored on what was recorded.
+  if (res.status.ok())
+    for (const PendingShot& sh : pending) {
+      char note[120];
+      std::snprintf(note, sizeof note, "scored at the end of the run, %.3f s of its %.3f s window recorded",
+                    sh.rec.t.back() - sh.rec.t_fire, scorer->window());
+      score_shot(sh, t, note);
+    }
   res.status.t_reached = t;
   res.sim_seconds = t;
   for (int i = 0; i < n; ++i) res.mean_position_error.push_back(pr[i].err_n ? pr[i].err_sum / pr[i].err_n : NAN);

@@ -109,7 +109,7 @@ def test_pursuit_run_exit_and_files(pursuit_runs):
     assert (a / "seed.txt").read_text().strip() == "5"
     s = json.loads((a / "summary.json").read_text())
     assert s["status"]["status"] == "complete"
-    assert s["scorer"] == "envelope" and "opinion" in s["scorer_note"]
+    assert s["scorer"] == "full_net" and "full net + contact" in s["scorer_note"]  # paper_sim's default
     assert s["estimators"] == ["stt", "plkf", "ckf"]
     assert s["comms"]["bytes_per_message"] > 0 and s["comms"]["messages_delivered"] > 0
 
@@ -180,13 +180,40 @@ def test_pursuit_batch_summary(tmp_path):
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
     assert s["ci_low"] == pytest.approx(max(0, centre - half), abs=1e-12)
     assert s["ci_high"] == pytest.approx(min(1, centre + half), abs=1e-12)
-    assert "capture rate" in r.stdout and "envelope" in r.stdout
+    assert "capture rate" in r.stdout and "full_net" in r.stdout
     # Trial i of the batch is the run with seed base + i.
     one = tmp_path / "one"
     r1 = run("run", "paper_sim", *SHORT, "--seed", 42, "--out", one, "--no-plots")
     v = json.loads((one / "summary.json").read_text())
     row = s["per_trial"][2]
     assert row["verdict"] == v["verdict"] and row["shots_fired"] == v["shots_fired"]
+
+
+def test_pursuit_batch_full_net_smoke(tmp_path):
+    # The same seeds scored by the envelope and by the full net: the fire decision does not depend on
+    # the scorer, so every trial fires its first shot at the same time; the full-net verdicts carry
+    # the physics' evidence (first contact or none) in the events of a run.
+    env, full = tmp_path / "env", tmp_path / "full"
+    common = ["--trials", 4, "--jobs", 2, "--seed", 60]
+    r1 = run("batch", "paper_sim", *SHORT, "--set", "scorer.kind=envelope", *common, "--out", env)
+    r2 = run("batch", "paper_sim", *SHORT, "--set", "scorer.kind=full_net", *common, "--out", full)
+    assert r1.returncode == 0 and r2.returncode == 0, (r1.stderr, r2.stderr)
+    a = json.loads((env / "summary.json").read_text())
+    b = json.loads((full / "summary.json").read_text())
+    assert a["scorer"] == "envelope" and b["scorer"] == "full_net"
+    assert b["failed_trials"] == 0
+    fired = [row["t_first_fire"] for row in b["per_trial"]]
+    assert fired == [row["t_first_fire"] for row in a["per_trial"]]
+    assert any(t is not None and t > 0 for t in fired), "some trial must fire"
+    assert all(row["verdict"] in ("captured", "grazed", "missed", "none") for row in b["per_trial"])
+    one = tmp_path / "one"
+    r = run("run", "paper_sim", *SHORT, "--seed", 60, "--out", one, "--no-plots")
+    assert r.returncode == 0, r.stderr
+    with open(one / "events.csv") as f:
+        verdicts = [row for row in csv.reader(f) if len(row) > 2 and row[2] == "verdict"]
+    assert verdicts and all("scorer full_net" in v[3] and ("first contact" in v[3] or "no contact" in v[3])
+                            for v in verdicts)
+    assert json.loads((one / "summary.json").read_text())["verdict"] == b["per_trial"][0]["verdict"]
 
 
 def test_pursuit_batch_failing_trials_are_recorded(tmp_path):

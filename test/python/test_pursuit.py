@@ -14,7 +14,7 @@ def test_run_returns_named_numpy_columns_and_summary():
     r = netcatch.run("paper_sim", SHORT, seed=3)
     s = r["summary"]
     assert s["status"]["status"] == "complete" and s["seed"] == 3
-    assert s["scorer"] == "envelope"
+    assert s["scorer"] == "full_net"  # paper_sim's default
     P = r["tables"]["pursuers"]
     assert isinstance(P["px"], np.ndarray) and P["px"].dtype == np.float64
     assert set(np.unique(P["pursuer"]).astype(int)) == {0, 1, 2, 3}
