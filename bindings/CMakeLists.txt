@@ -28,6 +28,7 @@ pybind11_add_module(netcatch_python MODULE
   netcatch_py.cc
   net_shot_py.cc
   pursuit_py.cc
+  shoot_py.cc
   py_config.cc)
 target_link_options(netcatch_python PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 set_target_properties(netcatch_python PROPERTIES

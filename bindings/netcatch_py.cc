@@ -13,6 +13,7 @@
 namespace netcatch::py_bindings {
 void BindNetShot(py::module_& m);  // net_shot_py.cc
 void BindPursuit(py::module_& m);  // pursuit_py.cc
+void BindShoot(py::module_& m);    // shoot_py.cc
 }  // namespace netcatch::py_bindings
 
 namespace {
@@ -53,6 +54,7 @@ PYBIND11_MODULE(netcatch, m) {
   m.doc() =
       "netcatch: headless simulator of drone net capture (C++ core, pybind11 bindings).\n\n"
       "  net_shot(config=None, overrides=None, **kwargs) -> dict   one free-flight net shot\n"
+      "  shoot(config=None, overrides=None, **kwargs) -> dict      one net shot at a target (contact, verdict)\n"
       "  defaults() -> dict                                         every config key with its default\n"
       "  describe() -> list[(key, default, unit, doc)]              the config schema\n"
       "  resolve_config(config=None, overrides=None, **kwargs)      the checked config, without running\n"
@@ -74,4 +76,5 @@ PYBIND11_MODULE(netcatch, m) {
         "nested dict like defaults(). Raises ConfigError like net_shot.");
   netcatch::py_bindings::BindNetShot(m);
   netcatch::py_bindings::BindPursuit(m);
+  netcatch::py_bindings::BindShoot(m);
 }

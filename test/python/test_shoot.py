@@ -1,0 +1,96 @@
+"""netcatch.shoot: a net shot at a target from Python (same code as `netcatch shoot`).
+
+A centred hit is captured (the default launch's bunched centre passes (8, 0.05, -0.75) at ~0.39 s),
+a target 3 m off the axis is missed and its net is the free flight of netcatch.net_shot, a bad key or
+mesh raises ConfigError naming it, the verdict equals the CLI's, and the GIL is released."""
+import json
+import os
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import netcatch
+
+HIT = {"target.position": [8.0, 0.05, -0.75], "capture.stop_at_verdict": True}
+
+
+@pytest.fixture(scope="module")
+def hit():
+    return netcatch.shoot(overrides=HIT)
+
+
+def test_centred_hit_is_captured(hit):
+    v = hit["verdict"]
+    assert v["outcome"] == "captured"
+    assert v["contact_held"] and v["enclosure_depth"] >= 0
+    # First contact when the net's front (20 m/s) reaches the target's back face.
+    assert (8.0 - 0.16 - 0.3) / 20 < v["first_contact_time"] < (8.0 + 0.16) / 20
+    assert hit["status"]["status"] == "complete" and "verdict" in hit["status"]["message"]
+    T = hit["t"].shape[0]
+    assert hit["corners"].shape == (T, 4, 3) and hit["nodes"].shape == (T, 365, 3)
+    tg, c = hit["target"], hit["contacts"]
+    assert tg["p"].shape == (T, 3) and tg["q"].shape == (T, 4) and tg["v"].shape == (T, 3) and tg["w"].shape == (T, 3)
+    np.testing.assert_allclose(np.linalg.norm(tg["q"], axis=1), 1.0, atol=1e-12)
+    np.testing.assert_array_equal(tg["p"], np.tile([8.0, 0.05, -0.75], (T, 1)))  # kinematic, hovering
+    assert c["num_contacts"].dtype == np.int32 and c["force"].shape == (T, 3) and c["torque"].shape == (T, 3)
+    # Contact starts at the first output time at or after first contact, and pushes the target along +x.
+    k = int(np.argmax(c["num_contacts"] > 0))
+    assert c["t"][k] >= v["first_contact_time"] - 1e-12 and c["t"][k] - v["first_contact_time"] < 1 / 200 + 1e-12
+    assert np.all(c["num_contacts"][: k] == 0)
+    assert c["force"][k:, 0].max() > 0
+    assert hit["stats"]["contact"]["queries"] > 0
+
+
+def test_far_miss_is_missed_and_net_flies_free():
+    r = netcatch.shoot(overrides={"target.position": [8.0, 3.0, -0.75]}, duration=0.5)
+    assert r["verdict"]["outcome"] == "missed" and r["verdict"]["first_contact_time"] == -1
+    assert np.all(r["contacts"]["num_contacts"] == 0)
+    assert r["stats"]["contact"]["queries"] == 0
+    net_default = Path(__file__).resolve().parents[2] / "data" / "scenarios" / "net_default.yaml"
+    free = netcatch.net_shot(str(net_default), {"duration": 0.5, "output.rate_hz": 200})
+    np.testing.assert_array_equal(r["corners"], free["corners"])
+
+
+def test_bad_key_and_mesh_raise_config_error():
+    with pytest.raises(netcatch.ConfigError) as e:
+        netcatch.shoot(overrides={"target.positon": [1, 2, 3]})
+    assert e.value.key == "target.positon"
+    with pytest.raises(netcatch.ConfigError) as e:
+        netcatch.shoot(target__mesh="meshes/no_such.obj")
+    assert e.value.key == "target.mesh" and "no_such" in str(e.value)
+    with pytest.raises(netcatch.ConfigError) as e:
+        netcatch.shoot(overrides=["solver.method=bullet"])
+    assert e.value.key == "solver.method"
+
+
+def test_nodes_optional():
+    r = netcatch.shoot(overrides={"output.nodes": False, "target.position": [8.0, 3.0, 0.0]}, duration=0.05)
+    assert "nodes" not in r and r["corners"].shape[0] == r["t"].shape[0]
+
+
+def test_verdict_equals_cli(hit, tmp_path):
+    cli = os.environ.get("NETCATCH_CLI")
+    if not cli:
+        pytest.skip("NETCATCH_CLI not set (the netcatch program is not built)")
+    out = tmp_path / "shot"
+    sets = ["--set", "target.position=[8.0, 0.05, -0.75]", "--set", "capture.stop_at_verdict=true"]
+    p = subprocess.run([cli, "shoot", *sets, "--out", str(out), "--quiet"], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert json.loads((out / "verdict.json").read_text()) == hit["verdict"]
+
+
+def test_gil_released_during_shoot():
+    box = {}
+    worker = threading.Thread(target=lambda: box.update(r=netcatch.shoot(overrides=HIT)))
+    n = 0
+    start = time.perf_counter()
+    worker.start()
+    while worker.is_alive():
+        n += 1
+    assert box["r"]["verdict"]["outcome"] == "captured"
+    assert time.perf_counter() - start > 0.1, "the shot must be long enough to tell"
+    assert n > 10000, "this thread must keep running while the shot runs"
