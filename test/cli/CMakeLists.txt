@@ -61,3 +61,18 @@ foreach(group pursuit_bad pursuit_run pursuit_batch)
     TIMEOUT 600
     ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
 endforeach()
+
+# The net shot at a target (`netcatch shoot`): test_shoot_cli.py, groups as above.
+set(_shoot_cli_py "${CMAKE_CURRENT_SOURCE_DIR}/test_shoot_cli.py")
+foreach(group shoot_bad shoot_good)
+  add_test(NAME cli.${group}
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -c "${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
+            --rootdir "${CMAKE_CURRENT_SOURCE_DIR}"
+            --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
+            -k "test_${group}_" "${_shoot_cli_py}"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(cli.${group} PROPERTIES
+    LABELS regression
+    TIMEOUT 600
+    ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
+endforeach()

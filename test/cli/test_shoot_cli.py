@@ -1,0 +1,128 @@
+"""Regression tests of `netcatch shoot` (the net shot at a target, label `regression`).
+
+Run by ctest (test/cli/CMakeLists.txt), one ctest per group of functions test_<group>_*:
+    cli.shoot_bad    bad input: exit 2, a message naming the key, no output folder
+    cli.shoot_good   the default shot: its files and their columns; a centred hit is captured;
+                     same config twice => byte-identical outputs except the wall-time fields of
+                     stats.json; the resolved config reproduces the run
+
+By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_shoot_cli.py -q
+"""
+
+import csv
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+FILES = ("config.resolved.yaml", "corners.csv", "nodes.npz", "stats.json", "target.csv", "contacts.csv",
+         "verdict.json")
+TARGET_COLS = ["t", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"]
+CONTACT_COLS = ["t", "num_contacts", "max_penetration", "fx", "fy", "fz", "tx", "ty", "tz"]
+HIT = ["--set", "target.position=[8.0, 0.05, -0.75]", "--set", "capture.stop_at_verdict=true"]
+
+
+def netcatch_bin():
+    b = os.environ.get("NETCATCH_BIN")
+    if not b or not Path(b).is_file():
+        pytest.fail("NETCATCH_BIN must name the built netcatch program (e.g. build/apps/netcatch)")
+    return b
+
+
+def shoot(*args, timeout=300):
+    return subprocess.run([netcatch_bin(), "shoot", *map(str, args)], capture_output=True, text=True,
+                          stdin=subprocess.DEVNULL, timeout=timeout)
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], [[float(x) for x in r] for r in rows[1:]]
+
+
+def stats_without_wall_time(path):
+    s = json.loads(Path(path).read_text())
+    s.pop("wall_seconds")
+    s["contact"].pop("seconds")
+    return s
+
+
+# ----------------------------------------------------------------------------------------------
+BAD = [
+    ("unknown_key", ["target.positon=[1, 2, 3]"], "target.positon"),
+    ("bad_motion", ["target.motion=teleport"], "target.motion"),
+    ("negative_stiffness", ["contact.frequency=-5"], "contact.frequency"),
+    ("missing_mesh", ["target.mesh=meshes/no_such.obj"], "target.mesh"),
+    ("bullet_cannot_take_a_target", ["solver.method=bullet"], "solver.method"),
+    ("bad_capture", ["capture.judge_delay=0"], "capture.judge_delay"),
+]
+
+
+@pytest.mark.parametrize("case_id,overrides,must", BAD, ids=[b[0] for b in BAD])
+def test_shoot_bad_input(tmp_path, case_id, overrides, must):
+    out = tmp_path / "out" / "shot"
+    args = []
+    for o in overrides:
+        args += ["--set", o]
+    r = shoot(*args, "--out", out)
+    assert r.returncode == 2, (r.returncode, r.stdout, r.stderr)
+    assert must in r.stderr, r.stderr
+    assert not out.exists() and not out.parent.exists(), "bad input must leave no output folder"
+
+
+# ----------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def default_runs(tmp_path_factory):
+    base = tmp_path_factory.mktemp("shoot")
+    a, b = base / "a", base / "b"
+    return shoot("--out", a), shoot("--out", b, "--quiet"), a, b
+
+
+def test_shoot_good_default_files(default_runs):
+    ra, rb, a, _ = default_runs
+    assert ra.returncode == 0 and rb.returncode == 0, (ra.stderr, rb.stderr)
+    for f in FILES:
+        assert (a / f).is_file(), f
+    v = json.loads((a / "verdict.json").read_text())
+    assert v["outcome"] in ("captured", "grazed", "missed")
+    assert json.loads((a / "stats.json").read_text())["verdict"] == v
+    head, rows = read_csv(a / "target.csv")
+    assert head == TARGET_COLS and len(rows) == 201  # 200 Hz over 1 s, t = 0 included
+    assert rows[0][1:4] == [8.0, 0.0, -0.5]  # shoot_default.yaml's target, kinematic and hovering
+    head, crows = read_csv(a / "contacts.csv")
+    assert head == CONTACT_COLS and len(crows) == 201
+    # The default target sits 0.25 m above where the closing net bunches (shoot_test): missed, no contact.
+    assert v["outcome"] == "missed" and all(r[1] == 0 for r in crows)
+
+
+def test_shoot_good_same_config_identical(default_runs):
+    _, _, a, b = default_runs
+    for f in FILES:
+        if f == "stats.json":
+            assert stats_without_wall_time(a / f) == stats_without_wall_time(b / f)
+        else:
+            assert (a / f).read_bytes() == (b / f).read_bytes(), f"{f} differs between two identical runs"
+
+
+def test_shoot_good_reproducible_from_resolved_config(default_runs, tmp_path):
+    _, _, a, _ = default_runs
+    again = tmp_path / "again"
+    r = shoot(a / "config.resolved.yaml", "--out", again, "--quiet")
+    assert r.returncode == 0, r.stderr
+    for f in ("corners.csv", "target.csv", "contacts.csv", "verdict.json", "config.resolved.yaml"):
+        assert (again / f).read_bytes() == (a / f).read_bytes(), f
+
+
+def test_shoot_good_centred_hit_captured(tmp_path):
+    out = tmp_path / "hit"
+    r = shoot(*HIT, "--out", out)
+    assert r.returncode == 0, r.stderr
+    v = json.loads((out / "verdict.json").read_text())
+    assert v["outcome"] == "captured" and v["contact_held"], v
+    assert "captured" in r.stdout
+    _, rows = read_csv(out / "contacts.csv")
+    assert rows[-1][0] < 0.6, "capture.stop_at_verdict ends the shot at the verdict"
+    first = next(r for r in rows if r[1] > 0)
+    assert first[0] >= v["first_contact_time"] - 1e-12 and first[3] > 0  # pushed along +x
