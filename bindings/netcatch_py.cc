@@ -17,6 +17,7 @@ void BindEnvelope(py::module_& m);  // envelope_py.cc
 #ifdef NETCATCH_HAS_RENDER
 void BindVision(py::module_& m);   // vision_py.cc
 #endif
+void BindShoot(py::module_& m);    // shoot_py.cc
 }  // namespace netcatch::py_bindings
 
 namespace {
@@ -57,6 +58,7 @@ PYBIND11_MODULE(netcatch, m) {
   m.doc() =
       "netcatch: headless simulator of drone net capture (C++ core, pybind11 bindings).\n\n"
       "  net_shot(config=None, overrides=None, **kwargs) -> dict   one free-flight net shot\n"
+      "  shoot(config=None, overrides=None, **kwargs) -> dict      one net shot at a target (contact, verdict)\n"
       "  defaults() -> dict                                         every config key with its default\n"
       "  describe() -> list[(key, default, unit, doc)]              the config schema\n"
       "  resolve_config(config=None, overrides=None, **kwargs)      the checked config, without running\n"
@@ -85,4 +87,5 @@ PYBIND11_MODULE(netcatch, m) {
 #ifdef NETCATCH_HAS_RENDER
   netcatch::py_bindings::BindVision(m);
 #endif
+  netcatch::py_bindings::BindShoot(m);
 }

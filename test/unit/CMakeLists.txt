@@ -38,3 +38,6 @@ if(TARGET netcatch_render)
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_render.supp")
   target_compile_definitions(render_test PRIVATE NETCATCH_TEST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 endif()
+# scorer: full_net (pursuit/full_net_scorer.h): the full net + contact verdict of a fired shot.
+netcatch_gtest(full_net_scorer_test unit full_net_scorer_test.cc)
+target_link_libraries(full_net_scorer_test PRIVATE netcatch_pursuit)
