@@ -133,10 +133,15 @@ std::unique_ptr<ShotScorer> MakeFullNetScorer(const Envelope& env, const ScorerP
   if (env.net_scenario.empty())
     throw ConfigError("fire.net_scenario", "''", "the net-shot YAML of the envelope (the full-net scorer shoots that net)");
   NetShotConfig base;
-  try {
-    base = LoadConfig<NetShotConfig>(env.net_scenario, {});
-  } catch (const ConfigError& e) {
-    throw ConfigError("fire.net_scenario", "'" + env.net_scenario + "'", std::string("a valid net-shot config: ") + e.what());
+  if (env.table) {
+    // The net the envelope table was built from (its hash guards it): the scorer shoots that net.
+    base = env.table->config();
+  } else {
+    try {
+      base = LoadConfig<NetShotConfig>(env.net_scenario, {});
+    } catch (const ConfigError& e) {
+      throw ConfigError("fire.net_scenario", "'" + env.net_scenario + "'", std::string("a valid net-shot config: ") + e.what());
+    }
   }
   auto mesh = SharedTargetMesh(p.mesh, JoinKey(prefix, "mesh"));
   // Check once that the assembled shot is runnable (e.g. Bullet cannot take a target).

@@ -155,6 +155,7 @@ TEST(FullNetScorer, BuiltIntoMakeShotScorer) {
     std::ofstream(path) << "includes: [" << DataDir() << "/scenarios/net_default.yaml]\nsolver:\n  method: bullet\n";
   }
   Envelope bad = env;
+  bad.table = nullptr;  // the single-shot envelope (fire.table: none) reads fire.net_scenario
   bad.net_scenario = path;
   try {
     MakeShotScorer(p, bad);
