@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # netcatch bootstrap: from a fresh clone on Debian 12 to a built, tested netcatch.
 #
-#   bash apps/bootstrap.sh run    install what is missing, build, run the default net shot
+#   bash apps/bootstrap.sh run    install what is missing, build, run one closed-loop capture trial (pursuit_default)
 #   bash apps/bootstrap.sh test   install what is missing, build, run the whole ctest suite, then
 #                                 build a sanitizer tree (ASan + UBSan) and run its unit tests
 #
@@ -35,7 +35,7 @@ cd "$REPO"
 
 BUILD_DIR="${NETCATCH_BUILD_DIR:-build}"
 ASAN_DIR="${NETCATCH_ASAN_BUILD_DIR:-build-asan}"
-OUT_DIR="${NETCATCH_OUT_DIR:-out/net_default}"
+OUT_DIR="${NETCATCH_OUT_DIR:-out/pursuit_default}"
 JOBS="${NETCATCH_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 
 T0=$SECONDS
@@ -132,27 +132,28 @@ cmake --build "$BUILD_DIR" -j"$JOBS"
 phase_done
 
 # ------------------------------------------------------------------------------------------------
-# 4a. run: the default shot.
+# 4a. run: the main job on its default scenario: one closed-loop cooperative capture trial
+# (data/scenarios/pursuit_default.yaml: 4 pursuers, STT estimation, MPC formation, auto-fire from
+# the envelope table, every shot scored by the full net + contact).
 if [[ "$MODE" == run ]]; then
-  phase "run the default net shot (data/scenarios/net_default.yaml) -> $OUT_DIR"
+  phase "run the default pursuit trial (data/scenarios/pursuit_default.yaml) -> $OUT_DIR"
 
   OUT_ABS="$(realpath -m "$OUT_DIR")"
   rc=0
-  "$BUILD_DIR/apps/netcatch" net --out "$OUT_DIR" || rc=$?
-  [[ $rc == 0 ]] && python3 apps/plot_net.py "$OUT_DIR" || true
+  "$BUILD_DIR/apps/netcatch" run --out "$OUT_DIR" || rc=$?
   phase_done
   case $rc in
     0) echo
        echo "bootstrap run: complete in $((SECONDS - T0))s. Outputs in $OUT_ABS/:"
-       echo "    config.resolved.yaml  the full config of the run (re-run it: $BUILD_DIR/apps/netcatch net $OUT_DIR/config.resolved.yaml)"
-       echo "    corners.csv           t and the 4 corner-mass positions (m, world), one row per output time"
-       echo "    nodes.npz             t, positions (T,N,3), masses (N,), threads (M,2)"
-       echo "    stats.json            status, solver statistics, wall time"
-       echo "    net.png               the net at 0, 0.05, 0.1, 0.2, 0.4 s (side and front views)" ;;
+       echo "    config.resolved.yaml, seed.txt   the full scenario of the run and its seed (re-run it exactly)"
+       echo "    summary.json                    status, shots, the full-net verdict, estimate errors"
+       echo "    events.csv, *.csv, log.npz      vehicle states, commands, gimbal errors, estimates, raw estimator inputs"
+       echo "    fig5.png                        3-D paths, gimbal error, estimate errors, capturable periods"
+       echo "  a single net shot at a target: $BUILD_DIR/apps/netcatch shoot; the envelope: netcatch envelope validate" ;;
     3) echo
-       echo "bootstrap run: the shot ended early (exit 3); partial outputs and the status are in $OUT_ABS/ (stats.json)" ;;
+       echo "bootstrap run: the trial ended early (exit 3); partial outputs and the status are in $OUT_ABS/" ;;
     *) echo
-       echo "bootstrap run: netcatch net failed (exit $rc)" >&2 ;;
+       echo "bootstrap run: netcatch run failed (exit $rc)" >&2 ;;
   esac
   exit "$rc"
 fi

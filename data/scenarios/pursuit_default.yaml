@@ -30,3 +30,6 @@ modes:
   takeoff_height: 15.0
 output:
   compare_estimators: [plkf, ckf]
+scorer:
+  kind: full_net               # every fired shot scored by the full net + contact on the true target
+                               # (pursuit/full_net_scorer.h); envelope: the envelope's own opinion
