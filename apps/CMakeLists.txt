@@ -10,6 +10,9 @@ if(TARGET netcatch_render)
   target_sources(netcatch PRIVATE vision_command.cc bench_vision.cc)
   target_link_libraries(netcatch PRIVATE netcatch_render)
   target_compile_definitions(netcatch PRIVATE NETCATCH_HAS_RENDER=1)
+  # sensing.model: vision (registered in main) and `netcatch bench vision-loop`.
+  target_sources(netcatch PRIVATE bench_vision_loop.cc)
+  target_link_libraries(netcatch PRIVATE netcatch_vision_bridge)
 endif()
 install(TARGETS netcatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -105,4 +105,17 @@ struct BenchVisionArgs {
 };
 int RunBenchVision(const BenchVisionArgs& a);
 
+/// `netcatch bench vision-loop`: the closed loop with vision bearings vs synthetic (bench_vision_loop.cc).
+struct BenchVisionLoopArgs {
+  std::string json;                     // write figures here too
+  bool quick = false;                   // 2 cameras, 3 s (smoke test)
+  std::string scenario = "paper_field"; // a data/scenarios name or a path
+  std::vector<std::string> overrides;   // key.path=value, applied before the bench's own
+  int cameras = 4;                      // pursuers.count
+  double hz = 30;                       // camera (= estimation) rate; 0 = the scenario's
+  double duration = 20;                 // s simulated
+  int threads = 1;                      // LP_NUM_THREADS for llvmpipe (-1: leave the environment alone)
+};
+int RunBenchVisionLoop(const BenchVisionLoopArgs& a);
+
 }  // namespace netcatch::apps

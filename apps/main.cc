@@ -9,14 +9,21 @@
 //   netcatch vision eval [CONFIG.yaml] [--set k=v] [--out DIR]      detector/bearing evaluation
 //   netcatch vision dataset [CONFIG.yaml] --frames N --out DIR      YOLO-labelled renders
 //   netcatch bench vision [--json FILE] [--threads N]               render / detect frames per second
+//   netcatch bench vision-loop [--json FILE] [--cameras N] [--hz F]  closed loop with vision: real-time factor
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
+#ifdef NETCATCH_HAS_RENDER
+#include "netcatch/vision_bridge/vision_sensor.h"
+#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"netcatch: cooperative drone-on-drone net capture simulator"};
+#ifdef NETCATCH_HAS_RENDER
+  netcatch::vision_bridge::RegisterVisionSensor();  // sensing.model: vision
+#endif
   app.require_subcommand(1);
 
   netcatch::apps::NetCommandArgs net;
@@ -109,6 +116,16 @@ int main(int argc, char** argv) {
   cbvis->add_flag("--quick", bvis.quick, "short run (smoke test)");
   cbvis->add_option("--threads", bvis.threads, "LP_NUM_THREADS for llvmpipe (default 1; -1 keeps the environment's)");
   cbvis->add_option("--backend", bvis.backend, "osmesa | egl")->check(CLI::IsMember({"osmesa", "egl"}));
+  netcatch::apps::BenchVisionLoopArgs bvloop;
+  auto* cbvloop = cbench->add_subcommand("vision-loop", "closed pursuit loop with vision bearings: real-time factor");
+  cbvloop->add_option("--json", bvloop.json, "also write the figures to this JSON file");
+  cbvloop->add_flag("--quick", bvloop.quick, "2 cameras, 3 s (smoke test)");
+  cbvloop->add_option("--scenario", bvloop.scenario, "scenario name in data/scenarios or a path (default paper_field)");
+  cbvloop->add_option("--set", bvloop.overrides, "override a config key: key.path=value (repeatable)")->allow_extra_args(false);
+  cbvloop->add_option("--cameras", bvloop.cameras, "number of pursuers (cameras)")->check(CLI::PositiveNumber);
+  cbvloop->add_option("--hz", bvloop.hz, "camera = estimation rate, Hz (0: the scenario's)")->check(CLI::NonNegativeNumber);
+  cbvloop->add_option("--duration", bvloop.duration, "simulated seconds")->check(CLI::PositiveNumber);
+  cbvloop->add_option("--threads", bvloop.threads, "LP_NUM_THREADS for llvmpipe (default 1; -1 keeps the environment's)");
 #endif
 
   try {
@@ -130,6 +147,7 @@ int main(int argc, char** argv) {
     if (cveval->parsed()) return netcatch::apps::RunVisionEval(veval);
     if (cvdata->parsed()) return netcatch::apps::RunVisionDataset(vdata);
     if (cbvis->parsed()) return netcatch::apps::RunBenchVision(bvis);
+    if (cbvloop->parsed()) return netcatch::apps::RunBenchVisionLoop(bvloop);
 #endif
   } catch (const std::exception& e) {
     std::cerr << "netcatch: internal error: " << e.what() << "\n";

@@ -43,6 +43,7 @@ if(TARGET netcatch_render)
   target_sources(netcatch_python PRIVATE vision_py.cc)
   target_link_libraries(netcatch_python PRIVATE netcatch_render)
   target_compile_definitions(netcatch_python PRIVATE NETCATCH_HAS_RENDER=1)
+  target_link_libraries(netcatch_python PRIVATE netcatch_vision_bridge)  # sensing.model: vision
 endif()
 
 # Installed into <prefix>/lib/python3.X/site-packages unless told otherwise; an RPATH reaches the

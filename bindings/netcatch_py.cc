@@ -5,6 +5,9 @@
 
 #include "netcatch/net/net_config.h"
 #include "py_config.h"
+#ifdef NETCATCH_HAS_RENDER
+#include "netcatch/vision_bridge/vision_sensor.h"
+#endif
 
 #ifndef NETCATCH_VERSION
 #error "NETCATCH_VERSION must be defined by the build (bindings/CMakeLists.txt)"
@@ -84,5 +87,6 @@ PYBIND11_MODULE(netcatch, m) {
   netcatch::py_bindings::BindEnvelope(m);
 #ifdef NETCATCH_HAS_RENDER
   netcatch::py_bindings::BindVision(m);
+  netcatch::vision_bridge::RegisterVisionSensor();  // run()/batch() with sensing.model: vision
 #endif
 }

@@ -38,3 +38,10 @@ if(TARGET netcatch_render)
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_render.supp")
   target_compile_definitions(render_test PRIVATE NETCATCH_TEST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 endif()
+# sensing.model: vision (vision_bridge/): the vision bearing sensor of the pursuit loop.
+if(TARGET netcatch_vision_bridge)
+  add_executable(vision_sensor_test vision_sensor_test.cc)
+  target_link_libraries(vision_sensor_test PRIVATE netcatch_vision_bridge GTest::gtest_main netcatch_warnings)
+  gtest_discover_tests(vision_sensor_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_render.supp")
+endif()

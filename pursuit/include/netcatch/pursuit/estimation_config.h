@@ -21,6 +21,66 @@
 
 namespace netcatch::pursuit {
 
+/// The gimbal camera of `sensing.model: vision` (section `sensing.vision.camera`): the same keys as
+/// render's CameraConfig (pursuit cannot see render/; the vision bridge copies them across).
+/// Default: the loop's 640x480 camera with a 60 deg horizontal field of view (vision_wide.yaml,
+/// the configuration `netcatch vision eval` measured at that size): fx = fy = 554 px.
+struct VisionCameraParams {
+  int width = 640;                     // px
+  int height = 480;                    // px
+  double hfov_deg = 60.0;              // deg, horizontal field of view (sets fx, fy when auto)
+  AutoDouble fx = AutoDouble::Auto();  // px, auto: 0.5 width / tan(hfov / 2)
+  AutoDouble fy = AutoDouble::Auto();  // px, auto: = fx
+  AutoDouble cx = AutoDouble::Auto();  // px, auto: (width - 1) / 2
+  AutoDouble cy = AutoDouble::Auto();  // px, auto: (height - 1) / 2
+
+  template <class V>
+  void Visit(V& v) {
+    v("width", width, Field{"px", "image width"}.AtLeast(16));
+    v("height", height, Field{"px", "image height"}.AtLeast(16));
+    v("hfov_deg", hfov_deg, Field{"deg", "horizontal field of view (sets fx, fy when auto)"}.Range(0.5, 170));
+    v("fx", fx, Field{"px", "focal length x, or auto"}.Positive());
+    v("fy", fy, Field{"px", "focal length y, or auto (= fx)"}.Positive());
+    v("cx", cx, Field{"px", "principal point x, or auto (centre)"});
+    v("cy", cy, Field{"px", "principal point y, or auto (centre)"});
+  }
+};
+
+/// `sensing.model: vision` (section `sensing.vision`): each pursuer renders its gimbal camera,
+/// detects the target (global-local), eliminates its neighbours and turns the box into a bearing
+/// (render/vision_pipeline.h, wired by the vision bridge). `sensing.latency` delays the bearings as
+/// for the synthetic sensor; noise_sigma, dropout_probability, fov* and max_range are synthetic-only
+/// (the picture decides what is seen).
+///   settings: a `netcatch vision` config file (data/scenarios/vision_default.yaml schema; relative
+///     to the data folder, or absolute) whose render, detector and neighbours blocks are used (its
+///     camera, bearing, seed, scenes and eval blocks are not: the camera and the pixel noise come from
+///     here). Empty: the in-class defaults, which are vision_default.yaml's.
+///   neighbours: where the positions used for neighbour elimination come from.
+///     comms: what the pursuer would know: every other pursuer's position as broadcast over the
+///       radio, neighbour_latency old, with Gaussian error neighbour_position_sigma per axis (GNSS);
+///       nothing is known before the first broadcast has arrived. Every pursuer's position broadcast
+///       is assumed to reach every other pursuer (it is separate from the estimation graph `comms`).
+///     true: the true current positions (an upper bound on elimination).
+struct VisionSensingParams {
+  std::string settings;                    // file of render/detector/neighbour settings ("" = defaults)
+  VisionCameraParams camera;
+  double pixel_noise_px = 0.5;             // px, std of the box-centre noise per axis
+  std::string neighbours = "comms";        // comms | true
+  double neighbour_latency = 0.1;          // s, age of the broadcast positions (comms)
+  double neighbour_position_sigma = 0.2;   // m, std of the broadcast positions per axis (comms)
+
+  template <class V>
+  void Visit(V& v) {
+    v("settings", settings, Field{"-", "netcatch vision config file: its render/detector/neighbours blocks (empty = defaults)"});
+    v.Section("camera", camera);
+    v("pixel_noise_px", pixel_noise_px, Field{"px", "box-centre noise (std dev per axis)"}.NonNegative());
+    v("neighbours", neighbours, Field{"-", "neighbour positions for elimination: comms (broadcast, delayed, noisy) | true"}.OneOf({"comms", "true"}));
+    v("neighbour_latency", neighbour_latency, Field{"s", "age of the broadcast neighbour positions (comms)"}.NonNegative());
+    v("neighbour_position_sigma", neighbour_position_sigma,
+      Field{"m", "std per axis of the broadcast neighbour positions (comms)"}.NonNegative());
+  }
+};
+
 /// The bearing sensor (section `sensing`). `model: synthetic` is built here; `vision` is built by
 /// a factory the application registers (RegisterBearingSensorFactory in sensing.h).
 struct SensingParams {
@@ -33,6 +93,7 @@ struct SensingParams {
   double fov_vertical_half_angle_deg = 35;    // deg, rect: |atan2(y_C, z_C)| limit
   double fov_cone_half_angle_deg = 45;        // deg, cone: angle from the optical axis z_C
   double max_range = 200;                     // m, no detection beyond this range
+  VisionSensingParams vision;                 // model: vision
 
   template <class V>
   void Visit(V& v) {
@@ -48,6 +109,7 @@ struct SensingParams {
     v("fov_cone_half_angle_deg", fov_cone_half_angle_deg,
       Field{"deg", "cone field of view: half-angle from the optical axis"}.Range(0, 180));
     v("max_range", max_range, Field{"m", "maximum detection range"}.Positive());
+    v.Section("vision", vision);
   }
   void Validate() const {}
 };
