@@ -39,6 +39,26 @@ double MeanOf(const std::vector<double>& v) {
   return n ? s / n : -1;
 }
 
+// Mean position error of the primary estimator over the rows at least `settle` s after each
+// pursuer's estimate was first initialised (the initialisation transient excluded).
+double SettledError(const PursuitResult& r, double settle) {
+  const Table& e = r.estimates;
+  if (e.rows() == 0) return -1;
+  const auto t = e.Column("t"), who = e.Column("pursuer"), est = e.Column("estimator"), init = e.Column("initialised"),
+             err = e.Column("err_p");
+  std::vector<double> t0;
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (est[i] != 0 || init[i] == 0 || !std::isfinite(err[i])) continue;
+    const std::size_t k = static_cast<std::size_t>(who[i]);
+    if (t0.size() <= k) t0.resize(k + 1, -1);
+    if (t0[k] < 0) t0[k] = t[i];
+    if (t[i] >= t0[k] + settle) sum += err[i], ++n;
+  }
+  return n ? sum / n : -1;
+}
+
 }  // namespace
 
 int RunBenchVisionLoop(const BenchVisionLoopArgs& a) {
@@ -89,6 +109,7 @@ int RunBenchVisionLoop(const BenchVisionLoopArgs& a) {
     const double precision = s.valid ? double(s.correct) / s.valid : -1;
     const double err_med = Quantile(s.bearing_errors, 0.5), err_p95 = Quantile(s.bearing_errors, 0.95);
     const double pe_v = MeanOf(rv.mean_position_error), pe_s = MeanOf(rs.mean_position_error);
+    const double se_v = SettledError(rv, 2.0), se_s = SettledError(rs, 2.0);
     std::printf("  vision:    %.1f s simulated in %.2f s wall => %.2fx real time (goal >= 1x); status %s, verdict %s "
                 "(scorer %s)\n",
                 rv.sim_seconds, rv.wall_seconds, rtf_v, rv.status.name().c_str(), rv.verdict.c_str(), rv.scorer.c_str());
@@ -101,10 +122,11 @@ int RunBenchVisionLoop(const BenchVisionLoopArgs& a) {
                 static_cast<long long>(s.target_visible), static_cast<long long>(s.valid_visible), 100 * det_rate,
                 static_cast<long long>(s.valid), static_cast<long long>(s.correct), precision, 1e3 * err_med,
                 1e3 * err_p95);
-    std::printf("             mean estimate error %.3f m (mean over pursuers, once initialised)\n", pe_v);
+    std::printf("             mean estimate error %.3f m once initialised, %.3f m from 2 s after initialisation\n", pe_v,
+                se_v);
     std::printf("  synthetic: %.1f s simulated in %.3f s wall => %.0fx real time; status %s, verdict %s; mean estimate "
-                "error %.3f m\n",
-                rs.sim_seconds, rs.wall_seconds, rtf_s, rs.status.name().c_str(), rs.verdict.c_str(), pe_s);
+                "error %.3f m once initialised, %.3f m from 2 s after\n",
+                rs.sim_seconds, rs.wall_seconds, rtf_s, rs.status.name().c_str(), rs.verdict.c_str(), pe_s, se_s);
     j["scenario"] = vis.path;
     j["cameras"] = cameras;
     j["camera_hz"] = hz;
@@ -118,10 +140,10 @@ int RunBenchVisionLoop(const BenchVisionLoopArgs& a) {
                    {"target_visible_frames", s.target_visible}, {"detected_visible_frames", s.valid_visible},
                    {"detection_rate", det_rate}, {"detections", s.valid}, {"correct_detections", s.correct},
                    {"precision", precision}, {"bearing_error_median_rad", err_med}, {"bearing_error_p95_rad", err_p95},
-                   {"mean_position_error", pe_v}, {"status", rv.status.name()}, {"verdict", rv.verdict},
+                   {"mean_position_error", pe_v}, {"settled_position_error", se_v}, {"status", rv.status.name()}, {"verdict", rv.verdict},
                    {"scorer", rv.scorer}};
     j["synthetic"] = {{"sim_seconds", rs.sim_seconds}, {"wall_seconds", rs.wall_seconds},
-                      {"real_time_factor", rtf_s}, {"mean_position_error", pe_s}, {"status", rs.status.name()},
+                      {"real_time_factor", rtf_s}, {"mean_position_error", pe_s}, {"settled_position_error", se_s}, {"status", rs.status.name()},
                       {"verdict", rs.verdict}};
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "netcatch bench vision-loop: config error: %s\n", e.what());

@@ -76,3 +76,18 @@ if(TARGET netcatch_render)
       ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
 endif()
+# The pursuit loop with vision bearings (sensing.model: vision): test_vision_loop_cli.py.
+if(TARGET netcatch_vision_bridge)
+  foreach(group vision_loop_bad vision_loop_run vision_loop_bench)
+    add_test(NAME cli.${group}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -c "${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
+              --rootdir "${CMAKE_CURRENT_SOURCE_DIR}"
+              --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
+              -k "test_${group}_" "${CMAKE_CURRENT_SOURCE_DIR}/test_vision_loop_cli.py"
+      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+    set_tests_properties(cli.${group} PROPERTIES
+      LABELS regression
+      TIMEOUT 600
+      ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -69,3 +69,15 @@ def test_bad_inputs_raise_config_error():
         netcatch.render_view(target, camera_position=cam, camera_rotation=np.eye(3) * 2, config=SMALL)
     assert "detector" in netcatch.vision_defaults()
     assert any(k == "detector.threshold" for k, *_ in netcatch.vision_describe())
+
+
+def test_run_with_vision_bearings():
+    """netcatch.run with sensing.model=vision (the vision sensor is registered at module init):
+    rendered, detected bearings reach the estimators; bad vision keys raise ConfigError naming them."""
+    r = netcatch.run("paper_field", {"sensing.model": "vision", "duration": 3.0, "pursuers.count": 2})
+    inputs = r["tables"]["inputs"]
+    valid = inputs["valid"] == 1
+    assert valid.sum() > 10
+    with pytest.raises(netcatch.ConfigError) as e:
+        netcatch.run("paper_field", {"sensing.model": "vision", "sensing.vision.camera.width": 4})
+    assert e.value.key == "sensing.vision.camera.width"

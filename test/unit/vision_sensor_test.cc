@@ -141,8 +141,8 @@ TEST(VisionSensor, LatencyDeliversTheEarlierImage) {
   EXPECT_NE(s->last().g_W, g0);
 }
 
-// neighbours: comms = the broadcast positions neighbour_latency old (none before the first has
-// arrived), with noise; true = the current positions.
+// neighbours: comms = the broadcast positions neighbour_latency old (the start positions until the
+// first has arrived), with noise; true = the current positions.
 TEST(VisionSensor, NeighbourPositionsAreWhatCommsDelivers) {
   const auto keep = KeepRenderer();
   SensingParams p = VisionParams();
@@ -156,10 +156,11 @@ TEST(VisionSensor, NeighbourPositionsAreWhatCommsDelivers) {
     ctx.push_back(Context(0.1 * k, p_cam, axis, p_cam + Vec3(25, 1, 4)));
     ctx.back().pursuers[1].p_W += Vec3(k, 0, 0);  // pursuer 1 moves 1 m per step
   }
-  s->Measure(ctx[0], rng);
-  EXPECT_TRUE(s->last_neighbours().empty());
+  s->Measure(ctx[0], rng);  // before the first broadcast is due: the start positions
+  ASSERT_EQ(s->last_neighbours().size(), 2u);
+  EXPECT_EQ(s->last_neighbours()[0], ctx[0].pursuers[1].p_W);
   s->Measure(ctx[1], rng);
-  EXPECT_TRUE(s->last_neighbours().empty());
+  EXPECT_EQ(s->last_neighbours()[0], ctx[0].pursuers[1].p_W);
   s->Measure(ctx[2], rng);
   ASSERT_EQ(s->last_neighbours().size(), 2u);
   EXPECT_EQ(s->last_neighbours()[0], ctx[0].pursuers[1].p_W);  // sent at t = 0

@@ -118,15 +118,16 @@ void VisionBearingSensor::KnownNeighbours(const pursuit::SensorContext& ctx, std
   for (const auto& s : ctx.pursuers) b.p_W.push_back(s.p_W);
   broadcasts_.push_back(std::move(b));
   const double due = ctx.t - p_.vision.neighbour_latency + 1e-9;
-  const Broadcast* known = nullptr;
+  // Before the first broadcast of the run is due, the radio is taken to have been on before the
+  // start (pursuers sitting at their start positions): the first positions are known.
   while (broadcasts_.size() > 1 && broadcasts_[1].t <= due) broadcasts_.pop_front();
-  if (broadcasts_.front().t <= due) known = &broadcasts_.front();
+  const Broadcast* known = &broadcasts_.front();
   std::normal_distribution<double> normal(0.0, 1.0);
   const double s = p_.vision.neighbour_position_sigma;
   for (int j = 0; j < n; ++j) {
     if (j == ctx.self) continue;
     const double nx = normal(rng), ny = normal(rng), nz = normal(rng);  // always drawn
-    if (known && j < static_cast<int>(known->p_W.size()))
+    if (j < static_cast<int>(known->p_W.size()))
       neighbours_.push_back(known->p_W[j] + s * Eigen::Vector3d(nx, ny, nz));
   }
 }

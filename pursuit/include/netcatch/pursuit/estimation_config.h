@@ -58,7 +58,7 @@ struct VisionCameraParams {
 ///   neighbours: where the positions used for neighbour elimination come from.
 ///     comms: what the pursuer would know: every other pursuer's position as broadcast over the
 ///       radio, neighbour_latency old, with Gaussian error neighbour_position_sigma per axis (GNSS);
-///       nothing is known before the first broadcast has arrived. Every pursuer's position broadcast
+///       the start positions until the first broadcast of the run has arrived. Every pursuer's position broadcast
 ///       is assumed to reach every other pursuer (it is separate from the estimation graph `comms`).
 ///     true: the true current positions (an upper bound on elimination).
 struct VisionSensingParams {

@@ -14,8 +14,10 @@
 //      window (paper section IV-C), eliminate the neighbours (paper section IV-B, DESIGN.md corrected
 //      projection) at the positions of sensing.vision.neighbours: `comms` (default) = what the pursuer
 //      would know: each other pursuer's broadcast position, neighbour_latency old, with GNSS error
-//      N(0, neighbour_position_sigma^2) per axis (3 normals per neighbour, always drawn); `true` = the
-//      true current positions;
+//      N(0, neighbour_position_sigma^2) per axis (3 normals per neighbour, always drawn); during the
+//      first neighbour_latency of a run the start positions are known (the radio was on before the
+//      start: without them, pursuers standing in each other's view are taken for the target and the
+//      estimators initialise on them); `true` = the true current positions;
 //   3. the bearing g_W = normalise(R_WC K^-1 [cx + n_x, cy + n_y, 1]^T) of the chosen box, taken at
 //      ctx.t from p_WCam;
 //   4. latency: the measurement is delivered sensing.latency later, through the same ring buffer
