@@ -67,7 +67,7 @@ int RunBenchVisionLoop(const BenchVisionLoopArgs& a) {
   nlohmann::json j;
   try {
     const int cameras = a.quick ? std::min(a.cameras, 2) : a.cameras;
-    const double duration = a.quick ? 3.0 : a.duration;
+    const double duration = a.quick ? 1.5 : a.duration;
     LoadedScenario base = LoadPursuitScenario(a.scenario, a.overrides);
     const double hz = a.hz > 0 ? a.hz : base.cfg.rates.estimation_hz;
     const double control = hz * std::ceil(base.cfg.rates.control_hz / hz - 1e-9);

@@ -108,7 +108,7 @@ int RunBenchVision(const BenchVisionArgs& a);
 /// `netcatch bench vision-loop`: the closed loop with vision bearings vs synthetic (bench_vision_loop.cc).
 struct BenchVisionLoopArgs {
   std::string json;                     // write figures here too
-  bool quick = false;                   // 2 cameras, 3 s (smoke test)
+  bool quick = false;                   // 2 cameras, 1.5 s (smoke test)
   std::string scenario = "paper_field"; // a data/scenarios name or a path
   std::vector<std::string> overrides;   // key.path=value, applied before the bench's own
   int cameras = 4;                      // pursuers.count

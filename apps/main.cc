@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
   netcatch::apps::BenchVisionLoopArgs bvloop;
   auto* cbvloop = cbench->add_subcommand("vision-loop", "closed pursuit loop with vision bearings: real-time factor");
   cbvloop->add_option("--json", bvloop.json, "also write the figures to this JSON file");
-  cbvloop->add_flag("--quick", bvloop.quick, "2 cameras, 3 s (smoke test)");
+  cbvloop->add_flag("--quick", bvloop.quick, "2 cameras, 1.5 s (smoke test)");
   cbvloop->add_option("--scenario", bvloop.scenario, "scenario name in data/scenarios or a path (default paper_field)");
   cbvloop->add_option("--set", bvloop.overrides, "override a config key: key.path=value (repeatable)")->allow_extra_args(false);
   cbvloop->add_option("--cameras", bvloop.cameras, "number of pursuers (cameras)")->check(CLI::PositiveNumber);

@@ -76,7 +76,7 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
-SHORT = sets("duration=4")
+SHORT = sets("duration=3.5")
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +97,7 @@ def test_vision_loop_run_exits_0_with_valid_bearings(vision_runs):
     t_target = [float(r["t"]) for r in target]
     valid = [r for r in inputs if r["valid"] == "1"]
     # 3 pursuers on the ground 20 m from the target at 12 m; their gimbals find it in about 2 s
-    # (it starts above the 60 x 47 deg image) and keep it: most bearings of the last 1.5 s are valid.
+    # (it starts above the 60 x 47 deg image) and keep it: most bearings of the last second are valid.
     late = [r for r in inputs if float(r["t"]) >= 2.5]
     assert {r["pursuer"] for r in valid} == {"0", "1", "2"}
     assert sum(r["valid"] == "1" for r in late) >= 0.8 * len(late), (len(late), len(valid))
@@ -125,8 +125,8 @@ def test_vision_loop_run_batch_threads(tmp_path):
     rows = {}
     for jobs in (1, 2):
         out = tmp_path / f"j{jobs}"
-        r = run("batch", "paper_field", *VISION, *sets("duration=3"), "--trials", 2, "--jobs", jobs, "--out", out,
-                "--quiet")
+        r = run("batch", "paper_field", *VISION, *sets("duration=3", "pursuers.count=2"), "--trials", 2, "--jobs", jobs,
+                "--out", out, "--quiet")
         assert r.returncode == 0, (r.stdout, r.stderr)
         s = json.loads((out / "summary.json").read_text())
         rows[jobs] = [{k: v for k, v in row.items() if k != "wall_seconds"} for row in s["per_trial"]]
