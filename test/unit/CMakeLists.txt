@@ -41,3 +41,10 @@ endif()
 # scorer: full_net (pursuit/full_net_scorer.h): the full net + contact verdict of a fired shot.
 netcatch_gtest(full_net_scorer_test unit full_net_scorer_test.cc)
 target_link_libraries(full_net_scorer_test PRIVATE netcatch_pursuit)
+# sensing.model: vision (vision_bridge/): the vision bearing sensor of the pursuit loop.
+if(TARGET netcatch_vision_bridge)
+  add_executable(vision_sensor_test vision_sensor_test.cc)
+  target_link_libraries(vision_sensor_test PRIVATE netcatch_vision_bridge GTest::gtest_main netcatch_warnings)
+  gtest_discover_tests(vision_sensor_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_render.supp")
+endif()
