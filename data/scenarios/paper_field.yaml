@@ -53,7 +53,8 @@ modes:
   commands: ["0 takeoff", "5 search", "8 surround", "14 capture"]
   takeoff_height: 16.0         # m
 fire:
-  test: static
+  test: static                  # the paper's envelope test; time_of_flight (the calibrated table, issue 3)
+                                #   captures 88 % of 100 trials vs 33 % with static (full-net verdicts)
   dwell: 0.5
   after_miss: end
 scorer:

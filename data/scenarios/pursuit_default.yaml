@@ -33,3 +33,5 @@ output:
 scorer:
   kind: full_net               # every fired shot scored by the full net + contact on the true target
                                # (pursuit/full_net_scorer.h); envelope: the envelope's own opinion
+fire:
+  test: time_of_flight         # the better envelope decision (netcatch envelope validate); static is the paper's
