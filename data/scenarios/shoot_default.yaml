@@ -1,11 +1,12 @@
 # The default shot of `netcatch shoot`: the default net (data/nets/default.yaml) launched along +x
-# at 20 m/s at a Mavic-class target hovering 8 m ahead, kinematic (it holds its path whatever the
-# net does). 1 s window: the net reaches it at ~0.4 s and has 0.6 s to wrap it.
+# at 20 m/s at a Mavic-class target hovering 8 m ahead where the net's bunched centre passes,
+# kinematic (it holds its path whatever the net does): a capture. The net reaches it at ~0.39 s;
+# the verdict is taken 0.15 s later; the 1 s window shows what the net does afterwards.
 includes: [net_default.yaml]
 target:
   mesh: meshes/target_mavic.obj   # made by netcatch_make_meshes (data/meshes/README.md)
   motion: kinematic               # kinematic | free
-  position: [8.0, 0.0, -0.5]      # m, world (the net drops ~0.8 m over 8 m of flight)
+  position: [8.0, 0.05, -0.75]    # m, world (the net drops ~0.75 m over 8 m of flight)
   velocity: [0.0, 0.0, 0.0]       # m/s
   acceleration: [0.0, 0.0, 0.0]   # m/s^2
   yaw: 0.0                        # rad

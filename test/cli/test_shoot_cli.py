@@ -90,11 +90,11 @@ def test_shoot_good_default_files(default_runs):
     assert json.loads((a / "stats.json").read_text())["verdict"] == v
     head, rows = read_csv(a / "target.csv")
     assert head == TARGET_COLS and len(rows) == 201  # 200 Hz over 1 s, t = 0 included
-    assert rows[0][1:4] == [8.0, 0.0, -0.5]  # shoot_default.yaml's target, kinematic and hovering
+    assert rows[0][1:4] == [8.0, 0.05, -0.75]  # shoot_default.yaml's target, kinematic and hovering
     head, crows = read_csv(a / "contacts.csv")
     assert head == CONTACT_COLS and len(crows) == 201
-    # The default target sits 0.25 m above where the closing net bunches (shoot_test): missed, no contact.
-    assert v["outcome"] == "missed" and all(r[1] == 0 for r in crows)
+    # The default target hovers where the net's bunched centre passes (shoot_test): captured, in contact.
+    assert v["outcome"] == "captured" and any(r[1] > 0 for r in crows)
 
 
 def test_shoot_good_same_config_identical(default_runs):
