@@ -29,25 +29,15 @@ nlohmann::json SolverStats::ToJson() const {
           {"fixed_step", fixed_step}};
 }
 
-std::vector<double> OutputTimes(double duration, double rate_hz) {
-  std::vector<double> t;
-  const long n = static_cast<long>(std::floor(duration * rate_hz + 1e-9));
-  for (long k = 0; k <= n; ++k) t.push_back(static_cast<double>(k) / rate_hz);
-  if (duration - t.back() > 1e-12) t.push_back(duration);
-  return t;
-}
-
-namespace {
-
-CvodeOptions MakeCvodeOptions(const SolverParams& s, std::int64_t n) {
+CvodeOptions NetCvodeOptions(const SolverParams& s, std::int64_t n_net, std::int64_t n_total) {
   CvodeOptions o;
   o.rtol = s.rtol;
   const double atol_v = s.atol_velocity.is_auto ? s.atol : s.atol_velocity.value;
   if (atol_v == s.atol) {
     o.atol = {s.atol};
   } else {
-    o.atol.assign(n, s.atol);
-    for (std::int64_t i = n / 2; i < n; ++i) o.atol[i] = atol_v;
+    o.atol.assign(n_total, s.atol);
+    for (std::int64_t i = n_net / 2; i < n_net; ++i) o.atol[i] = atol_v;
   }
   o.max_step = s.max_step;
   o.max_order = s.max_order;
@@ -70,6 +60,16 @@ CvodeOptions MakeCvodeOptions(const SolverParams& s, std::int64_t n) {
   }
   return o;
 }
+
+std::vector<double> OutputTimes(double duration, double rate_hz) {
+  std::vector<double> t;
+  const long n = static_cast<long>(std::floor(duration * rate_hz + 1e-9));
+  for (long k = 0; k <= n; ++k) t.push_back(static_cast<double>(k) / rate_hz);
+  if (duration - t.back() > 1e-12) t.push_back(duration);
+  return t;
+}
+
+namespace {
 
 bool FiniteState(const double* y, std::int64_t n) {
   for (std::int64_t i = 0; i < n; ++i)
@@ -141,7 +141,7 @@ NetShotResult SimulateNetFrom(const NetShotConfig& cfg, const std::vector<double
     return res;
   }
 
-  CvodeIntegrator cv(dyn, MakeCvodeOptions(cfg.solver, dyn.size()), times.front(), s0.data());
+  CvodeIntegrator cv(dyn, NetCvodeOptions(cfg.solver, dyn.size(), dyn.size()), times.front(), s0.data());
   res.trajectory.Append(times.front(), s0.data());
   res.status.t_reached = times.front();
   for (std::size_t k = 1; k < times.size(); ++k) {

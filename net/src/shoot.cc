@@ -259,35 +259,6 @@ class ShotOde final : public OdeSystem {
   int n3_;
 };
 
-CvodeOptions ShotCvodeOptions(const SolverParams& s, std::int64_t n_net, std::int64_t n) {
-  CvodeOptions o;
-  o.rtol = s.rtol;
-  const double atol_v = s.atol_velocity.is_auto ? s.atol : s.atol_velocity.value;
-  o.atol.assign(n, s.atol);
-  for (std::int64_t i = n_net / 2; i < n_net; ++i) o.atol[i] = atol_v;
-  for (std::int64_t i = n_net; i < n; ++i) o.atol[i] = s.atol;
-  o.max_step = s.max_step;
-  o.max_order = s.max_order;
-  o.max_num_steps = s.max_num_steps;
-  o.max_nonlin_iters = s.max_nonlin_iters;
-  o.lsetup_frequency = s.lsetup_frequency;
-  o.jac_eval_frequency = s.jac_eval_frequency;
-  o.delta_gamma_max = s.delta_gamma_max;
-  o.fixed_point_accel = s.anderson_depth;
-  o.klu_ordering = s.klu_ordering == "colamd" ? 1 : s.klu_ordering == "natural" ? 2 : 0;
-  if (s.method == "adams") {
-    o.method = CvodeOptions::Method::kAdams;
-    o.linear = CvodeOptions::Linear::kFixedPoint;
-  } else {
-    o.method = CvodeOptions::Method::kBdf;
-    o.linear = s.method == "bdf-dense"   ? CvodeOptions::Linear::kDense
-               : s.method == "bdf-spgmr" ? CvodeOptions::Linear::kSpgmr
-                                         : CvodeOptions::Linear::kKlu;
-    o.spgmr_precondition = s.preconditioner == "block-jacobi";
-  }
-  return o;
-}
-
 bool FiniteArray(const double* y, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(y[i])) return false;
@@ -519,7 +490,7 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       res.stats.method = "explicit-rk4";
       out.final_state.assign(y.begin(), y.begin() + 2 * n3);
     } else {
-      CvodeIntegrator cv(ode, ShotCvodeOptions(cfg.solver, dyn.size(), ode.size()), times.front(), y.data());
+      CvodeIntegrator cv(ode, NetCvodeOptions(cfg.solver, dyn.size(), ode.size()), times.front(), y.data());
       sample(times.front(), y.data());
       res.status.t_reached = times.front();
       for (std::size_t k = 1; k < times.size(); ++k) {

@@ -48,6 +48,10 @@ struct NetShotResult {
   double wall_seconds = 0;  // integration only
 };
 
+/// CVODE options from the solver keys for a state whose first n_net entries are the net's [r; v]
+/// (atol_velocity applies to the net's velocities; any further entries, e.g. a target's, get atol).
+CvodeOptions NetCvodeOptions(const SolverParams& s, std::int64_t n_net, std::int64_t n_total);
+
 /// Output times 0, 1/rate, ..., up to duration (duration itself included).
 std::vector<double> OutputTimes(double duration, double rate_hz);
 
