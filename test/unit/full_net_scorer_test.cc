@@ -22,6 +22,12 @@
 namespace netcatch::pursuit {
 namespace {
 
+ShotVerdict::Kind Map(CaptureVerdict::Outcome o) {
+  return o == CaptureVerdict::Outcome::kCaptured ? ShotVerdict::Kind::kCaptured
+         : o == CaptureVerdict::Outcome::kGrazed ? ShotVerdict::Kind::kGrazed
+                                                 : ShotVerdict::Kind::kMissed;
+}
+
 NetShotConfig BaseNet() { return LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_default.yaml", {}); }
 
 FullNetScorer MakeScorer() {
@@ -81,7 +87,7 @@ TEST(FullNetScorer, ShotConfigIsTheGeometry) {
   EXPECT_NO_THROW(c.Validate());
 }
 
-TEST(FullNetScorer, CentredHitCapturedAndGalilean) {
+TEST(FullNetScorer, CentredHitIsCaptured) {
   FullNetScorer scorer = MakeScorer();
   const ShotRecord rec = Shot(8.0, 0.05);
   const ShotVerdict v = scorer.Score(rec);
@@ -90,11 +96,23 @@ TEST(FullNetScorer, CentredHitCapturedAndGalilean) {
   // The net's front reaches the target after ~(8 - 0.5) / 20 s, before the centre passes at 0.39 s.
   EXPECT_GT(v.t_contact, rec.t_fire + 0.3);
   EXPECT_LT(v.t_contact, rec.t_fire + 0.41);
+  EXPECT_EQ(v.t_contact, rec.t_fire + scorer.last().verdict.first_contact_time);
   EXPECT_TRUE(scorer.last().net.status.ok());
   // The shot stopped at the verdict, not at the end of the window.
   EXPECT_LT(scorer.last().target.t.back(), 0.6);
+}
 
-  // The same shot assembled by hand and simulated directly: identical verdict.
+// The scorer's shot against one assembled by hand, and the Galilean check. The verdict is taken
+// 20 ms after first contact here (the contact phase is what costs; the criterion is not under test).
+TEST(FullNetScorer, SameShotAsByHandAndGalilean) {
+  ScorerParams p;
+  p.capture.judge_delay = 0.02;
+  p.capture.hold_time = 0.01;
+  FullNetScorer scorer(BaseNet(), p, SharedTargetMesh("meshes/target_mavic.obj", "scorer.mesh"));
+  const ShotRecord rec = Shot(8.0, 0.05);
+  const ShotVerdict v = scorer.Score(rec);
+  ASSERT_GE(v.t_contact, rec.t_fire) << v.detail;
+
   ShootConfig hand = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
   static_cast<NetShotConfig&>(hand) = BaseNet();
   for (int d = 0; d < 3; ++d) {
@@ -105,8 +123,10 @@ TEST(FullNetScorer, CentredHitCapturedAndGalilean) {
   hand.target.yaw = 0;
   hand.output.rate_hz = 200;
   hand.capture.stop_at_verdict = true;
+  hand.capture.judge_delay = 0.02;
+  hand.capture.hold_time = 0.01;
   const ShotResult direct = SimulateShot(hand, LoadTargetMesh("meshes/target_mavic.obj"));
-  EXPECT_EQ(direct.verdict.outcome, CaptureVerdict::Outcome::kCaptured);
+  EXPECT_EQ(Map(direct.verdict.outcome), v.kind);
   EXPECT_EQ(rec.t_fire + direct.verdict.first_contact_time, v.t_contact);
   EXPECT_EQ(direct.verdict.enclosure_depth, scorer.last().verdict.enclosure_depth);
 
@@ -114,7 +134,7 @@ TEST(FullNetScorer, CentredHitCapturedAndGalilean) {
   // above (the target's heading along its velocity is 0, as for the hovering one).
   const Vec3 u(2.0, 0.0, 0.5);
   const ShotVerdict w = scorer.Score(Shot(8.0, 0.05, u, u));
-  EXPECT_EQ(w.kind, ShotVerdict::Kind::kCaptured) << w.detail;
+  EXPECT_EQ(w.kind, v.kind) << w.detail;
   // Not bit-equal: the absolute positions differ, so round-off differs, and the opened net is
   // chaotic (README: a 1e-9 launch perturbation moves the corners 5 mm by 0.25 s). Measured
   // 0.32 ms (6 mm of net travel); a net that did not inherit the shooter's velocity would be
