@@ -102,19 +102,26 @@ TEST(FullNetScorer, CentredHitIsCaptured) {
   EXPECT_LT(scorer.last().target.t.back(), 0.6);
 }
 
-// The scorer's shot against one assembled by hand, and the Galilean check. The verdict is taken
-// 20 ms after first contact here (the contact phase is what costs; the criterion is not under test).
+// The scorer's shot against one assembled by hand, and the Galilean check. Cheaper than the
+// default shot (a 10 x 10 knot net; the verdict 20 ms after first contact): what is under test is
+// the assembly of the shot, not the net or the criterion.
+NetShotConfig SmallNet() {
+  NetShotConfig c = BaseNet();
+  c.net.nodes_per_side = 10;
+  return c;
+}
+
 TEST(FullNetScorer, SameShotAsByHandAndGalilean) {
   ScorerParams p;
   p.capture.judge_delay = 0.02;
   p.capture.hold_time = 0.01;
-  FullNetScorer scorer(BaseNet(), p, SharedTargetMesh("meshes/target_mavic.obj", "scorer.mesh"));
+  FullNetScorer scorer(SmallNet(), p, SharedTargetMesh("meshes/target_mavic.obj", "scorer.mesh"));
   const ShotRecord rec = Shot(8.0, 0.05);
   const ShotVerdict v = scorer.Score(rec);
   ASSERT_GE(v.t_contact, rec.t_fire) << v.detail;
 
   ShootConfig hand = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
-  static_cast<NetShotConfig&>(hand) = BaseNet();
+  static_cast<NetShotConfig&>(hand) = SmallNet();
   for (int d = 0; d < 3; ++d) {
     hand.launch.muzzle_position[d] = rec.frame.muzzle_W[d];
     hand.launch.direction[d] = rec.frame.R_WS(d, 0);
