@@ -24,6 +24,28 @@ struct ShootCommandArgs {
 };
 int RunShootCommand(const ShootCommandArgs& a);
 
+struct EnvelopeBuildArgs {
+  std::string config;                  // empty = data/scenarios/envelope_default.yaml
+  std::vector<std::string> overrides;
+  std::string out;                     // empty = data/envelope/<name>.json
+  bool quiet = false;
+};
+int RunEnvelopeBuild(const EnvelopeBuildArgs& a);
+
+struct EnvelopeValidateArgs {
+  std::string config;                  // empty = data/scenarios/envelope_validate.yaml
+  std::vector<std::string> overrides;
+  std::string out;                     // empty = print only
+  bool quiet = false;
+};
+int RunEnvelopeValidate(const EnvelopeValidateArgs& a);
+
+struct BenchShootArgs {
+  std::string json;    // write figures here too
+  bool quick = false;  // one repetition
+};
+int RunBenchShoot(const BenchShootArgs& a);
+
 struct BenchNetArgs {
   std::string json;        // write figures here too
   bool quick = false;      // fewer repeats and a shorter flight (for smoke tests)
@@ -64,5 +86,42 @@ struct BenchPursuitArgs {
   int jobs = 2;
 };
 int RunBenchPursuit(const BenchPursuitArgs& a);
+struct VisionCommandArgs {
+  std::string config;                  // empty = data/scenarios/vision_default.yaml
+  std::vector<std::string> overrides;  // key.path=value
+  std::string out;                     // empty = out/vision_eval
+  bool quiet = false;
+};
+int RunVisionEval(const VisionCommandArgs& a);
+
+struct VisionDatasetArgs {
+  std::string config;                  // empty = data/scenarios/vision_default.yaml
+  std::vector<std::string> overrides;
+  std::string out;                     // empty = out/vision_dataset
+  int frames = 100;                    // images to write
+  bool quiet = false;
+};
+int RunVisionDataset(const VisionDatasetArgs& a);
+
+struct BenchVisionArgs {
+  std::string json;                 // write figures here too
+  bool quick = false;               // fewer repeats (smoke tests)
+  int threads = 1;                  // LP_NUM_THREADS for llvmpipe (-1: leave the environment alone)
+  std::string backend = "osmesa";   // osmesa | egl
+};
+int RunBenchVision(const BenchVisionArgs& a);
+
+/// `netcatch bench vision-loop`: the closed loop with vision bearings vs synthetic (bench_vision_loop.cc).
+struct BenchVisionLoopArgs {
+  std::string json;                     // write figures here too
+  bool quick = false;                   // 2 cameras, 1.5 s (smoke test)
+  std::string scenario = "paper_field"; // a data/scenarios name or a path
+  std::vector<std::string> overrides;   // key.path=value, applied before the bench's own
+  int cameras = 4;                      // pursuers.count
+  double hz = 30;                       // camera (= estimation) rate; 0 = the scenario's
+  double duration = 20;                 // s simulated
+  int threads = 1;                      // LP_NUM_THREADS for llvmpipe (-1: leave the environment alone)
+};
+int RunBenchVisionLoop(const BenchVisionLoopArgs& a);
 
 }  // namespace netcatch::apps

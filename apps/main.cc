@@ -6,14 +6,24 @@
 //   netcatch run [SCENARIO] [--seed N] [--set k=v ...] [--out DIR]   one closed-loop pursuit trial
 //   netcatch batch [SCENARIO] --trials N [--jobs J] [--out DIR]      Monte Carlo pursuit trials
 //   netcatch bench pursuit [--json FILE]                             pursuit-loop speed
+//   netcatch vision eval [CONFIG.yaml] [--set k=v] [--out DIR]      detector/bearing evaluation
+//   netcatch vision dataset [CONFIG.yaml] --frames N --out DIR      YOLO-labelled renders
+//   netcatch bench vision [--json FILE] [--threads N]               render / detect frames per second
+//   netcatch bench vision-loop [--json FILE] [--cameras N] [--hz F]  closed loop with vision: real-time factor
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
+#ifdef NETCATCH_HAS_RENDER
+#include "netcatch/vision_bridge/vision_sensor.h"
+#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"netcatch: cooperative drone-on-drone net capture simulator"};
+#ifdef NETCATCH_HAS_RENDER
+  netcatch::vision_bridge::RegisterVisionSensor();  // sensing.model: vision
+#endif
   app.require_subcommand(1);
 
   netcatch::apps::NetCommandArgs net;
@@ -32,9 +42,30 @@ int main(int argc, char** argv) {
   cshoot->add_option("--out", shoot.out, "output folder (default: out/<scenario name>)");
   cshoot->add_flag("--quiet", shoot.quiet, "print only errors");
 
+  auto* cenv = app.add_subcommand("envelope", "lookup tables of the flying envelope and their validation");
+  cenv->require_subcommand(1);
+  netcatch::apps::EnvelopeBuildArgs ebuild;
+  auto* cebuild = cenv->add_subcommand("build", "sweep the launch grid with the full net and write a table");
+  cebuild->add_option("config", ebuild.config, "table YAML (default: data/scenarios/envelope_default.yaml)");
+  cebuild->add_option("--set", ebuild.overrides, "override a config key: key.path=value (repeatable)")
+      ->allow_extra_args(false);
+  cebuild->add_option("--out", ebuild.out, "table file (default: data/envelope/<name>.json)");
+  cebuild->add_flag("--quiet", ebuild.quiet, "print only errors");
+  netcatch::apps::EnvelopeValidateArgs evalid;
+  auto* cevalid = cenv->add_subcommand("validate", "envelope decisions against the full net + contact verdict");
+  cevalid->add_option("config", evalid.config, "validation YAML (default: data/scenarios/envelope_validate.yaml)");
+  cevalid->add_option("--set", evalid.overrides, "override a config key: key.path=value (repeatable)")
+      ->allow_extra_args(false);
+  cevalid->add_option("--out", evalid.out, "output folder: summary.json, draws.csv, envelope.png");
+  cevalid->add_flag("--quiet", evalid.quiet, "print only errors");
+
   auto* cbench = app.add_subcommand("bench", "benchmarks (figures printed, never asserted)");
   cbench->require_subcommand(1);
   netcatch::apps::BenchNetArgs bnet;
+  netcatch::apps::BenchShootArgs bshoot;
+  auto* cbshoot = cbench->add_subcommand("shoot", "the cost of contact: shots at a target vs the free flight");
+  cbshoot->add_option("--json", bshoot.json, "also write the figures to this JSON file");
+  cbshoot->add_flag("--quick", bshoot.quick, "one repetition (smoke test)");
   auto* cbnet = cbench->add_subcommand("net", "RHS/Jacobian cost and 1 s of the default shot per integrator");
   cbnet->add_option("--json", bnet.json, "also write the figures to this JSON file");
   cbnet->add_flag("--quick", bnet.quick, "short run (smoke test)");
@@ -67,6 +98,39 @@ int main(int argc, char** argv) {
   cbpur->add_flag("--quick", bpur.quick, "short run (smoke test)");
   cbpur->add_option("--trials", bpur.trials, "paper_field batch trials")->check(CLI::PositiveNumber);
   cbpur->add_option("--jobs", bpur.jobs, "paper_field batch threads")->check(CLI::PositiveNumber);
+#ifdef NETCATCH_HAS_RENDER
+  netcatch::apps::VisionCommandArgs veval;
+  netcatch::apps::VisionDatasetArgs vdata;
+  auto* cvision = app.add_subcommand("vision", "the vision pipeline: renderer, detector, bearings");
+  cvision->require_subcommand(1);
+  auto* cveval = cvision->add_subcommand("eval", "detection recall/precision, bearing error and fps on seeded sequences");
+  cveval->add_option("config", veval.config, "config YAML (default: data/scenarios/vision_default.yaml)");
+  cveval->add_option("--set", veval.overrides, "override a config key: key.path=value (repeatable)")->allow_extra_args(false);
+  cveval->add_option("--out", veval.out, "output folder (default: out/vision_eval)");
+  cveval->add_flag("--quiet", veval.quiet, "print only errors");
+  auto* cvdata = cvision->add_subcommand("dataset", "rendered images with YOLO labels and a dataset YAML");
+  cvdata->add_option("config", vdata.config, "config YAML (default: data/scenarios/vision_default.yaml)");
+  cvdata->add_option("--set", vdata.overrides, "override a config key: key.path=value (repeatable)")->allow_extra_args(false);
+  cvdata->add_option("--frames", vdata.frames, "number of images");
+  cvdata->add_option("--out", vdata.out, "output folder (default: out/vision_dataset)");
+  cvdata->add_flag("--quiet", vdata.quiet, "print only errors");
+  netcatch::apps::BenchVisionArgs bvis;
+  auto* cbvis = cbench->add_subcommand("vision", "renderer and detector frames per second");
+  cbvis->add_option("--json", bvis.json, "also write the figures to this JSON file");
+  cbvis->add_flag("--quick", bvis.quick, "short run (smoke test)");
+  cbvis->add_option("--threads", bvis.threads, "LP_NUM_THREADS for llvmpipe (default 1; -1 keeps the environment's)");
+  cbvis->add_option("--backend", bvis.backend, "osmesa | egl")->check(CLI::IsMember({"osmesa", "egl"}));
+  netcatch::apps::BenchVisionLoopArgs bvloop;
+  auto* cbvloop = cbench->add_subcommand("vision-loop", "closed pursuit loop with vision bearings: real-time factor");
+  cbvloop->add_option("--json", bvloop.json, "also write the figures to this JSON file");
+  cbvloop->add_flag("--quick", bvloop.quick, "2 cameras, 1.5 s (smoke test)");
+  cbvloop->add_option("--scenario", bvloop.scenario, "scenario name in data/scenarios or a path (default paper_field)");
+  cbvloop->add_option("--set", bvloop.overrides, "override a config key: key.path=value (repeatable)")->allow_extra_args(false);
+  cbvloop->add_option("--cameras", bvloop.cameras, "number of pursuers (cameras)")->check(CLI::PositiveNumber);
+  cbvloop->add_option("--hz", bvloop.hz, "camera = estimation rate, Hz (0: the scenario's)")->check(CLI::NonNegativeNumber);
+  cbvloop->add_option("--duration", bvloop.duration, "simulated seconds")->check(CLI::PositiveNumber);
+  cbvloop->add_option("--threads", bvloop.threads, "LP_NUM_THREADS for llvmpipe (default 1; -1 keeps the environment's)");
+#endif
 
   try {
     app.parse(argc, argv);
@@ -77,10 +141,19 @@ int main(int argc, char** argv) {
   try {
     if (cnet->parsed()) return netcatch::apps::RunNetCommand(net);
     if (cshoot->parsed()) return netcatch::apps::RunShootCommand(shoot);
+    if (cebuild->parsed()) return netcatch::apps::RunEnvelopeBuild(ebuild);
+    if (cevalid->parsed()) return netcatch::apps::RunEnvelopeValidate(evalid);
+    if (cbshoot->parsed()) return netcatch::apps::RunBenchShoot(bshoot);
     if (cbnet->parsed()) return netcatch::apps::RunBenchNet(bnet);
     if (crun->parsed()) return netcatch::apps::RunPursuitCommand(run);
     if (cbatch->parsed()) return netcatch::apps::RunBatchCommand(batch);
     if (cbpur->parsed()) return netcatch::apps::RunBenchPursuit(bpur);
+#ifdef NETCATCH_HAS_RENDER
+    if (cveval->parsed()) return netcatch::apps::RunVisionEval(veval);
+    if (cvdata->parsed()) return netcatch::apps::RunVisionDataset(vdata);
+    if (cbvis->parsed()) return netcatch::apps::RunBenchVision(bvis);
+    if (cbvloop->parsed()) return netcatch::apps::RunBenchVisionLoop(bvloop);
+#endif
   } catch (const std::exception& e) {
     std::cerr << "netcatch: internal error: " << e.what() << "\n";
     return 1;

@@ -28,6 +28,7 @@ pybind11_add_module(netcatch_python MODULE
   netcatch_py.cc
   net_shot_py.cc
   pursuit_py.cc
+  envelope_py.cc
   shoot_py.cc
   py_config.cc)
 target_link_options(netcatch_python PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
@@ -38,6 +39,13 @@ set_target_properties(netcatch_python PROPERTIES
 target_compile_definitions(netcatch_python PRIVATE NETCATCH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(netcatch_python PRIVATE netcatch::net netcatch_warnings)
 target_link_libraries(netcatch_python PRIVATE netcatch_pursuit)
+# The vision functions (render_view, detect, Renderer) when render/ is built.
+if(TARGET netcatch_render)
+  target_sources(netcatch_python PRIVATE vision_py.cc)
+  target_link_libraries(netcatch_python PRIVATE netcatch_render)
+  target_compile_definitions(netcatch_python PRIVATE NETCATCH_HAS_RENDER=1)
+  target_link_libraries(netcatch_python PRIVATE netcatch_vision_bridge)  # sensing.model: vision
+endif()
 
 # Installed into <prefix>/lib/python3.X/site-packages unless told otherwise; an RPATH reaches the
 # netcatch libraries in <prefix>/lib should they be built shared.

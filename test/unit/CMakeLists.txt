@@ -24,6 +24,27 @@ netcatch_gtest(pursuit_loop_test unit pursuit_loop_test.cc)
 target_link_libraries(pursuit_loop_test PRIVATE netcatch_pursuit)
 netcatch_gtest(pursuit_estimation_test unit pursuit_estimation_test.cc)
 target_link_libraries(pursuit_estimation_test PRIVATE netcatch_pursuit)
+netcatch_gtest(envelope_table_test unit envelope_table_test.cc)
+netcatch_gtest(envelope_validation_test validation envelope_validation_test.cc)
+# The full validation draw (2,000 targets, ~2-3 minutes on 2 cores): not in CI's default run.
+add_test(NAME envelope_validation_full COMMAND envelope_validation_test --gtest_filter=*BetterVariant*)
+set_tests_properties(envelope_validation_full PROPERTIES LABELS long ENVIRONMENT NETCATCH_VALIDATION_DRAWS=2000 TIMEOUT 1800)
+# render/: the renderer (both backends), detector, neighbour elimination, bearing pipeline.
+# Golden image: test/unit/golden/render_fixed_160x120.png (regenerate: NETCATCH_REGEN_GOLDEN=1).
+if(TARGET netcatch_render)
+  add_executable(render_test render_test.cc)
+  target_link_libraries(render_test PRIVATE netcatch_render GTest::gtest_main netcatch_warnings)
+  gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_render.supp")
+  target_compile_definitions(render_test PRIVATE NETCATCH_TEST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+endif()
 # scorer: full_net (pursuit/full_net_scorer.h): the full net + contact verdict of a fired shot.
 netcatch_gtest(full_net_scorer_test unit full_net_scorer_test.cc)
 target_link_libraries(full_net_scorer_test PRIVATE netcatch_pursuit)
+# sensing.model: vision (vision_bridge/): the vision bearing sensor of the pursuit loop.
+if(TARGET netcatch_vision_bridge)
+  add_executable(vision_sensor_test vision_sensor_test.cc)
+  target_link_libraries(vision_sensor_test PRIVATE netcatch_vision_bridge GTest::gtest_main netcatch_warnings)
+  gtest_discover_tests(vision_sensor_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_render.supp")
+endif()
