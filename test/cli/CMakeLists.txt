@@ -12,19 +12,23 @@
 # Each cli.<group> ctest runs the functions test_<group>_* of test_cli.py (pytest exits non-zero
 # when a selection collects nothing, so a renamed group fails loudly).
 
-set(_cli_test_py "${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py")
-foreach(group bad_config good_run timeout golden)
-  add_test(NAME cli.${group}
-    COMMAND ${Python_EXECUTABLE} -m pytest -q -c "${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
-            --rootdir "${CMAKE_CURRENT_SOURCE_DIR}"
-            --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
-            -k "test_${group}_" "${_cli_test_py}"
-    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-  set_tests_properties(cli.${group} PROPERTIES
-    LABELS regression
-    TIMEOUT 600
-    ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
-endforeach()
+# One ctest per group of a pytest file: cli.<group> runs its functions test_<group>_*.
+function(netcatch_cli_tests file)
+  foreach(group ${ARGN})
+    add_test(NAME cli.${group}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -c "${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
+              --rootdir "${CMAKE_CURRENT_SOURCE_DIR}"
+              --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
+              -k "test_${group}_" "${CMAKE_CURRENT_SOURCE_DIR}/${file}"
+      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+    set_tests_properties(cli.${group} PROPERTIES
+      LABELS regression
+      TIMEOUT 600
+      ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endfunction()
+
+netcatch_cli_tests(test_cli.py bad_config good_run timeout golden)
 
 # The consumer links the installed static libraries: a sanitizer build needs the sanitizer
 # runtime in the consumer too.
@@ -47,62 +51,13 @@ set_tests_properties(cli.install_consumer PROPERTIES
   LABELS regression
   TIMEOUT 600)
 
-# The pursuit loop (`netcatch run`, `netcatch batch`): test_pursuit_cli.py, groups as above.
-set(_pursuit_cli_py "${CMAKE_CURRENT_SOURCE_DIR}/test_pursuit_cli.py")
-foreach(group pursuit_bad pursuit_run pursuit_batch)
-  add_test(NAME cli.${group}
-    COMMAND ${Python_EXECUTABLE} -m pytest -q -c "${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
-            --rootdir "${CMAKE_CURRENT_SOURCE_DIR}"
-            --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
-            -k "test_${group}_" "${_pursuit_cli_py}"
-    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-  set_tests_properties(cli.${group} PROPERTIES
-    LABELS regression
-    TIMEOUT 600
-    ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
-endforeach()
-# The vision commands (render/ built): test_vision_cli.py, one ctest per group.
+# The pursuit loop (`netcatch run`, `netcatch batch`), the shot at a target (`netcatch shoot`),
+# the vision commands (render/ built) and the pursuit loop with vision bearings.
+netcatch_cli_tests(test_pursuit_cli.py pursuit_bad pursuit_run pursuit_batch)
+netcatch_cli_tests(test_shoot_cli.py shoot_bad shoot_good)
 if(TARGET netcatch_render)
-  foreach(group vision_bad_config vision_good_run vision_bench)
-    add_test(NAME cli.${group}
-      COMMAND ${Python_EXECUTABLE} -m pytest -q -c "${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
-              --rootdir "${CMAKE_CURRENT_SOURCE_DIR}"
-              --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
-              -k "test_${group}_" "${CMAKE_CURRENT_SOURCE_DIR}/test_vision_cli.py"
-      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-    set_tests_properties(cli.${group} PROPERTIES
-      LABELS regression
-      TIMEOUT 600
-      ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
-  endforeach()
+  netcatch_cli_tests(test_vision_cli.py vision_bad_config vision_good_run vision_bench)
 endif()
-
-# The net shot at a target (`netcatch shoot`): test_shoot_cli.py, groups as above.
-set(_shoot_cli_py "${CMAKE_CURRENT_SOURCE_DIR}/test_shoot_cli.py")
-foreach(group shoot_bad shoot_good)
-  add_test(NAME cli.${group}
-    COMMAND ${Python_EXECUTABLE} -m pytest -q -c "${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
-            --rootdir "${CMAKE_CURRENT_SOURCE_DIR}"
-            --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
-            -k "test_${group}_" "${_shoot_cli_py}"
-    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-  set_tests_properties(cli.${group} PROPERTIES
-    LABELS regression
-    TIMEOUT 600
-    ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
-endforeach()
-# The pursuit loop with vision bearings (sensing.model: vision): test_vision_loop_cli.py.
 if(TARGET netcatch_vision_bridge)
-  foreach(group vision_loop_bad vision_loop_run vision_loop_bench)
-    add_test(NAME cli.${group}
-      COMMAND ${Python_EXECUTABLE} -m pytest -q -c "${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
-              --rootdir "${CMAKE_CURRENT_SOURCE_DIR}"
-              --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
-              -k "test_${group}_" "${CMAKE_CURRENT_SOURCE_DIR}/test_vision_loop_cli.py"
-      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-    set_tests_properties(cli.${group} PROPERTIES
-      LABELS regression
-      TIMEOUT 600
-      ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
-  endforeach()
+  netcatch_cli_tests(test_vision_loop_cli.py vision_loop_bad vision_loop_run vision_loop_bench)
 endif()
