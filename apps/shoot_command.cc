@@ -117,7 +117,8 @@ int RunShootCommand(const ShootCommandArgs& a) {
                 r.contact_seconds, r.contact_queries, r.contact_skipped, n.stats.steps);
     std::printf("  verdict: %s", OutcomeName(v.outcome));
     if (v.first_contact_time >= 0)
-      std::printf(" — first contact at %.4f s, in contact %.3f s, held %s, enclosure depth %.3f m (need %.3f)",
+      std::printf(" — first contact at %.4f s, in contact %.3f s, held %s, enclosure depth %.3f m (the target's "
+                  "centre inside the net's outline seen along the approach by this much; need >= %.3f)",
                   v.first_contact_time, v.contact_time, v.contact_held ? "yes" : "no", v.enclosure_depth,
                   cfg.capture.enclosure_margin);
     std::printf("\n  window: %s\n", cfg.capture.stop_at_verdict

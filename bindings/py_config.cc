@@ -1,6 +1,8 @@
 // Python values <-> config schema. See py_config.h.
 #include "py_config.h"
 
+#include "netcatch/core/scenarios.h"
+
 #include <filesystem>
 
 namespace netcatch::py_bindings {
@@ -100,7 +102,7 @@ YAML::Node LoadConfigRoot(const py::handle& config, const std::string& default_s
   }
   if (py::isinstance<py::str>(config) || py::hasattr(config, "__fspath__")) {
     const std::string path = py::module_::import("os").attr("fspath")(config).cast<std::string>();
-    return LoadYamlWithIncludes(path);
+    return LoadYamlWithIncludes(ResolveScenario(path, "config"));  // a path or a shipped scenario's name
   }
   throw ConfigError("config", Repr(config), "must be None, a path to a YAML scenario or a dict of keys");
 }

@@ -34,7 +34,9 @@ YAML::Node ToYamlNode(const py::handle& obj, const std::string& key);
 
 /// The node tree a scenario starts from: `config` is None (the data folder's default scenario for
 /// `default_scenario`, a path relative to DataDir()), a path (str or os.PathLike; includes
-/// resolved), or a nested dict of keys (absent keys keep their in-class defaults).
+/// resolved) or the name of a shipped scenario ("paper_field": data/scenarios/paper_field.yaml; a
+/// name that is neither raises ConfigError("config") listing the shipped ones), or a nested dict
+/// of keys (absent keys keep their in-class defaults).
 YAML::Node LoadConfigRoot(const py::handle& config, const std::string& default_scenario);
 
 /// Applies `overrides` (None; a dict of dotted key -> Python value, nested dicts flattened into

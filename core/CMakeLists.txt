@@ -7,7 +7,8 @@ add_library(netcatch_core
   src/output.cc
   src/cvode_integrator.cc
   src/fast_nvector.cc
-  src/mesh.cc)
+  src/mesh.cc
+  src/scenarios.cc)
 add_library(netcatch::core ALIAS netcatch_core)
 set_target_properties(netcatch_core PROPERTIES EXPORT_NAME core OUTPUT_NAME netcatch_core)
 target_include_directories(netcatch_core PUBLIC

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "netcatch/core/scenarios.h"
+
 namespace netcatch::pursuit {
 namespace fs = std::filesystem;
 
@@ -47,10 +49,7 @@ int PursuitScenario::ControlPerEstimation() const { return IntegerRatio(rates.co
 
 std::string ResolveScenarioPath(const std::string& s) {
   if (s.empty()) return (fs::path(DataDir()) / "scenarios" / "pursuit_default.yaml").string();
-  if (fs::exists(s)) return s;
-  const fs::path named = fs::path(DataDir()) / "scenarios" / (s + ".yaml");
-  if (fs::exists(named)) return named.string();
-  return s;
+  return ResolveScenario(s, "scenario");  // a mistyped name lists the shipped scenarios
 }
 
 LoadedScenario LoadPursuitScenario(const std::string& s, const std::vector<std::string>& overrides) {

@@ -32,7 +32,7 @@ endif()
 # files under a folder argument, so the ignore list this entry had ran every file, test_install.py's
 # two full compiles included. Every test_*.py must belong to one entry (checked below).
 set(_netcatch_py_core_tests test_config.py test_envelope.py test_net_shot.py test_opening.py test_opening_sweep.py test_pursuit.py
-    test_shoot.py test_threads.py test_vision.py)
+    test_shoot.py test_threads.py test_vision.py test_schemas.py)
 set(_netcatch_py_own_entry test_package.py test_sim.py test_readme.py test_sweep.py test_install.py test_studies.py
     test_shoot_map.py)
 file(GLOB _netcatch_py_files RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/test_*.py")

@@ -163,14 +163,16 @@ def batch(scenario: object = ..., overrides: object = ..., trials: typing.Suppor
     building one (ConfigError if its settings differ)."""
 
 
-def defaults() -> dict:
-    """Nested dict of every net-shot config key with its in-class default value (float, int, bool,
-    str, [x, y, z] list, or "auto"). The key names are those of the YAML scenarios."""
+def defaults(schema: str = ...) -> dict:
+    """Nested dict of every config key of a command's schema with its in-class default value (float,
+    int, bool, str, [x, y, z] list, or "auto"). schema: net (default), shoot, envelope_build,
+    envelope_validate, pursuit, vision (when render/ was built). The key names are those of the YAML
+    scenarios. An unknown schema raises ConfigError naming `schema` and listing them."""
 
 
-def describe() -> list:
-    """The net-shot config schema as (dotted key, default, unit, description) rows, in schema
-    order; unit "-" means dimensionless."""
+def describe(schema: str = ...) -> list:
+    """A command's config schema as (dotted key, default, unit, description) rows, in schema order;
+    unit "-" means dimensionless. schema as for defaults()."""
 
 
 def detect(image: numpy.ndarray, config: object = ..., overrides: object = ..., roi: typing.Annotated[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], "FixedSize(4)"] | None = ..., **kwargs) -> list:
@@ -199,9 +201,13 @@ def render_view(target_position: typing.Annotated[numpy.typing.ArrayLike, numpy.
     the same config. Returns (image (H, W, 3) uint8, truth boxes, camera)."""
 
 
-def resolve_config(config: object = ..., overrides: object = ..., **kwargs) -> dict:
-    """The config net_shot would run with the same arguments, read and checked but not run, as a
-    nested dict like defaults(). Raises ConfigError like net_shot."""
+def resolve_config(config: object = ..., overrides: object = ..., schema: object = ..., **kwargs) -> dict:
+    """The config a command would run with the same arguments, read and checked but not run, as a
+    nested dict like defaults(). config: None (the schema's default scenario), a path, the name of a
+    shipped scenario ("paper_field"; a name that is neither lists them) or a dict. schema: as for
+    defaults(); None: net for config=None, else the command whose sections the scenario has
+    (pursuers/estimation/fire: pursuit; validation: envelope_validate; target/contact/capture: shoot;
+    scenes/camera: vision; else net). Raises ConfigError like the command would."""
 
 
 def resolve_scenario(scenario: object = ..., overrides: object = ..., seed: object = ..., **kwargs) -> dict:

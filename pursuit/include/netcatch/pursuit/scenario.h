@@ -160,7 +160,8 @@ struct LoadedScenario {
 };
 /// Loads data/scenarios/<name>.yaml, a path, or (empty) data/scenarios/pursuit_default.yaml.
 LoadedScenario LoadPursuitScenario(const std::string& name_or_path, const std::vector<std::string>& overrides);
-/// Resolves a scenario name (paper_sim) or path to a file path (unchanged when not found).
+/// Resolves a scenario name (paper_sim) or path to a file path; a name that is neither throws
+/// ConfigError("scenario", ...) listing the shipped scenarios (core/scenarios.h).
 std::string ResolveScenarioPath(const std::string& name_or_path);
 
 }  // namespace netcatch::pursuit
