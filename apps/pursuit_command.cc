@@ -72,6 +72,7 @@ int RunPursuitCommand(const RunCommandArgs& a) {
   }
   const std::string out = a.out.empty() ? (fs::path("out") / fs::path(l.path).stem()).string() : a.out;
   if (!CheckOut(out, "run")) return 2;
+  PrintWarnings("run", ScenarioWarnings(l.cfg));
   if (!a.quiet) {
     double lo, hi;
     CapturableSpanOnAxis(*env->model, lo, hi);
@@ -136,6 +137,7 @@ int RunBatchCommand(const BatchCommandArgs& a) {
   }
   const std::string out = a.out.empty() ? (fs::path("out") / (fs::path(l.path).stem().string() + "_batch")).string() : a.out;
   if (!CheckOut(out, "batch")) return 2;
+  PrintWarnings("batch", ScenarioWarnings(l.cfg));  // once per batch, not per trial
   const bool tty = isatty(STDERR_FILENO) && !a.quiet;
   if (!a.quiet) std::cout << "netcatch batch: " << l.path << ", " << a.trials << " trials on " << a.jobs << " threads, seeds "
                           << l.cfg.seed << ".." << l.cfg.seed + a.trials - 1 << "\n" << std::flush;

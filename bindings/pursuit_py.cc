@@ -64,6 +64,7 @@ py::dict TableToDict(const Table& t) {
 
 py::dict Run(const py::object& scenario, const py::object& overrides, const py::object& seed, const py::kwargs& kw) {
   const Resolved r = Resolve(scenario, overrides, seed, kw);
+  WarnAll(ScenarioWarnings(r.cfg));
   PursuitResult res;
   {
     py::gil_scoped_release nogil;
@@ -126,6 +127,7 @@ py::dict Batch(const py::object& scenario, const py::object& overrides, int tria
   if (trials < 1) throw ConfigError("trials", std::to_string(trials), "must be an integer >= 1");
   if (jobs < 1) throw ConfigError("jobs", std::to_string(jobs), "must be an integer >= 1");
   const Resolved r = Resolve(scenario, overrides, seed, kw);
+  WarnAll(ScenarioWarnings(r.cfg));
   std::shared_ptr<const Envelope> env;
   if (!envelope.is_none()) {
     const auto& e = envelope.cast<const PyEnvelope&>();
@@ -152,6 +154,7 @@ class PySim {
         bool uses_comms, bool log, const py::kwargs& kw)
       : stats_(std::make_shared<EstimatorCallStats>()) {
     Resolved r = Resolve(scenario, overrides, seed, kw);
+    WarnAll(ScenarioWarnings(r.cfg));
     RunOptions o;
     o.scenario_dir = r.dir;
     o.log = log;

@@ -47,6 +47,20 @@ void PursuitScenario::Validate() const {
 int PursuitScenario::PhysicsPerControl() const { return IntegerRatio(rates.physics_hz, rates.control_hz); }
 int PursuitScenario::ControlPerEstimation() const { return IntegerRatio(rates.control_hz, rates.estimation_hz); }
 
+std::vector<std::string> ScenarioWarnings(const PursuitScenario& cfg) {
+  std::vector<std::string> w;
+  bool armed = false;
+  for (const ModeCommand& c : ParseCommands(cfg.modes.commands, cfg.pursuers.count, "modes.commands"))
+    armed = armed || c.mode == Mode::kCapture;
+  if (armed && cfg.fire.test == "static")
+    w.push_back(
+        "fire.test = static (the paper's envelope test: inside the corner hull A, outside B) fires at many "
+        "targets the net then misses, so this capture rate is not comparable with the README's headline "
+        "rates, which use fire.test = time_of_flight (README, \"The cooperative pursuit loop\"); "
+        "--set fire.test=time_of_flight to compare");
+  return w;
+}
+
 std::string ResolveScenarioPath(const std::string& s) {
   if (s.empty()) return (fs::path(DataDir()) / "scenarios" / "pursuit_default.yaml").string();
   return ResolveScenario(s, "scenario");  // a mistyped name lists the shipped scenarios

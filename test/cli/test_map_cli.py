@@ -276,3 +276,27 @@ def test_warnings_target_out_of_reach(tmp_path):
     r = nc("shoot", "--set", "target.position=[-3, 0, 0]", "--set", "duration=0.2", "--no-plots",
            "--out", tmp_path / "behind", "--quiet")
     assert r.returncode == 0 and len(warnings_of(r)) == 1, r.stderr
+
+
+def test_warnings_static_fire_test_differs_from_the_headline(tmp_path):
+    """Issue 14, D6: paper_field arms auto-fire with fire.test = static, the paper's test, while the
+    README's headline capture rate uses time_of_flight: one warning naming fire.test, in `run` and
+    once per `batch` (not once per trial); none with time_of_flight or when nothing is ever armed."""
+    short = ("--set", "duration=0.2", "--no-plots", "--quiet")
+    r = nc("run", "paper_field", *short, "--out", tmp_path / "static")
+    w = warnings_of(r)
+    assert r.returncode == 0 and len(w) == 1, r.stderr
+    assert w[0].startswith("netcatch run: warning: fire.test = static") and "time_of_flight" in w[0], w
+    r = nc("batch", "paper_field", "--trials", "3", "--jobs", "1", "--set", "duration=0.2", "--quiet",
+           "--out", tmp_path / "batch")
+    w = warnings_of(r)
+    assert r.returncode == 0 and len(w) == 1 and w[0].startswith("netcatch batch: warning: fire.test"), r.stderr
+    r = nc("run", "paper_field", *short, "--set", "fire.test=time_of_flight", "--out", tmp_path / "tof")
+    assert r.returncode == 0 and warnings_of(r) == [], r.stderr
+    # Static, but no pursuer is ever commanded into capture: nothing fires, nothing to warn about.
+    r = nc("run", "paper_field", *short, "--set", 'modes.commands=["0 takeoff", "5 search"]', "--out",
+           tmp_path / "unarmed")
+    assert r.returncode == 0 and warnings_of(r) == [], r.stderr
+    # pursuit_default already fires on time_of_flight.
+    r = nc("run", *short, "--out", tmp_path / "default")
+    assert r.returncode == 0 and warnings_of(r) == [], r.stderr

@@ -70,3 +70,21 @@ def test_cli_mistyped_scenario_lists_the_shipped_ones(tmp_path):
     r = subprocess.run([cli, "run", "paper_feild", "--out", str(out)], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "scenario" in r.stderr and "paper_field" in r.stderr, r.stderr
     assert not out.exists()
+
+
+def test_static_fire_test_warns_once_per_call():
+    """Issue 14, D6: a scenario armed with fire.test = static (paper_field) raises one UserWarning
+    naming fire.test in run, batch and PursuitSim; time_of_flight raises none."""
+    import warnings
+
+    short = {"duration": 0.2}
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        netcatch.run("paper_field", short, seed=1)
+        netcatch.batch("paper_field", short, trials=2, jobs=1, seed=1)
+        netcatch.PursuitSim("paper_field", short, seed=1, log=False)
+    msgs = [str(x.message) for x in w if issubclass(x.category, UserWarning)]
+    assert len(msgs) == 3 and all(m.startswith("fire.test = static") for m in msgs), msgs
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        netcatch.run("paper_field", dict(short, **{"fire.test": "time_of_flight"}), seed=1)

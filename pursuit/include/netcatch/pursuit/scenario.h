@@ -160,6 +160,12 @@ struct LoadedScenario {
 };
 /// Loads data/scenarios/<name>.yaml, a path, or (empty) data/scenarios/pursuit_default.yaml.
 LoadedScenario LoadPursuitScenario(const std::string& name_or_path, const std::vector<std::string>& overrides);
+/// Suspicious but legal input (issue 14, D6; the net's own are net/warnings.h): one line per finding,
+/// naming the keys, printed once by `run` / `batch` and raised as a Python UserWarning; never fatal.
+/// Today: auto-fire armed (a `capture` command in modes.commands) with fire.test = static, the
+/// paper's test, while the README's headline capture rates use time_of_flight.
+std::vector<std::string> ScenarioWarnings(const PursuitScenario& cfg);
+
 /// Resolves a scenario name (paper_sim) or path to a file path; a name that is neither throws
 /// ConfigError("scenario", ...) listing the shipped scenarios (core/scenarios.h).
 std::string ResolveScenarioPath(const std::string& name_or_path);
