@@ -70,6 +70,15 @@ struct EnvelopeValidateArgs {
 };
 int RunEnvelopeValidate(const EnvelopeValidateArgs& a);
 
+struct EnvelopeReplayArgs {
+  std::string folder;                  // an `envelope validate --out` folder
+  long draw = -1;                      // the row of its draws.csv (column draw)
+  std::string out;                     // empty = print only
+  bool quiet = false;
+  bool no_plots = false;
+};
+int RunEnvelopeReplay(const EnvelopeReplayArgs& a);
+
 struct BenchShootArgs {
   std::string json;    // write figures here too
   bool quick = false;  // one repetition

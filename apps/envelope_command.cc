@@ -169,31 +169,7 @@ int RunEnvelopeValidate(const EnvelopeValidateArgs& a) {
   if (!a.out.empty() && !WriteStaged("envelope validate", a.out, [&](const std::string& dir) {
     WriteText((fs::path(dir) / "config.resolved.yaml").string(), ToYaml(cfg));
     WriteJson((fs::path(dir) / "summary.json").string(), r.Summary());
-    std::vector<std::string> cols = {"x_S", "y_S", "z_S", "vx_S", "vy_S", "vz_S", "shooter_vx", "shooter_vy",
-                                     "shooter_vz", "wind_x", "truth", "first_contact_time", "fire_static",
-                                     "fire_tof_corners", "fire_tof", "fire_tof_refit", "calibration", "twin_truth",
-                                     "cross_time", "cross_radius", "late_cross_time", "late_gauge", "source",
-                                     "trial", "pursuer", "t_run", "axis_pitch_deg", "path_end"};
-    {  // (scoped: the files are complete before the picture reads them)
-    CsvWriter csv((fs::path(dir) / "draws.csv").string(), cols);
-    double f_cal = 1;
-    for (const auto& s : r.variants)
-      if (s.name == "tof_refit") f_cal = s.capture_fraction;
-    std::size_t k_cal = 0;
-    for (std::size_t k = 0; k < r.fractions.size(); ++k)
-      if (r.fractions[k] == f_cal) k_cal = k;
-    for (const auto& d : r.draws) {
-      const LoopDecisionState* ls = d.loop_state >= 0 ? &r.loop_states[d.loop_state] : nullptr;
-      csv.Row({d.p_S.x(), d.p_S.y(), d.p_S.z(), d.v_S.x(), d.v_S.y(), d.v_S.z(), d.conditions.shooter_vx,
-               d.conditions.shooter_vy, d.conditions.shooter_vz, d.conditions.wind_x, static_cast<double>(d.truth),
-               d.first_contact_time, d.fire_static ? 1.0 : 0.0, d.tof[0] >= 0 ? 1.0 : 0.0,
-               d.tof_table >= 0 ? 1.0 : 0.0, d.tof[k_cal] >= 0 ? 1.0 : 0.0, d.calibration ? 1.0 : 0.0,
-               d.has_twin ? static_cast<double>(d.twin_truth) : NAN, d.cross_time, d.cross_radius, d.late_cross_time,
-               d.late_gauge, ls ? ls->source : NAN, ls ? ls->trial : NAN, ls ? ls->pursuer : NAN, ls ? ls->t : NAN,
-               ls ? ls->axis_pitch_deg : NAN, ls ? ls->path_end : NAN});
-    }
-    csv.Close();
-    }
+    WriteDrawsCsv((fs::path(dir) / "draws.csv").string(), r);  // (complete before the picture reads it)
     // The envelope at the grid's centre conditions, for the picture: corner tracks in S.
     const auto& ax = table.axes();
     const LaunchConditions mid{0.5 * (ax[0].front() + ax[0].back()), 0.5 * (ax[1].front() + ax[1].back()),
@@ -216,6 +192,61 @@ int RunEnvelopeValidate(const EnvelopeValidateArgs& a) {
   if (!a.out.empty() && !a.quiet)
     std::printf("  outputs: %s/{summary.json, draws.csv, corners_S.csv, config.resolved.yaml}\n", a.out.c_str());
   return 0;
+}
+
+int RunEnvelopeReplay(const EnvelopeReplayArgs& a) {
+  DrawReplay rp;
+  TriangleMesh mesh;
+  try {
+    rp = LoadDrawReplay(a.folder, a.draw);
+    if (!a.out.empty()) rp.shot.output.nodes = true;  // for shot.png (recording changes no step)
+    mesh = LoadTargetMesh(rp.shot.target.mesh, "target_mesh");
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch envelope replay: config error: " << e.what() << " (nothing written)\n";
+    return 2;
+  }
+  if (!a.out.empty() && !CheckOutFolder("envelope replay", a.out)) return 2;
+  const ValidationDraw& d = rp.recorded;
+  if (!a.quiet) {
+    std::printf("netcatch envelope replay: %s draw %ld of %ld (%s)\n", a.folder.c_str(), a.draw, rp.draws,
+                rp.loop.empty() ? "a drawn state" : "a logged loop state");
+    std::printf("  target in S (%.4f, %.4f, %.4f) m, velocity (%.4f, %.4f, %.4f) m/s, yaw %.4f rad; shooter (%.3f, "
+                "%.3f, %.3f) m/s, wind %.3f m/s, axis pitch %.2f deg\n",
+                d.p_S.x(), d.p_S.y(), d.p_S.z(), d.v_S.x(), d.v_S.y(), d.v_S.z(), d.yaw, d.conditions.shooter_vx,
+                d.conditions.shooter_vy, d.conditions.shooter_vz, d.conditions.wind_x, d.conditions.axis_pitch_deg);
+    std::cout << std::flush;
+  }
+  ShotResult r, twin;
+  try {
+    r = SimulateShot(rp.shot, mesh);
+    if (d.has_twin) twin = SimulateShot(TwinShot(rp.shot, r, rp.cfg.validation), mesh);
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch envelope replay: config error: " << e.what() << "\n";
+    return 2;
+  }
+  const bool same = r.verdict.outcome == d.truth && r.verdict.first_contact_time == d.first_contact_time &&
+                    (!d.has_twin || twin.verdict.outcome == d.twin_truth);
+  bool plotted = false;
+  if (!a.out.empty() && !WriteStaged("envelope replay", a.out, [&](const std::string& dir) {
+        WriteShot(dir, rp.shot, ToYaml(rp.shot), r);
+        if (!a.no_plots) plotted = RunPlotScript("plot_net.py", dir, "shot.png", true);
+      }))
+    return 2;
+  if (!a.quiet) {
+    std::printf("  truth: %s, first contact %.4f s (draws.csv: %s, %.4f s)\n", OutcomeName(r.verdict.outcome),
+                r.verdict.first_contact_time, OutcomeName(d.truth), d.first_contact_time);
+    if (d.has_twin)
+      std::printf("  twin (launch speed x (1 + %g), step x %g): %s (draws.csv: %s)\n",
+                  rp.cfg.validation.twin_speed_change, rp.cfg.validation.twin_step_factor,
+                  OutcomeName(twin.verdict.outcome), OutcomeName(d.twin_truth));
+    std::printf("  %s\n", same ? "the replay agrees with draws.csv"
+                                : "the replay DIFFERS from draws.csv (the code or a data file changed since)");
+    if (!a.out.empty())
+      std::printf("  outputs: %s/{config.resolved.yaml (the shot), corners.csv, target.csv, "
+                  "contacts.csv, verdict.json, stats.json, nodes.npz%s}\n",
+                  a.out.c_str(), plotted ? ", shot.png" : "");
+  }
+  return !r.net.status.ok() || !same ? 3 : 0;
 }
 
 }  // namespace netcatch::apps

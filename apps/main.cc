@@ -98,6 +98,14 @@ int main(int argc, char** argv) {
                       "output.decision_states: true (each folder scored and reported apart too)")
       ->expected(1, -1);
   cevalid->add_flag("--quiet", evalid.quiet, "print only errors");
+  netcatch::apps::EnvelopeReplayArgs erep;
+  auto* cerep = cenv->add_subcommand("replay", "rerun one draw of an `envelope validate --out` folder (exit 3 if "
+                                               "its verdict differs from draws.csv)");
+  cerep->add_option("folder", erep.folder, "the validate --out folder (config.resolved.yaml, draws.csv)")->required();
+  cerep->add_option("--draw", erep.draw, "the draw: its row (column draw) of draws.csv, from 0")->required();
+  cerep->add_option("--out", erep.out, "write the shot here as `netcatch shoot` does (and shot.png)");
+  cerep->add_flag("--quiet", erep.quiet, "print only errors");
+  cerep->add_flag("--no-plots", erep.no_plots, "do not draw shot.png");
 
   auto* cbench = app.add_subcommand("bench", "benchmarks (figures printed, never asserted)");
   cbench->require_subcommand(1);
@@ -196,6 +204,7 @@ int main(int argc, char** argv) {
     }
     if (cebuild->parsed()) return netcatch::apps::RunEnvelopeBuild(ebuild);
     if (cevalid->parsed()) return netcatch::apps::RunEnvelopeValidate(evalid);
+    if (cerep->parsed()) return netcatch::apps::RunEnvelopeReplay(erep);
     if (cbshoot->parsed()) return netcatch::apps::RunBenchShoot(bshoot);
     if (cbnet->parsed()) return netcatch::apps::RunBenchNet(bnet);
     if (crun->parsed()) return netcatch::apps::RunPursuitCommand(run);

@@ -16,6 +16,7 @@
 #include <random>
 #include <thread>
 
+#include "netcatch/core/output.h"
 #include "netcatch/core/rng.h"
 #include "netcatch/net/shoot.h"
 
@@ -96,6 +97,7 @@ nlohmann::json Judged(const VariantScore& s, const ValidationResult& r) {
 nlohmann::json ValidationResult::Summary() const {
   nlohmann::json j;
   j["draws"] = draws.size();
+  j["table_hash"] = table_hash;
   j["distribution"] = distribution;
   if (!loop_states.empty()) {
     j["coverage"] = coverage;
@@ -200,23 +202,17 @@ const std::vector<std::string>& DecisionPathColumns() {
   return c;
 }
 
-namespace {
+std::size_t NumericCsv::Col(const std::string& name, const std::string& path) const {
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end()) throw ConfigError(path, "(column " + name + " missing)", "the columns of " + what);
+  return static_cast<std::size_t>(it - header.begin());
+}
 
-// A numeric CSV (header line, then numbers) as columns by name; ConfigError naming the file.
-struct NumericCsv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  std::size_t Col(const std::string& name, const std::string& path) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw ConfigError(path, "(column " + name + " missing)", "the columns of a netcatch decision log");
-    return static_cast<std::size_t>(it - header.begin());
-  }
-};
-
-NumericCsv ReadNumericCsv(const std::string& path) {
+NumericCsv ReadNumericCsv(const std::string& path, const std::string& what) {
   std::ifstream in(path);
-  if (!in) throw ConfigError(path, "(missing)", "a decision log file (pursuit runs with output.decision_states: true)");
+  if (!in) throw ConfigError(path, "(missing)", what);
   NumericCsv c;
+  c.what = what;
   std::string line;
   if (!std::getline(in, line)) throw ConfigError(path, "(empty)", "a CSV header line");
   {
@@ -247,8 +243,6 @@ NumericCsv ReadNumericCsv(const std::string& path) {
   return c;
 }
 
-}  // namespace
-
 std::vector<LoopDecisionState> LoadLoopStates(const std::vector<std::string>& dirs, const std::string& table_hash,
                                               double window) {
   namespace fs = std::filesystem;
@@ -276,7 +270,8 @@ std::vector<LoopDecisionState> LoadLoopStates(const std::vector<std::string>& di
                         "the hash of the validated table, " + table_hash +
                             " (the run decided with another net or launch; rebuild or pass its table)");
     const std::string sp = (d / "decisions.csv").string(), pp = (d / "decision_paths.csv").string();
-    const NumericCsv st = ReadNumericCsv(sp), pa = ReadNumericCsv(pp);
+    const char* what = "a decision log file (pursuit runs with output.decision_states: true)";
+    const NumericCsv st = ReadNumericCsv(sp, what), pa = ReadNumericCsv(pp, what);
     // The target paths per trial (rows in time order per trial as the logger writes them).
     std::map<int, std::vector<TargetPathSample>> paths;
     {
@@ -361,6 +356,129 @@ ShootConfig LoopStateShot(const EnvelopeBuildConfig& net, const LoopDecisionStat
   c.target.angular_velocity = {0.0, 0.0, vxy2 > 1e-2 ? (s0.v.x() * s0.a.y() - s0.v.y() * s0.a.x()) / vxy2 : 0.0};
   c.target.path = st.path;
   return c;
+}
+
+ShootConfig DrawShot(const ValidationConfig& cfg, const EnvelopeTable& table, const ValidationDraw& d,
+                     const LoopDecisionState* loop) {
+  const ValidationParams& vp = cfg.validation;
+  const EnvelopeBuildConfig& tc = table.config();
+  ShootConfig s;
+  if (loop) {
+    s = LoopStateShot(tc, *loop);
+  } else {
+    static_cast<NetShotConfig&>(s) = tc;
+    s.launch = TableLaunch(tc, d.conditions);
+    s.net.wind = {d.conditions.wind_x, 0.0, 0.0};
+  }
+  s.duration = vp.window;
+  s.output.rate_hz = vp.output_rate_hz;
+  s.output.nodes = false;
+  s.contact = cfg.contact;
+  s.capture = cfg.capture;
+  s.capture.stop_at_verdict = true;
+  s.target.mesh = cfg.target_mesh;
+  s.target.motion = "kinematic";
+  if (!loop) {
+    const Eigen::Matrix3d R_WS = ShooterFrame(s.launch);
+    const Vector3d p_W = R_WS * d.p_S, v_W = R_WS * d.v_S;
+    s.target.position = {p_W.x(), p_W.y(), p_W.z()};
+    s.target.velocity = {v_W.x(), v_W.y(), v_W.z()};
+    s.target.yaw = d.yaw;
+  }
+  return s;
+}
+
+const std::vector<std::string>& DrawColumns() {
+  static const std::vector<std::string> c = {
+      "draw", "x_S", "y_S", "z_S", "vx_S", "vy_S", "vz_S", "yaw", "shooter_vx", "shooter_vy", "shooter_vz", "wind_x",
+      "axis_pitch_deg", "truth", "first_contact_time", "fire_static", "fire_tof_corners", "fire_tof",
+      "fire_tof_refit", "calibration", "twin_truth", "cross_time", "cross_radius", "late_cross_time", "late_gauge",
+      "source", "trial", "pursuer", "t_run", "path_end"};
+  return c;
+}
+
+void WriteDrawsCsv(const std::string& path, const ValidationResult& r) {
+  CsvWriter csv(path, DrawColumns());
+  double f_cal = 1;
+  for (const auto& s : r.variants)
+    if (s.name == "tof_refit") f_cal = s.capture_fraction;
+  std::size_t k_cal = 0;
+  for (std::size_t k = 0; k < r.fractions.size(); ++k)
+    if (r.fractions[k] == f_cal) k_cal = k;
+  for (std::size_t i = 0; i < r.draws.size(); ++i) {
+    const ValidationDraw& d = r.draws[i];
+    const LoopDecisionState* ls = d.loop_state >= 0 ? &r.loop_states[d.loop_state] : nullptr;
+    const LaunchConditions& c = d.conditions;
+    auto yes = [](bool b) { return b ? 1.0 : 0.0; };
+    csv.Row({static_cast<double>(i), d.p_S.x(), d.p_S.y(), d.p_S.z(), d.v_S.x(), d.v_S.y(), d.v_S.z(), d.yaw,
+             c.shooter_vx, c.shooter_vy, c.shooter_vz, c.wind_x, c.axis_pitch_deg, static_cast<double>(d.truth),
+             d.first_contact_time, yes(d.fire_static), yes(d.tof[0] >= 0), yes(d.tof_table >= 0),
+             yes(d.tof[k_cal] >= 0), yes(d.calibration), d.has_twin ? static_cast<double>(d.twin_truth) : NAN,
+             d.cross_time, d.cross_radius, d.late_cross_time, d.late_gauge, ls ? ls->source : NAN,
+             ls ? ls->trial : NAN, ls ? ls->pursuer : NAN, ls ? ls->t : NAN, ls ? ls->path_end : NAN});
+  }
+  csv.Close();
+}
+
+DrawReplay LoadDrawReplay(const std::string& dir, long index) {
+  namespace fs = std::filesystem;
+  DrawReplay rp;
+  const std::string cfg_path = (fs::path(dir) / "config.resolved.yaml").string();
+  if (!fs::is_regular_file(cfg_path))
+    throw ConfigError("FOLDER", dir, "a folder written by `netcatch envelope validate --out` (config.resolved.yaml, "
+                                     "draws.csv, summary.json)");
+  rp.cfg = LoadConfig<ValidationConfig>(cfg_path, {});
+  const ValidationParams& vp = rp.cfg.validation;
+  const std::string draws_path = (fs::path(dir) / "draws.csv").string();
+  const NumericCsv csv = ReadNumericCsv(draws_path, "draws.csv of `netcatch envelope validate --out`");
+  rp.draws = static_cast<long>(csv.rows.size());
+  if (index < 0 || index >= rp.draws)
+    throw ConfigError("--draw", std::to_string(index),
+                      rp.draws ? "a draw of " + draws_path + ": 0 to " + std::to_string(rp.draws - 1)
+                               : draws_path + " to hold a draw (it has none)");
+  auto col = [&](const char* n) { return csv.rows[static_cast<std::size_t>(index)][csv.Col(n, draws_path)]; };
+  if (col("draw") != static_cast<double>(index))
+    throw ConfigError(draws_path, "row " + std::to_string(index) + ": draw " + FormatValue(col("draw")),
+                      "the rows in draw order, column draw = the row's index");
+  try {
+    rp.table = EnvelopeTable::Load(ResolveDataPath(vp.table));
+  } catch (const ConfigError& e) {
+    throw ConfigError("validation.table", e.value(), e.expected());
+  }
+  {
+    std::ifstream in((fs::path(dir) / "summary.json").string());
+    nlohmann::json sum;
+    if (in) sum = nlohmann::json::parse(in, nullptr, false);
+    const std::string want = sum.is_object() ? sum.value("table_hash", "") : "";
+    if (!want.empty() && want != rp.table.hash())
+      throw ConfigError("validation.table", vp.table + " (hash " + rp.table.hash() + ")",
+                        "the table the draws were scored with, hash " + want + " (summary.json table_hash)");
+  }
+  ValidationDraw& d = rp.recorded;
+  d.p_S = Vector3d(col("x_S"), col("y_S"), col("z_S"));
+  d.v_S = Vector3d(col("vx_S"), col("vy_S"), col("vz_S"));
+  d.yaw = col("yaw");
+  d.conditions = {col("shooter_vx"), col("shooter_vy"), col("shooter_vz"), col("wind_x"), col("axis_pitch_deg")};
+  d.truth = static_cast<CaptureVerdict::Outcome>(static_cast<int>(col("truth")));
+  d.first_contact_time = col("first_contact_time");
+  d.has_twin = !std::isnan(col("twin_truth"));
+  if (d.has_twin) d.twin_truth = static_cast<CaptureVerdict::Outcome>(static_cast<int>(col("twin_truth")));
+  d.cross_time = col("cross_time");
+  d.cross_radius = col("cross_radius");
+  if (!std::isnan(col("source"))) {
+    // A loop state: found again among the run folders' logged states by source, trial, pursuer, t.
+    for (LoopDecisionState& st : LoadLoopStates(vp.from_runs, rp.table.hash(), std::min(vp.window, rp.table.times().back())))
+      if (st.source == col("source") && st.trial == col("trial") && st.pursuer == col("pursuer") && st.t == col("t_run")) {
+        rp.loop.push_back(std::move(st));
+        break;
+      }
+    if (rp.loop.empty())
+      throw ConfigError("validation.from_runs", FormatValue(vp.from_runs),
+                        "the run folders the draws came from, logging draw " + std::to_string(index) + "'s state");
+    d.loop_state = 0;
+  }
+  rp.shot = DrawShot(rp.cfg, rp.table, d, rp.loop.empty() ? nullptr : &rp.loop.front());
+  return rp;
 }
 
 NetCrossing CrossingAfterOpen(const CornerTrack& tr, const Vector3d& p0, const Vector3d& v, double t_lo,
@@ -607,35 +725,13 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
 
   // The truth shots.
   const TriangleMesh mesh = LoadTargetMesh(cfg.target_mesh, "target_mesh");
-  const EnvelopeBuildConfig& tc = table.config();
+  res.table_hash = table.hash();
   std::atomic<int> next{0}, done{0};
   std::mutex progress_mutex;
   auto worker = [&] {
     for (int i = next++; i < n_draws; i = next++) {
       ValidationDraw& d = res.draws[i];
-      ShootConfig s;
-      if (d.loop_state >= 0) {
-        s = LoopStateShot(tc, res.loop_states[d.loop_state]);
-      } else {
-        static_cast<NetShotConfig&>(s) = tc;
-        s.launch = TableLaunch(tc, d.conditions);
-        s.net.wind = {d.conditions.wind_x, 0.0, 0.0};
-      }
-      s.duration = vp.window;
-      s.output.rate_hz = vp.output_rate_hz;
-      s.output.nodes = false;
-      s.contact = cfg.contact;
-      s.capture = cfg.capture;
-      s.capture.stop_at_verdict = true;
-      s.target.mesh = cfg.target_mesh;
-      s.target.motion = "kinematic";
-      if (d.loop_state < 0) {
-        const Eigen::Matrix3d R_WS = ShooterFrame(s.launch);
-        const Vector3d p_W = R_WS * d.p_S, v_W = R_WS * d.v_S;
-        s.target.position = {p_W.x(), p_W.y(), p_W.z()};
-        s.target.velocity = {v_W.x(), v_W.y(), v_W.z()};
-        s.target.yaw = d.yaw;
-      }
+      const ShootConfig s = DrawShot(cfg, table, d, d.loop_state >= 0 ? &res.loop_states[d.loop_state] : nullptr);
       const ShotResult r = SimulateShot(s, mesh);
       d.status = r.net.status.name();
       d.truth = r.verdict.outcome;

@@ -85,4 +85,4 @@ add_test(NAME fuzz.cli
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 set_tests_properties(fuzz.cli PROPERTIES LABELS fuzz TIMEOUT 3600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 # Issue 14: `netcatch shoot --aim` and the capture maps of `netcatch shoot map`.
-netcatch_cli_tests(test_map_cli.py aim map_bad map_good warnings)
+netcatch_cli_tests(test_map_cli.py aim map_bad map_good warnings replay)

@@ -13,7 +13,11 @@ Run by ctest (test/cli/CMakeLists.txt), one ctest per group of functions test_<g
                    and 2 give byte-identical tables; perturbed twins are counted consistently and
                    reproducibly; the captured radius follows from the table
     cli.warnings   suspicious but legal input: corner masses slower than the knots, a target out of
-                   reach: one warning line on stderr, exit 0
+                   reach, auto-fire armed on the static test: one warning line on stderr, exit 0
+    cli.replay     `netcatch envelope replay DIR --draw N`: every draw of a small validation reruns to
+                   the verdict and first contact draws.csv recorded (its inputs are all in the row), the
+                   truth codes mean what the README says (verdict.json's words); bad --draw, a folder
+                   that is not a validation, another table: exit 2 naming it, nothing written
 
 By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_map_cli.py -q
 """
@@ -300,3 +304,80 @@ def test_warnings_static_fire_test_differs_from_the_headline(tmp_path):
     # pursuit_default already fires on time_of_flight.
     r = nc("run", *short, "--out", tmp_path / "default")
     assert r.returncode == 0 and warnings_of(r) == [], r.stderr
+
+
+# ----------------------------------------------------------------------------------------------
+# cli.replay
+TRUTH_WORDS = {0: "missed", 1: "grazed", 2: "captured"}  # README, "draws.csv"
+
+
+@pytest.fixture(scope="module")
+def validation(tmp_path_factory):
+    # The boundary draw puts most targets near the capture rim: seed 6's three are captured, grazed
+    # and captured (a contact shot costs ~40 free shots: a few draws only).
+    out = tmp_path_factory.mktemp("replay") / "val"
+    r = nc("envelope", "validate", "--set", "validation.draws=3", "--set", "validation.distribution=boundary",
+           "--set", "seed=6", "--set", "validation.bootstrap=0", "--quiet", "--out", out)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def test_replay_reruns_every_draw_to_its_recorded_verdict(validation, tmp_path):
+    _, rows = read_rows(validation / "draws.csv")
+    assert len(rows) == 3 and [int(float(r["draw"])) for r in rows] == list(range(3))
+    assert {r["truth"] for r in rows} == {"1", "2"}, "a graze and a capture to replay"
+    assert len({r["yaw"] for r in rows}) == 3, "every draw records its own heading"
+    for r in rows:
+        k = int(float(r["draw"]))
+        out = tmp_path / f"d{k}"
+        p = nc("envelope", "replay", validation, "--draw", k, "--no-plots", "--out", out)
+        assert p.returncode == 0 and "agrees with draws.csv" in p.stdout, p.stdout + p.stderr
+        v = json.loads((out / "verdict.json").read_text())
+        assert v["outcome"] == TRUTH_WORDS[int(float(r["truth"]))], (k, v["outcome"], r["truth"])
+        assert v["first_contact_time"] == float(r["first_contact_time"]), (k, v, r["first_contact_time"])
+
+
+def test_replay_finds_a_loop_state_in_its_run_folder(tmp_path):
+    # A --from-runs validation: the draw's target path comes from the run's decision log.
+    runs = tmp_path / "runs"
+    r = nc("batch", "paper_sim", "--trials", "1", "--quiet", "--out", runs, "--set", "duration=5", "--set",
+           'modes.commands=["0 search", "1 surround", "3 capture"]', "--set", "scorer.kind=envelope", "--set",
+           "output.decision_states=true", "--set", "fire.table=envelope/loop.json")
+    assert r.returncode == 0, r.stderr
+    val = tmp_path / "val"
+    r = nc("envelope", "validate", "--from-runs", runs, "--set", "validation.draws=2", "--set",
+           "validation.bootstrap=0", "--set", "validation.table=envelope/loop.json",
+           "--set", "validation.min_coverage=0", "--quiet", "--out", val)  # (a short trial's early states)
+    assert r.returncode == 0, r.stderr
+    _, rows = read_rows(val / "draws.csv")
+    assert len(rows) == 2 and all(r["source"] == "0" for r in rows), rows
+    for k in (0, 1):
+        p = nc("envelope", "replay", val, "--draw", k)
+        assert p.returncode == 0 and "a logged loop state" in p.stdout and "agrees with draws.csv" in p.stdout, \
+            p.stdout + p.stderr
+    # Without the run folder the state cannot be found: exit 2 naming validation.from_runs.
+    (runs / "decisions.csv").unlink()
+    p = nc("envelope", "replay", val, "--draw", "0")
+    assert p.returncode == 2 and "decisions.csv" in p.stderr, p.stderr
+
+
+def test_replay_bad_input_exits_2_naming_it(validation, tmp_path):
+    out = tmp_path / "o"
+    for draw in ("3", "-1"):
+        p = nc("envelope", "replay", validation, "--draw", draw, "--out", out)
+        assert p.returncode == 2 and "--draw" in p.stderr and "0 to 2" in p.stderr, p.stderr
+        assert not out.exists()
+    p = nc("envelope", "replay", tmp_path, "--draw", "0", "--out", out)
+    assert p.returncode == 2 and "FOLDER" in p.stderr and "config.resolved.yaml" in p.stderr, p.stderr
+    assert not out.exists()
+    # The table changed since (its hash in summary.json no longer matches).
+    other = tmp_path / "other"
+    other.mkdir()
+    for f in ("config.resolved.yaml", "draws.csv"):
+        (other / f).write_bytes((validation / f).read_bytes())
+    s = json.loads((validation / "summary.json").read_text())
+    s["table_hash"] = "0123456789abcdef"
+    (other / "summary.json").write_text(json.dumps(s))
+    p = nc("envelope", "replay", other, "--draw", "0", "--out", out)
+    assert p.returncode == 2 and "validation.table" in p.stderr and "0123456789abcdef" in p.stderr, p.stderr
+    assert not out.exists()

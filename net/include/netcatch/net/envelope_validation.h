@@ -270,6 +270,7 @@ struct ValidationResult {
   double goal_precision = 0.95, goal_recall = 0.90, floor_factor = 1.5;
   int truth_captured = 0, truth_grazed = 0, truth_missed = 0, failed = 0;
   double wall_seconds = 0;
+  std::string table_hash;             // the validated table's (summary.json: a replay checks it)
   nlohmann::json distribution;        // ValidationParams::DistributionJson() of the run
   SkillRequirement requirement;       // validation.skill_recall_lo / skill_mcc_lo
   nlohmann::json Summary() const;     // what summary.json holds
@@ -305,6 +306,48 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
 
 /// The perturbed twin of a truth shot `s` whose first run gave `first` (see the header comment).
 ShootConfig TwinShot(const ShootConfig& s, const ShotResult& first, const ValidationParams& vp);
+
+/// A numeric CSV (a header line, then numbers; "nan" allowed) as columns by name. ReadNumericCsv
+/// throws ConfigError naming the file: missing (expected: `what`), malformed, a row of another
+/// width; Col a missing column ("the columns of `what`").
+struct NumericCsv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::string what;
+  std::size_t Col(const std::string& name, const std::string& path) const;
+};
+NumericCsv ReadNumericCsv(const std::string& path, const std::string& what);
+
+/// The truth shot of draw `d` (ValidateEnvelope's and `netcatch envelope replay`'s): the full net
+/// of the table's config + contact at a kinematic target, to the verdict, within validation.window.
+/// A drawn state: the table's launch at d.conditions (muzzle at the origin, wind along x), the
+/// target at d.p_S, d.v_S (shooter frame) with heading d.yaw. A loop state: LoopStateShot(`loop`).
+ShootConfig DrawShot(const ValidationConfig& cfg, const EnvelopeTable& table, const ValidationDraw& d,
+                     const LoopDecisionState* loop);
+
+/// draws.csv of `netcatch envelope validate --out` (README "draws.csv"): one row per draw in draw
+/// order, every input of its truth shot (draw, position, velocity, yaw, launch conditions; loop
+/// states: source folder, trial, pursuer, t_run) and its outcomes. Codes: truth / twin_truth
+/// 0 missed, 1 grazed, 2 captured (CaptureVerdict::Outcome; twin_truth nan without a twin);
+/// fire_* and calibration 1 yes, 0 no; first_contact_time -1 without contact.
+const std::vector<std::string>& DrawColumns();
+void WriteDrawsCsv(const std::string& path, const ValidationResult& r);
+
+/// One draw of a validation folder set up again (`netcatch envelope replay DIR --draw N`): `dir`'s
+/// config.resolved.yaml and draws.csv row `index` (the column `draw`), the table of
+/// validation.table (its hash checked against summary.json's table_hash), for a loop state the
+/// decision logs of validation.from_runs. `recorded` holds what draws.csv says (inputs, truth,
+/// twin_truth, first contact); `shot` is DrawShot of it. Throws ConfigError: `--draw` for an index
+/// not in draws.csv, the file or key for anything else.
+struct DrawReplay {
+  ValidationConfig cfg;
+  EnvelopeTable table;
+  ValidationDraw recorded;
+  std::vector<LoopDecisionState> loop;  // the loop state (one) or empty
+  ShootConfig shot;
+  long draws = 0;                       // rows in draws.csv
+};
+DrawReplay LoadDrawReplay(const std::string& dir, long index);
 
 /// Resolves a data-folder-relative path (absolute or existing paths as given).
 std::string ResolveDataPath(const std::string& p);
