@@ -110,23 +110,28 @@ bool WriteStaged(const char* cmd, const std::string& out, F&& write) {
 }
 
 /// Runs apps/<script> <out_dir> when python3 with numpy + matplotlib is available (the picture
-/// is optional: says so and carries on otherwise). Returns true when the script succeeded. The
-/// message names shown_dir (the final --out folder while out_dir is its temporary stand-in).
+/// is optional: says so and carries on otherwise). Returns the line to print, "  <label>: ...":
+/// the picture under shown_dir (the final --out folder while out_dir is its temporary stand-in) or
+/// why there is none; *ok is set when the script succeeded.
+inline std::string PlotScriptLine(const std::string& script, const std::string& out_dir, const std::string& picture,
+                                  const std::string& shown_dir, const std::string& label, bool* ok) {
+  *ok = false;
+  const std::filesystem::path path = std::filesystem::path(NETCATCH_APPS_DIR) / script;
+  if (!std::filesystem::exists(path)) return "  " + label + ": skipped (" + path.string() + " not found)\n";
+  if (std::system("python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0)
+    return "  " + label + ": skipped (python3 with numpy + matplotlib not available)\n";
+  const std::string cmd = "python3 '" + path.string() + "' '" + out_dir + "' >/dev/null";
+  *ok = std::system(cmd.c_str()) == 0;
+  const std::string shown = shown_dir.empty() ? out_dir : shown_dir;
+  return *ok ? "  " + label + ": " + shown + "/" + picture + "\n" : "  " + label + ": " + script + " failed\n";
+}
+
+/// PlotScriptLine printed at once as "  picture: ..." (unless quiet); true when the script succeeded.
 inline bool RunPlotScript(const std::string& script, const std::string& out_dir, const std::string& picture,
                           bool quiet, const std::string& shown_dir = "") {
-  const std::filesystem::path path = std::filesystem::path(NETCATCH_APPS_DIR) / script;
-  if (!std::filesystem::exists(path)) {
-    if (!quiet) std::cout << "  picture: skipped (" << path.string() << " not found)\n";
-    return false;
-  }
-  if (std::system("python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0) {
-    if (!quiet) std::cout << "  picture: skipped (python3 with numpy + matplotlib not available)\n";
-    return false;
-  }
-  const std::string cmd = "python3 '" + path.string() + "' '" + out_dir + "' >/dev/null";
-  const bool ok = std::system(cmd.c_str()) == 0;
-  const std::string shown = shown_dir.empty() ? out_dir : shown_dir;
-  if (!quiet) std::cout << (ok ? "  picture: " + shown + "/" + picture + "\n" : "  picture: " + script + " failed\n");
+  bool ok = false;
+  const std::string line = PlotScriptLine(script, out_dir, picture, shown_dir, "picture", &ok);
+  if (!quiet) std::cout << line;
   return ok;
 }
 

@@ -16,6 +16,7 @@ import pathlib
 import sys
 
 import numpy as np
+from plot_common import pyplot
 
 COLOURS = {"captured": "#2a9d4b", "grazed": "#f4a261", "missed": "#bbbbbb"}
 
@@ -29,16 +30,11 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out_dir", type=pathlib.Path)
     a = ap.parse_args()
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        from matplotlib.lines import Line2D
-        from matplotlib.patches import Circle
-    except ImportError:
-        print("plot_map: matplotlib is not installed (pip install matplotlib)", file=sys.stderr)
+    plt = pyplot("plot_map")
+    if plt is None:
         return 2
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle
     cells = read(a.out_dir / "map.csv")
     ranges = read(a.out_dir / "ranges.csv")
     for rg in ranges:

@@ -19,6 +19,7 @@ import pathlib
 import sys
 
 import numpy as np
+from plot_common import pyplot
 
 
 def mesh_vertices(out_dir: pathlib.Path):
@@ -58,15 +59,10 @@ def main() -> int:
     if not npz.is_file():
         print(f"plot_net: {npz} not found (run with output.nodes: true)", file=sys.stderr)
         return 2
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        from matplotlib.collections import LineCollection
-    except ImportError:
-        print("plot_net: matplotlib is not installed (pip install matplotlib)", file=sys.stderr)
+    plt = pyplot("plot_net")
+    if plt is None:
         return 2
+    from matplotlib.collections import LineCollection
     d = np.load(npz)
     t, pos, threads = d["t"], d["positions"], d["threads"]
     n = pos.shape[1]

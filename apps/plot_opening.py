@@ -17,6 +17,7 @@ import pathlib
 import sys
 
 import numpy as np
+from plot_common import pyplot
 
 
 def read_opening(path):
@@ -55,14 +56,10 @@ def main() -> int:
     except ValueError:
         print(f"plot_opening: --times {a.times!r} must be comma-separated numbers (s)", file=sys.stderr)
         return 2
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        from matplotlib.collections import LineCollection
-    except ImportError:
-        print("plot_opening: matplotlib is not installed (pip install matplotlib)", file=sys.stderr)
+    plt = pyplot("plot_opening")
+    if plt is None:
         return 2
+    from matplotlib.collections import LineCollection
 
     runs = [read_opening(d / "opening.csv") for d in a.out_dirs]
     npz = a.out_dirs[0] / "nodes.npz"

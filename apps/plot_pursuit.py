@@ -14,19 +14,17 @@ import json
 import os
 import sys
 
+import numpy as np
+from plot_common import pyplot
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out_dir")
     ap.add_argument("--png", default=None, help="output file (default OUT_DIR/fig5.png)")
     args = ap.parse_args()
-    try:
-        import numpy as np
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("plot_pursuit: numpy and matplotlib are needed (pip install numpy matplotlib)", file=sys.stderr)
+    plt = pyplot("plot_pursuit")
+    if plt is None:
         return 1
 
     def table(name):

@@ -13,6 +13,7 @@ import pathlib
 import sys
 
 import numpy as np
+from plot_common import pyplot
 
 
 def main() -> int:
@@ -24,12 +25,8 @@ def main() -> int:
         if not p.is_file():
             print(f"plot_vision: {p} not found (run netcatch vision eval --out {a.out_dir})", file=sys.stderr)
             return 2
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("plot_vision: matplotlib is not installed (pip install matplotlib)", file=sys.stderr)
+    plt = pyplot("plot_vision")
+    if plt is None:
         return 2
     summary = json.loads(summary_path.read_text())
     frames = np.genfromtxt(frames_path, delimiter=",", names=True)

@@ -18,10 +18,6 @@
 #include "netcatch/pursuit/decision_log.h"
 #include "netcatch/pursuit/runner.h"
 
-#ifndef NETCATCH_APPS_DIR
-#define NETCATCH_APPS_DIR "apps"
-#endif
-
 namespace netcatch::apps {
 namespace fs = std::filesystem;
 using namespace netcatch::pursuit;
@@ -38,24 +34,6 @@ LoadedScenario Load(const std::string& scenario, const std::vector<std::string>&
 }
 
 bool CheckOut(const std::string& out, const char* cmd) { return CheckOutFolder(cmd, out); }
-
-std::string PlotScript() {
-  const fs::path src = fs::path(NETCATCH_APPS_DIR) / "plot_pursuit.py";
-  return fs::exists(src) ? src.string() : std::string();
-}
-
-// Runs apps/plot_pursuit.py on folder `out` when python3 with matplotlib is available; returns the
-// line to print: the picture (under `shown`, the final --out folder, `out` being its temporary
-// stand-in), or why there is none.
-std::string MakePlots(const std::string& out, const std::string& shown) {
-  const std::string script = PlotScript();
-  if (script.empty()) return "  plots: skipped (apps/plot_pursuit.py not found)\n";
-  if (std::system("python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0)
-    return "  plots: skipped (python3 with numpy + matplotlib not available)\n";
-  const std::string cmd = "python3 '" + script + "' '" + out + "' >/dev/null";
-  const int rc = std::system(cmd.c_str());
-  return rc == 0 ? "  plots: " + shown + "/fig5.png\n" : "  plots: plot_pursuit.py failed\n";
-}
 
 }  // namespace
 
@@ -96,7 +74,8 @@ int RunPursuitCommand(const RunCommandArgs& a) {
   std::string plot_line;
   if (!WriteStaged("run", out, [&](const std::string& dir) {
         WritePursuitRun(dir, cfg, r);
-        if (plots) plot_line = MakePlots(dir, out);
+        bool ok = false;  // (the line is printed after the summary)
+        if (plots) plot_line = PlotScriptLine("plot_pursuit.py", dir, "fig5.png", out, "plots", &ok);
       }))
     return 2;
   if (!a.quiet) {
@@ -162,16 +141,12 @@ int RunBatchCommand(const BatchCommandArgs& a) {
                 100 * b.capture_rate, 100 * b.ci_low, 100 * b.ci_high, b.scorer.c_str(),
                 b.scorer == "envelope" ? " (the envelope's opinion, not the full-net physics)" : "");
     {
-      auto share = [&](const char* name, int k) {
-        double lo = 0, hi = 1;
-        WilsonInterval(k, b.valid, 1.959963984540054, lo, hi);
-        std::printf("%s %d (%.0f-%.0f %%)", name, k, 100 * lo, 100 * hi);
-      };
+      const nlohmann::json o = BatchJson(b)["outcomes"];  // the counts and intervals summary.json holds
       std::printf("  outcomes of the %d completed trials (95 %% Wilson CI): ", b.valid);
-      share("captured", b.captures);
-      share(", grazed", b.grazed);
-      share(", missed", b.missed);
-      share(", no shot scored", b.not_scored);
+      for (const auto& [key, label] : {std::pair<const char*, const char*>{"captured", "captured"}, {"grazed", ", grazed"},
+                                       {"missed", ", missed"}, {"none", ", no shot scored"}})
+        std::printf("%s %d (%.0f-%.0f %%)", label, o[key]["count"].get<int>(), 100 * o[key]["ci"][0].get<double>(),
+                    100 * o[key]["ci"][1].get<double>());
       std::printf("\n");
     }
     if (b.mean_time_to_capture >= 0) std::printf("  mean time to capture %.2f s", b.mean_time_to_capture);

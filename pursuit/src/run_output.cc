@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "netcatch/core/output.h"
+#include "netcatch/core/skill.h"
 #include "netcatch/pursuit/decision_log.h"
 #include "netcatch/pursuit/runner.h"
 
@@ -116,19 +117,6 @@ void WritePursuitRun(const std::string& dir, const PursuitScenario& cfg, const P
                                            {"real_time_factor", r.wall_seconds > 0 ? r.sim_seconds / r.wall_seconds : 0}});
 }
 
-void WilsonInterval(int k, int n, double z, double& lo, double& hi) {
-  if (n <= 0) {
-    lo = 0;
-    hi = 1;
-    return;
-  }
-  const double p = double(k) / n, z2 = z * z;
-  const double den = 1 + z2 / n, centre = (p + z2 / (2 * n)) / den;
-  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n)) / den;
-  lo = std::max(0.0, centre - half);
-  hi = std::min(1.0, centre + half);
-}
-
 BatchRow ToBatchRow(const PursuitResult& r) {
   BatchRow row;
   row.seed = r.seed;
@@ -232,7 +220,9 @@ BatchResult RunBatch(const PursuitScenario& cfg, int trials, int jobs, const std
     b.not_scored += r.verdict == "none";
   }
   b.capture_rate = b.valid ? double(b.captures) / b.valid : 0;
-  WilsonInterval(b.captures, b.valid, 1.959963984540054, b.ci_low, b.ci_high);
+  const Interval ci = WilsonScore(b.captures, b.valid);
+  b.ci_low = ci.lo;
+  b.ci_high = ci.hi;
   b.mean_time_to_capture = b.captures ? tsum / b.captures : -1;
   b.mean_shots = b.valid ? shots / b.valid : 0;
   b.scorer = cfg.scorer.kind;
@@ -260,11 +250,10 @@ nlohmann::json BatchJson(const BatchResult& b) {
     nlohmann::json o;
     for (const auto& [name, k] : {std::pair<const char*, int>{"captured", b.captures}, {"grazed", b.grazed},
                                   {"missed", b.missed}, {"none", b.not_scored}}) {
-      double lo = 0, hi = 1;
-      WilsonInterval(k, b.valid, 1.959963984540054, lo, hi);
+      const Interval ci = WilsonScore(k, b.valid);
       o[name] = {{"count", k},
                  {"share", b.valid ? nlohmann::json(double(k) / b.valid) : nlohmann::json(nullptr)},
-                 {"ci", {lo, hi}}};
+                 {"ci", {ci.lo, ci.hi}}};
     }
     o["note"] = "each completed trial's best verdict (captured > grazed > missed; none: no shot scored); "
                 "share of the completed trials with its 95 % Wilson score interval";
@@ -273,13 +262,12 @@ nlohmann::json BatchJson(const BatchResult& b) {
   j["mean_time_to_capture"] = NumberOrNull(b.mean_time_to_capture >= 0 ? b.mean_time_to_capture : NAN);
   j["mean_shots_fired"] = b.mean_shots;
   {
-    double lo = 0, hi = 1;
-    WilsonInterval(b.shots_captured, b.shots_scored, 1.959963984540054, lo, hi);
+    const Interval ci = WilsonScore(b.shots_captured, b.shots_scored);
     j["shots"] = {{"scored", b.shots_scored},
                   {"captured", b.shots_captured},
                   {"capture_share", b.shots_scored ? nlohmann::json(double(b.shots_captured) / b.shots_scored)
                                                    : nlohmann::json(nullptr)},
-                  {"capture_share_ci", {lo, hi}},
+                  {"capture_share_ci", {ci.lo, ci.hi}},
                   {"note", "fired shots of the completed trials, captured by the scorer's verdict"}};
   }
   nlohmann::json rows = nlohmann::json::array();

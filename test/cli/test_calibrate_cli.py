@@ -18,27 +18,15 @@ By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_calibr
 
 import csv
 import json
-import os
-import subprocess
-from pathlib import Path
 
 import pytest
 import yaml
 
-REPO = Path(__file__).resolve().parents[2]
+from cli_common import REPO, nc
+
 EXAMPLE = REPO / "data" / "calibration" / "measured_example.yaml"
 
-
-def netcatch_bin():
-    b = os.environ.get("NETCATCH_BIN")
-    if not b or not Path(b).is_file():
-        pytest.fail("NETCATCH_BIN must name the built netcatch program (e.g. build/apps/netcatch)")
-    return b
-
-
-def run(*args, timeout=600):
-    return subprocess.run([netcatch_bin(), *map(str, args)], capture_output=True, text=True,
-                          stdin=subprocess.DEVNULL, timeout=timeout)
+run = nc  # `netcatch ARGS...`
 
 
 def example():

@@ -25,12 +25,11 @@ By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_map_cl
 import csv
 import json
 import math
-import os
-import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
+
+from cli_common import nc
 
 MAP_COLS = ["range_m", "offset_m", "height_m", "x_m", "y_m", "z_m", "x0_m", "y0_m", "z0_m", "t_arrival_s",
             "outcome", "first_contact_s", "contact_held", "enclosure_depth_m", "contact_time_s", "twins",
@@ -38,18 +37,6 @@ MAP_COLS = ["range_m", "offset_m", "height_m", "x_m", "y_m", "z_m", "x0_m", "y0_
 RANGE_COLS = ["range_m", "t_arrival_s", "aim_x_m", "aim_y_m", "aim_z_m", "aim_lateral_m", "aim_drop_m", "points",
               "captured", "grazed", "missed", "flips", "captured_radius_m", "radius_is_lower_bound",
               "nearest_uncaptured_m", "farthest_captured_m"]
-
-
-def netcatch_bin():
-    b = os.environ.get("NETCATCH_BIN")
-    if not b or not Path(b).is_file():
-        pytest.fail("NETCATCH_BIN must name the built netcatch program (e.g. build/apps/netcatch)")
-    return b
-
-
-def nc(*args, timeout=600):
-    return subprocess.run([netcatch_bin(), *map(str, args)], capture_output=True, text=True,
-                          stdin=subprocess.DEVNULL, timeout=timeout)
 
 
 def read_rows(path):

@@ -13,26 +13,10 @@ By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_robust
 
 import csv
 import json
-import os
-import subprocess
-from pathlib import Path
 
 import pytest
 
-HERE = Path(__file__).resolve().parent
-REPO = HERE.parent.parent
-
-
-def netcatch_bin():
-    b = os.environ.get("NETCATCH_BIN")
-    if not b or not Path(b).is_file():
-        pytest.fail("NETCATCH_BIN must name the built netcatch program (e.g. build/apps/netcatch)")
-    return b
-
-
-def nc(*args, timeout=600, cwd=None):
-    return subprocess.run([netcatch_bin(), *map(str, args)], capture_output=True, text=True,
-                          stdin=subprocess.DEVNULL, timeout=timeout, cwd=cwd)
+from cli_common import REPO, nc
 
 
 def sets(*pairs):

@@ -522,15 +522,5 @@ TEST(Scenario, ResolvedConfigRoundTripsAndListsAreChecked) {
   }
 }
 
-TEST(Batch, WilsonInterval) {
-  double lo, hi;
-  WilsonInterval(11, 17, 1.959963984540054, lo, hi);  // the paper's 11 / 17
-  EXPECT_NEAR(lo, 0.41300, 1e-5);  // independent Python evaluation of the Wilson formula
-  EXPECT_NEAR(hi, 0.82690, 1e-5);
-  WilsonInterval(0, 10, 1.96, lo, hi);
-  EXPECT_EQ(lo, 0.0);
-  EXPECT_NEAR(hi, 0.2775, 5e-4);
-}
-
 }  // namespace
 }  // namespace netcatch::pursuit

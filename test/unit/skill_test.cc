@@ -37,6 +37,10 @@ TEST(Skill, WilsonIntervalMatchesTheClosedForm) {
   EXPECT_NEAR(w.hi, c + h, 1e-15);
   EXPECT_NEAR(w.lo, 0.4902, 1e-4);  // tabulated (Brown, Cai & DasGupta 2001 style)
   EXPECT_NEAR(w.hi, 0.9433, 1e-4);
+  // The paper's 11 of 17 (independent Python evaluation of the formula; the batch's interval).
+  EXPECT_NEAR(WilsonScore(11, 17).lo, 0.41300, 1e-5);
+  EXPECT_NEAR(WilsonScore(11, 17).hi, 0.82690, 1e-5);
+  EXPECT_NEAR(WilsonScore(0, 10, 1.96).hi, 0.2775, 5e-4);
   // 0 of n: lower bound 0; n of n: upper bound 1.
   EXPECT_EQ(WilsonScore(0, 20).lo, 0.0);
   EXPECT_EQ(WilsonScore(20, 20).hi, 1.0);

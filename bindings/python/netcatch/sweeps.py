@@ -67,7 +67,7 @@ import numpy as np
 
 from . import _core
 
-Z95 = 1.959963984540054  # two-sided 95 % normal quantile (the C++ WilsonInterval's z)
+Z95 = 1.959963984540054  # two-sided 95 % normal quantile (the C++ WilsonScore's z)
 
 # Columns of the per-trial table after the point index and the grid keys (see TRIAL_UNITS).
 TRIAL_COLUMNS = ["trial", "seed", "status", "message", "verdict", "t_capture", "t_first_fire", "shots_fired",
@@ -95,15 +95,15 @@ def _config_error(key: str, value: Any, expected: str) -> Exception:
 
 
 def wilson(k: int, n: int, z: float = Z95):
-    """Wilson score interval (lo, hi) of k successes in n trials; (0, 1) when n = 0 (the C++
-    WilsonInterval of pursuit/src/run_output.cc)."""
+    """Wilson score interval (lo, hi) of k successes in n trials; (0, 1) when n = 0; exactly 0 (1)
+    at k = 0 (k = n) (the C++ WilsonScore of core/skill.h, which netcatch batch uses)."""
     if n <= 0:
         return 0.0, 1.0
     p, z2 = k / n, z * z
     den = 1 + z2 / n
     centre = (p + z2 / (2 * n)) / den
     half = z * math.sqrt(p * (1 - p) / n + z2 / (4.0 * n * n)) / den
-    return max(0.0, centre - half), min(1.0, centre + half)
+    return (0.0 if k <= 0 else max(0.0, centre - half)), (1.0 if k >= n else min(1.0, centre + half))
 
 
 # ---------------------------------------------------------------------------------------------

@@ -128,8 +128,6 @@ struct BatchResult {
 /// The batch row of one trial's result (status, verdict, times, shots, mean estimate error over the
 /// pursuers with one); trial and seed are the caller's.
 BatchRow ToBatchRow(const PursuitResult& r);
-/// Wilson score interval of k successes in n trials (z = 1.96 for 95 %).
-void WilsonInterval(int k, int n, double z, double& lo, double& hi);
 /// envelope: the one BuildEnvelope(cfg.fire, cfg.gun) gives, built once by the caller and shared by
 /// several batches (netcatch.sweep keeps one per worker process); null: built here.
 BatchResult RunBatch(const PursuitScenario& cfg, int trials, int jobs, const std::string& scenario_dir,
