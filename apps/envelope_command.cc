@@ -167,49 +167,7 @@ int RunEnvelopeValidate(const EnvelopeValidateArgs& a) {
   }
   // The outputs, the picture included, go to a temporary folder moved to --out whole.
   if (!a.out.empty() && !WriteStaged("envelope validate", a.out, [&](const std::string& dir) {
-    WriteText((fs::path(dir) / "config.resolved.yaml").string(), ToYaml(cfg));
-    WriteJson((fs::path(dir) / "summary.json").string(), r.Summary());
-    std::vector<std::string> cols = {"x_S", "y_S", "z_S", "vx_S", "vy_S", "vz_S", "shooter_vx", "shooter_vy",
-                                     "shooter_vz", "wind_x", "truth", "first_contact_time", "fire_static",
-                                     "fire_tof_corners", "fire_tof", "fire_tof_refit", "calibration", "twin_truth",
-                                     "cross_time", "cross_radius", "late_cross_time", "late_gauge", "source",
-                                     "trial", "pursuer", "t_run", "axis_pitch_deg", "path_end"};
-    {  // (scoped: the files are complete before the picture reads them)
-    CsvWriter csv((fs::path(dir) / "draws.csv").string(), cols);
-    double f_cal = 1;
-    for (const auto& s : r.variants)
-      if (s.name == "tof_refit") f_cal = s.capture_fraction;
-    std::size_t k_cal = 0;
-    for (std::size_t k = 0; k < r.fractions.size(); ++k)
-      if (r.fractions[k] == f_cal) k_cal = k;
-    for (const auto& d : r.draws) {
-      const LoopDecisionState* ls = d.loop_state >= 0 ? &r.loop_states[d.loop_state] : nullptr;
-      csv.Row({d.p_S.x(), d.p_S.y(), d.p_S.z(), d.v_S.x(), d.v_S.y(), d.v_S.z(), d.conditions.shooter_vx,
-               d.conditions.shooter_vy, d.conditions.shooter_vz, d.conditions.wind_x, static_cast<double>(d.truth),
-               d.first_contact_time, d.fire_static ? 1.0 : 0.0, d.tof[0] >= 0 ? 1.0 : 0.0,
-               d.tof_table >= 0 ? 1.0 : 0.0, d.tof[k_cal] >= 0 ? 1.0 : 0.0, d.calibration ? 1.0 : 0.0,
-               d.has_twin ? static_cast<double>(d.twin_truth) : NAN, d.cross_time, d.cross_radius, d.late_cross_time,
-               d.late_gauge, ls ? ls->source : NAN, ls ? ls->trial : NAN, ls ? ls->pursuer : NAN, ls ? ls->t : NAN,
-               ls ? ls->axis_pitch_deg : NAN, ls ? ls->path_end : NAN});
-    }
-    csv.Close();
-    }
-    // The envelope at the grid's centre conditions, for the picture: corner tracks in S.
-    const auto& ax = table.axes();
-    const LaunchConditions mid{0.5 * (ax[0].front() + ax[0].back()), 0.5 * (ax[1].front() + ax[1].back()),
-                               0.5 * (ax[2].front() + ax[2].back()), 0.5 * (ax[3].front() + ax[3].back()),
-                               0.5 * (ax[4].front() + ax[4].back())};
-    const CornerTrack tr = table.TrackAt(mid);
-    {
-    CsvWriter ct((fs::path(dir) / "corners_S.csv").string(),
-                 {"t", "c0_x", "c0_y", "c0_z", "c1_x", "c1_y", "c1_z", "c2_x", "c2_y", "c2_z", "c3_x", "c3_y", "c3_z"});
-    for (std::size_t k = 0; k < tr.t.size(); ++k) {
-      std::vector<double> row = {tr.t[k]};
-      for (const auto& p : tr.c[k]) row.insert(row.end(), {p.x(), p.y(), p.z()});
-      ct.Row(row);
-    }
-    ct.Close();
-    }
+    WriteValidationFiles(dir, cfg, table, r);
     RunPlotScript("plot_envelope.py", dir, "envelope.png", a.quiet, a.out);
   }))
     return 2;

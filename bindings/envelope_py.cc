@@ -3,14 +3,24 @@
 //   t.static(p_S, shooter_vx=0, ...)            -> bool   the paper's test (inside A, outside B)
 //   t.time_of_flight(p_S, v_S, ..., capture_fraction=None) -> float crossing time, < 0: hold
 //   t.track(shooter_vx=0, ...)                  -> (T, 4, 3) corner positions in S; t.times
-//   netcatch.envelope_build(config=None, overrides=None, out=None) -> EnvelopeTable
-//   netcatch.envelope_validate(config=None, overrides=None) -> dict (summary.json's content)
+//   t.write(path)                               the table file (byte-identical to `netcatch envelope build`'s)
+// The build and the validation as plans whose pieces can run on other processes (netcatch.envelopes
+// runs them on Dask; netcatch.envelope_build / envelope_validate are its functions):
+//   b = EnvelopeBuildPlan(config=None, overrides=None)   b.num_nodes; b.node(i) -> the node's data
+//       (a tuple of floats and float64 arrays, picklable); b.assemble([node 0, ...]) -> EnvelopeTable;
+//       b.build() -> EnvelopeTable (EnvelopeTable::Build in this process, as the CLI)
+//   v = ValidationPlan(config=None, overrides=None)      the draws prepared (PrepareValidation);
+//       v.num_draws; v.shoot(first, count) -> [outcome of each draw] (picklable tuples);
+//       v.finish([outcome of every draw], wall_seconds) -> summary dict (ScoreValidation);
+//       v.validate() -> summary dict (ValidateEnvelope in validation.jobs threads, as the CLI);
+//       v.write(dir) -> the CLI's files (draws.csv, summary.json, corners_S.csv, config.resolved.yaml)
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include "netcatch/net/envelope_validation.h"
+#include "netcatch/net/shoot.h"
 #include "py_config.h"
 
 namespace netcatch::py_bindings {
@@ -24,6 +34,78 @@ C LoadPy(const py::object& config, const py::object& overrides, const char* fall
   YAML::Node root = LoadConfigRoot(config, fallback);
   ApplyPythonOverrides(root, overrides, py::kwargs());
   return ReadConfig<C>(root);
+}
+
+py::array_t<double> Array(const double* x, std::size_t n) {
+  py::array_t<double> a(static_cast<py::ssize_t>(n));
+  std::copy(x, x + n, a.mutable_data());
+  return a;
+}
+std::vector<double> Vector(const py::handle& h) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
+  if (!a || a.ndim() != 1) throw py::type_error("expected a 1-d array of floats");
+  return {a.data(), a.data() + a.size()};
+}
+
+struct BuildPlan {
+  EnvelopeBuildConfig cfg;
+};
+
+// Node data <-> a picklable tuple (corners, rim, t_open, t_close, support_A, support_B).
+py::tuple NodeTuple(const EnvelopeTable::Node& n) {
+  return py::make_tuple(Array(n.corners.data(), n.corners.size()), Array(n.rim.data(), n.rim.size()), n.t_open,
+                        n.t_close, Array(n.support_A.data(), n.support_A.size()),
+                        Array(n.support_B.data(), n.support_B.size()));
+}
+EnvelopeTable::Node NodeFrom(const py::handle& h) {
+  const auto t = py::reinterpret_borrow<py::tuple>(h);
+  if (t.size() != 6) throw py::value_error("an envelope node is a tuple of 6 (EnvelopeBuildPlan.node's)");
+  EnvelopeTable::Node n;
+  n.corners = Vector(t[0]);
+  n.rim = Vector(t[1]);
+  n.t_open = t[2].cast<double>();
+  n.t_close = t[3].cast<double>();
+  const std::vector<double> a = Vector(t[4]), b = Vector(t[5]);
+  if (a.size() != n.support_A.size() || b.size() != n.support_B.size())
+    throw py::value_error("an envelope node's supports hold 26 values each");
+  std::copy(a.begin(), a.end(), n.support_A.begin());
+  std::copy(b.begin(), b.end(), n.support_B.begin());
+  return n;
+}
+
+struct ValidationPlan {
+  ValidationConfig cfg;
+  EnvelopeTable table;
+  TriangleMesh mesh;
+  ValidationResult res;  // prepared; shot and scored by finish() / validate()
+  bool scored = false;
+};
+
+// A draw's outcome (the fields ShootValidationDraw fills) <-> a picklable tuple.
+py::tuple OutcomeTuple(const ValidationDraw& d) {
+  return py::make_tuple(d.status, static_cast<int>(d.truth), d.first_contact_time, d.has_twin, d.twin_status,
+                        static_cast<int>(d.twin_truth), d.fire_static, Array(d.tof.data(), d.tof.size()), d.tof_table,
+                        Array(d.rim.data(), d.rim.size()), d.late_cross_time, d.late_gauge);
+}
+void SetOutcome(const py::handle& h, ValidationDraw& d) {
+  const auto t = py::reinterpret_borrow<py::tuple>(h);
+  if (t.size() != 12) throw py::value_error("a draw's outcome is a tuple of 12 (ValidationPlan.shoot's)");
+  d.status = t[0].cast<std::string>();
+  d.truth = static_cast<CaptureVerdict::Outcome>(t[1].cast<int>());
+  d.first_contact_time = t[2].cast<double>();
+  d.has_twin = t[3].cast<bool>();
+  d.twin_status = t[4].cast<std::string>();
+  d.twin_truth = static_cast<CaptureVerdict::Outcome>(t[5].cast<int>());
+  d.fire_static = t[6].cast<bool>();
+  d.tof = Vector(t[7]);
+  d.tof_table = t[8].cast<double>();
+  d.rim = Vector(t[9]);
+  d.late_cross_time = t[10].cast<double>();
+  d.late_gauge = t[11].cast<double>();
+}
+
+void RequireScored(const ValidationPlan& v) {
+  if (!v.scored) throw std::logic_error("ValidationPlan: call finish() or validate() first");
 }
 }  // namespace
 
@@ -60,6 +142,8 @@ void BindEnvelope(py::module_& m) {
            },
            py::arg("shooter_vx") = 0.0, py::arg("shooter_vy") = 0.0, py::arg("shooter_vz") = 0.0,
            py::arg("wind_x") = 0.0, "Interpolated corner positions (T, 4, 3) in the shooter frame, m.")
+      .def("write", [](const EnvelopeTable& t, const std::string& path) { t.Write(path); }, py::arg("path"),
+           "Writes the table file (the bytes `netcatch envelope build` writes).")
       .def_property_readonly("times", [](const EnvelopeTable& t) { return t.times(); })
       .def_property_readonly("hash", &EnvelopeTable::hash)
       .def_property_readonly("num_nodes", &EnvelopeTable::num_nodes)
@@ -70,34 +154,102 @@ void BindEnvelope(py::module_& m) {
         return d;
       });
 
-  m.def(
-      "envelope_build",
-      [](const py::object& config, const py::object& overrides, const py::object& out) {
-        const auto cfg = LoadPy<EnvelopeBuildConfig>(config, overrides, "scenarios/envelope_default.yaml");
-        EnvelopeTable t;
-        {
-          py::gil_scoped_release release;
-          t = EnvelopeTable::Build(cfg);
-        }
-        if (!out.is_none()) t.Write(out.cast<std::string>());
-        return t;
-      },
-      py::arg("config") = py::none(), py::arg("overrides") = py::none(), py::arg("out") = py::none(),
-      "Builds a table with the full net (writes it to `out` if given). ConfigError for bad input.");
-  m.def(
-      "envelope_validate",
-      [](const py::object& config, const py::object& overrides) {
-        const auto cfg = LoadPy<ValidationConfig>(config, overrides, "scenarios/envelope_validate.yaml");
-        const EnvelopeTable table = EnvelopeTable::Load(ResolveDataPath(cfg.validation.table));
-        nlohmann::json summary;
-        {
-          py::gil_scoped_release release;
-          summary = ValidateEnvelope(cfg, table).Summary();
-        }
-        return JsonToPython(summary);
-      },
-      py::arg("config") = py::none(), py::arg("overrides") = py::none(),
-      "Validates the envelope against the full net + contact verdict; returns summary.json's dict.");
+  py::class_<BuildPlan>(m, "EnvelopeBuildPlan",
+                        "The table build in pieces: one full-net shot per grid node (node(i), GIL released), "
+                        "assembled here (netcatch.envelope_build runs the nodes on Dask).")
+      .def(py::init([](const py::object& config, const py::object& overrides) {
+             return BuildPlan{LoadPy<EnvelopeBuildConfig>(config, overrides, "scenarios/envelope_default.yaml")};
+           }),
+           py::arg("config") = py::none(), py::arg("overrides") = py::none(),
+           "Resolves an `envelope build` config (ConfigError for bad input).")
+      .def_property_readonly("num_nodes", [](const BuildPlan& b) { return EnvelopeTable::NumNodes(b.cfg); })
+      .def("node",
+           [](const BuildPlan& b, int i) {
+             EnvelopeTable::Node n;
+             {
+               py::gil_scoped_release release;
+               n = EnvelopeTable::BuildNode(b.cfg, i);
+             }
+             return NodeTuple(n);
+           },
+           py::arg("i"), "The full-net shot of grid node i: (corners, rim, t_open, t_close, support_A, support_B).")
+      .def("assemble",
+           [](const BuildPlan& b, const py::sequence& nodes) {
+             std::vector<EnvelopeTable::Node> v;
+             for (const auto& h : nodes) v.push_back(NodeFrom(h));
+             return EnvelopeTable::Assemble(b.cfg, v);
+           },
+           py::arg("nodes"), "The table from every node's data, in node order.")
+      .def("build",
+           [](const BuildPlan& b) {
+             py::gil_scoped_release release;
+             return EnvelopeTable::Build(b.cfg);
+           },
+           "EnvelopeTable::Build in this process (the CLI's way).");
+
+  py::class_<ValidationPlan>(m, "ValidationPlan",
+                             "`envelope validate` in pieces: the draws prepared here, the truth shots of any "
+                             "range of them anywhere (shoot, GIL released), scored here (finish).")
+      .def(py::init([](const py::object& config, const py::object& overrides) {
+             ValidationPlan v;
+             v.cfg = LoadPy<ValidationConfig>(config, overrides, "scenarios/envelope_validate.yaml");
+             try {
+               v.table = EnvelopeTable::Load(ResolveDataPath(v.cfg.validation.table));
+             } catch (const ConfigError& e) {  // as the CLI: the user gave validation.table
+               throw ConfigError("validation.table", e.value(), e.expected());
+             }
+             v.mesh = LoadTargetMesh(v.cfg.target_mesh, "target_mesh");
+             v.res = PrepareValidation(v.cfg, v.table);
+             return v;
+           }),
+           py::arg("config") = py::none(), py::arg("overrides") = py::none(),
+           "Resolves an `envelope validate` config, loads its table and mesh, prepares the draws "
+           "(ConfigError for bad input).")
+      .def_property_readonly("num_draws", [](const ValidationPlan& v) { return v.res.draws.size(); })
+      .def("shoot",
+           [](const ValidationPlan& v, int first, int count) {
+             const int n = static_cast<int>(v.res.draws.size());
+             if (first < 0 || count < 0 || first + count > n)
+               throw py::index_error("draws " + std::to_string(first) + " .. " + std::to_string(first + count - 1) +
+                                     " outside the " + std::to_string(n) + " draws");
+             std::vector<ValidationDraw> done(v.res.draws.begin() + first, v.res.draws.begin() + first + count);
+             {
+               py::gil_scoped_release release;
+               for (auto& d : done) ShootValidationDraw(v.cfg, v.table, v.mesh, v.res, d);
+             }
+             py::list out;
+             for (const auto& d : done) out.append(OutcomeTuple(d));
+             return out;
+           },
+           py::arg("first"), py::arg("count"), "Shoots draws first .. first+count-1: their outcomes.")
+      .def("finish",
+           [](ValidationPlan& v, const py::sequence& outcomes, double wall_seconds) {
+             if (outcomes.size() != v.res.draws.size())
+               throw py::value_error(std::to_string(outcomes.size()) + " outcomes given for " +
+                                     std::to_string(v.res.draws.size()) + " draws");
+             for (std::size_t i = 0; i < v.res.draws.size(); ++i) SetOutcome(outcomes[i], v.res.draws[i]);
+             ScoreValidation(v.cfg, v.table, v.res);
+             v.res.wall_seconds = wall_seconds;
+             v.scored = true;
+             return JsonToPython(v.res.Summary());
+           },
+           py::arg("outcomes"), py::arg("wall_seconds"), "Scores every draw's outcome: summary.json's dict.")
+      .def("validate",
+           [](ValidationPlan& v) {
+             {
+               py::gil_scoped_release release;
+               v.res = ValidateEnvelope(v.cfg, v.table);
+             }
+             v.scored = true;
+             return JsonToPython(v.res.Summary());
+           },
+           "ValidateEnvelope in this process (validation.jobs threads, the CLI's way): summary.json's dict.")
+      .def("write",
+           [](const ValidationPlan& v, const std::string& dir) {
+             RequireScored(v);
+             WriteValidationFiles(dir, v.cfg, v.table, v.res);
+           },
+           py::arg("dir"), "Writes the CLI's files into the existing folder dir.");
 }
 
 }  // namespace netcatch::py_bindings

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -165,7 +166,83 @@ std::string EnvelopeTableHash(const EnvelopeBuildConfig& cfg) {
   return buf;
 }
 
-EnvelopeTable EnvelopeTable::Build(const EnvelopeBuildConfig& cfg, const std::function<void(int, int)>& progress) {
+int EnvelopeTable::NumNodes(const EnvelopeBuildConfig& cfg) {
+  int total = 1;
+  for (const auto& a : ResolvedAxes(cfg.table)) total *= static_cast<int>(a.size());
+  return total;
+}
+
+EnvelopeTable::Node EnvelopeTable::BuildNode(const EnvelopeBuildConfig& cfg, int node) {
+  const auto axes = ResolvedAxes(cfg.table);
+  const int total = NumNodes(cfg);
+  if (node < 0 || node >= total)
+    throw std::out_of_range("envelope table: node " + std::to_string(node) + " outside the grid's " +
+                            std::to_string(total) + " nodes");
+  // Row-major index -> per-axis indices (last axis fastest).
+  std::array<int, kAxes> idx{};
+  for (int a = kAxes - 1, rest = node; a >= 0; --a) {
+    idx[a] = rest % static_cast<int>(axes[a].size());
+    rest /= static_cast<int>(axes[a].size());
+  }
+  const LaunchConditions c{axes[0][idx[0]], axes[1][idx[1]], axes[2][idx[2]], axes[3][idx[3]], axes[4][idx[4]]};
+  NetShotConfig shot = cfg;
+  shot.launch = TableLaunch(cfg, c);
+  shot.net.wind = {c.wind_x, 0.0, 0.0};
+  shot.output.nodes = false;
+  const NetShotResult r = SimulateNet(shot);
+  if (!r.status.ok())
+    throw std::runtime_error("envelope table: the shot at node " + std::to_string(node) + " ended with " +
+                             r.status.name() + ": " + r.status.message);
+  const CornerTrack track = CornerTrackFromShot(r, shot.launch);
+  if (track.t.size() != OutputTimes(cfg.duration, cfg.output.rate_hz).size())
+    throw std::runtime_error("envelope table: unexpected sample count");
+  Node out;
+  out.corners.reserve(track.c.size() * 12);
+  for (const auto& q : track.c)
+    for (const auto& p : q)
+      for (int d = 0; d < 3; ++d) out.corners.push_back(p[d]);
+  const int rays = cfg.table.rim_angles;
+  if (rays > 0) {
+    // The knot sheet's outer edge at every sample, in S (envelope_table.h: the rim).
+    const std::vector<int> edge = EdgeLoop(r.model);
+    const Eigen::Matrix3d R_WS = ShooterFrame(shot.launch);
+    const Vector3d o(shot.launch.muzzle_position[0], shot.launch.muzzle_position[1], shot.launch.muzzle_position[2]);
+    std::vector<Vector3d> pts(edge.size());
+    std::vector<double> radii(rays);
+    for (std::size_t k = 0; k < track.c.size(); ++k) {
+      const double* x = r.trajectory.at(k);
+      for (std::size_t i = 0; i < edge.size(); ++i)
+        pts[i] = R_WS.transpose() * (Vector3d(x[3 * edge[i]], x[3 * edge[i] + 1], x[3 * edge[i] + 2]) - o);
+      RimRadii(FrameOf(track.c[k]), pts, rays, radii.data());
+      out.rim.insert(out.rim.end(), radii.begin(), radii.end());
+    }
+  }
+  // t_open / t_close as in EnvelopeModel; the supports of A (corners over [0, t_close]) and B
+  // (muzzle and corners over [0, t_open]).
+  std::size_t k_max = 0;
+  for (std::size_t k = 0; k < track.c.size(); ++k)
+    if (QuadArea(track.c[k]) > QuadArea(track.c[k_max])) k_max = k;
+  const double a_open = cfg.table.open_fraction * QuadArea(track.c[k_max]);
+  std::size_t k_open = k_max, k_close = k_max;
+  while (k_open > 0 && QuadArea(track.c[k_open - 1]) >= a_open) --k_open;
+  while (k_close + 1 < track.c.size() && QuadArea(track.c[k_close + 1]) >= a_open) ++k_close;
+  out.t_open = track.t[k_open];
+  out.t_close = track.t[k_close];
+  const auto& dirs = Directions();
+  for (int n = 0; n < kDirections; ++n) {
+    double hA = -1e300, hB = 0.0;  // B contains the muzzle (origin)
+    for (std::size_t k = 0; k <= k_close; ++k)
+      for (const auto& p : track.c[k]) {
+        hA = std::max(hA, dirs[n].dot(p));
+        if (k <= k_open) hB = std::max(hB, dirs[n].dot(p));
+      }
+    out.support_A[n] = hA;
+    out.support_B[n] = hB;
+  }
+  return out;
+}
+
+EnvelopeTable EnvelopeTable::Assemble(const EnvelopeBuildConfig& cfg, const std::vector<Node>& nodes) {
   EnvelopeTable t;
   t.config_ = cfg;
   t.hash_ = EnvelopeTableHash(cfg);
@@ -173,71 +250,37 @@ EnvelopeTable EnvelopeTable::Build(const EnvelopeBuildConfig& cfg, const std::fu
   t.axes_ = ResolvedAxes(cfg.table);
   t.rim_angles_ = cfg.table.rim_angles;
   t.times_ = OutputTimes(cfg.duration, cfg.output.rate_hz);
-  int total = 1;
-  for (const auto& a : t.axes_) total *= static_cast<int>(a.size());
-  const auto& dirs = Directions();
-  for (int node = 0; node < total; ++node) {
-    // Row-major index -> per-axis indices (last axis fastest).
-    std::array<int, kAxes> idx{};
-    for (int a = kAxes - 1, rest = node; a >= 0; --a) {
-      idx[a] = rest % static_cast<int>(t.axes_[a].size());
-      rest /= static_cast<int>(t.axes_[a].size());
-    }
-    LaunchConditions c{t.axes_[0][idx[0]], t.axes_[1][idx[1]], t.axes_[2][idx[2]], t.axes_[3][idx[3]],
-                       t.axes_[4][idx[4]]};
-    NetShotConfig shot = cfg;
-    shot.launch = TableLaunch(cfg, c);
-    shot.net.wind = {c.wind_x, 0.0, 0.0};
-    shot.output.nodes = false;
-    const NetShotResult r = SimulateNet(shot);
-    if (!r.status.ok())
-      throw std::runtime_error("envelope table: the shot at node " + std::to_string(node) + " ended with " +
-                               r.status.name() + ": " + r.status.message);
-    const CornerTrack track = CornerTrackFromShot(r, shot.launch);
-    if (track.t.size() != t.times_.size()) throw std::runtime_error("envelope table: unexpected sample count");
-    for (const auto& q : track.c)
-      for (const auto& p : q)
-        for (int d = 0; d < 3; ++d) t.corners_.push_back(p[d]);
-    if (t.rim_angles_ > 0) {
-      // The knot sheet's outer edge at every sample, in S (envelope_table.h: the rim).
-      const std::vector<int> edge = EdgeLoop(r.model);
-      const Eigen::Matrix3d R_WS = ShooterFrame(shot.launch);
-      const Vector3d o(shot.launch.muzzle_position[0], shot.launch.muzzle_position[1], shot.launch.muzzle_position[2]);
-      std::vector<Vector3d> pts(edge.size());
-      std::vector<double> radii(t.rim_angles_);
-      for (std::size_t k = 0; k < track.c.size(); ++k) {
-        const double* x = r.trajectory.at(k);
-        for (std::size_t i = 0; i < edge.size(); ++i)
-          pts[i] = R_WS.transpose() * (Vector3d(x[3 * edge[i]], x[3 * edge[i] + 1], x[3 * edge[i] + 2]) - o);
-        RimRadii(FrameOf(track.c[k]), pts, t.rim_angles_, radii.data());
-        t.rim_.insert(t.rim_.end(), radii.begin(), radii.end());
-      }
-    }
-    // t_open / t_close as in EnvelopeModel; the supports of A (corners over [0, t_close]) and B
-    // (muzzle and corners over [0, t_open]).
-    std::size_t k_max = 0;
-    for (std::size_t k = 0; k < track.c.size(); ++k)
-      if (QuadArea(track.c[k]) > QuadArea(track.c[k_max])) k_max = k;
-    const double a_open = cfg.table.open_fraction * QuadArea(track.c[k_max]);
-    std::size_t k_open = k_max, k_close = k_max;
-    while (k_open > 0 && QuadArea(track.c[k_open - 1]) >= a_open) --k_open;
-    while (k_close + 1 < track.c.size() && QuadArea(track.c[k_close + 1]) >= a_open) ++k_close;
-    t.t_open_.push_back(track.t[k_open]);
-    t.t_close_.push_back(track.t[k_close]);
-    for (const auto& n : dirs) {
-      double hA = -1e300, hB = 0.0;  // B contains the muzzle (origin)
-      for (std::size_t k = 0; k <= k_close; ++k)
-        for (const auto& p : track.c[k]) {
-          hA = std::max(hA, n.dot(p));
-          if (k <= k_open) hB = std::max(hB, n.dot(p));
-        }
-      t.support_A_.push_back(hA);
-      t.support_B_.push_back(hB);
-    }
-    if (progress) progress(node + 1, total);
+  const std::size_t total = static_cast<std::size_t>(NumNodes(cfg)), ns = t.times_.size();
+  if (nodes.size() != total)
+    throw std::invalid_argument("envelope table: " + std::to_string(nodes.size()) + " nodes given, the grid has " +
+                                std::to_string(total));
+  for (std::size_t i = 0; i < total; ++i) {
+    const Node& n = nodes[i];
+    if (n.corners.size() != ns * 12 || n.rim.size() != ns * static_cast<std::size_t>(t.rim_angles_))
+      throw std::invalid_argument("envelope table: node " + std::to_string(i) + " holds " +
+                                  std::to_string(n.corners.size()) + " corner and " + std::to_string(n.rim.size()) +
+                                  " rim values, expected " + std::to_string(ns * 12) + " and " +
+                                  std::to_string(ns * t.rim_angles_));
+    t.corners_.insert(t.corners_.end(), n.corners.begin(), n.corners.end());
+    t.rim_.insert(t.rim_.end(), n.rim.begin(), n.rim.end());
+    t.t_open_.push_back(n.t_open);
+    t.t_close_.push_back(n.t_close);
+    t.support_A_.insert(t.support_A_.end(), n.support_A.begin(), n.support_A.end());
+    t.support_B_.insert(t.support_B_.end(), n.support_B.begin(), n.support_B.end());
   }
   t.ComputePlanes();
   return t;
+}
+
+EnvelopeTable EnvelopeTable::Build(const EnvelopeBuildConfig& cfg, const std::function<void(int, int)>& progress) {
+  const int total = NumNodes(cfg);
+  std::vector<Node> nodes;
+  nodes.reserve(total);
+  for (int node = 0; node < total; ++node) {
+    nodes.push_back(BuildNode(cfg, node));
+    if (progress) progress(node + 1, total);
+  }
+  return Assemble(cfg, nodes);
 }
 
 void EnvelopeTable::ComputePlanes() {

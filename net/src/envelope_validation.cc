@@ -16,6 +16,7 @@
 #include <random>
 #include <thread>
 
+#include "netcatch/core/output.h"
 #include "netcatch/core/rng.h"
 #include "netcatch/net/shoot.h"
 
@@ -584,9 +585,7 @@ void SelectLoopStates(const ValidationParams& vp, const EnvelopeTable& table, st
 
 }  // namespace
 
-ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTable& table,
-                                  const std::function<void(int, int)>& progress) {
-  const auto start = std::chrono::steady_clock::now();
+ValidationResult PrepareValidation(const ValidationConfig& cfg, const EnvelopeTable& table) {
   const ValidationParams& vp = cfg.validation;
   ValidationResult res;
   res.fractions = {1.0, 0.8, 0.6, 0.5, 0.4, 0.3, 0.25, 0.2, 0.15, 0.1, 0.075, 0.05};
@@ -604,61 +603,75 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
   const int n_draws = static_cast<int>(res.draws.size());
   const int n_cal = static_cast<int>(std::lround(vp.calibration_fraction * n_draws));
   for (int i = 0; i < n_draws; ++i) res.draws[i].calibration = i < n_cal;
+  return res;
+}
 
+void ShootValidationDraw(const ValidationConfig& cfg, const EnvelopeTable& table, const TriangleMesh& mesh,
+                         const ValidationResult& res, ValidationDraw& d) {
+  const ValidationParams& vp = cfg.validation;
+  const EnvelopeBuildConfig& tc = table.config();
+  ShootConfig s;
+  if (d.loop_state >= 0) {
+    s = LoopStateShot(tc, res.loop_states[d.loop_state]);
+  } else {
+    static_cast<NetShotConfig&>(s) = tc;
+    s.launch = TableLaunch(tc, d.conditions);
+    s.net.wind = {d.conditions.wind_x, 0.0, 0.0};
+  }
+  s.duration = vp.window;
+  s.output.rate_hz = vp.output_rate_hz;
+  s.output.nodes = false;
+  s.contact = cfg.contact;
+  s.capture = cfg.capture;
+  s.capture.stop_at_verdict = true;
+  s.target.mesh = cfg.target_mesh;
+  s.target.motion = "kinematic";
+  if (d.loop_state < 0) {
+    const Eigen::Matrix3d R_WS = ShooterFrame(s.launch);
+    const Vector3d p_W = R_WS * d.p_S, v_W = R_WS * d.v_S;
+    s.target.position = {p_W.x(), p_W.y(), p_W.z()};
+    s.target.velocity = {v_W.x(), v_W.y(), v_W.z()};
+    s.target.yaw = d.yaw;
+  }
+  const ShotResult r = SimulateShot(s, mesh);
+  d.status = r.net.status.name();
+  d.truth = r.verdict.outcome;
+  d.first_contact_time = r.verdict.first_contact_time;
+  if (vp.twin) {
+    const ShotResult r2 = SimulateShot(TwinShot(s, r, vp), mesh);
+    d.has_twin = true;
+    d.twin_status = r2.net.status.name();
+    d.twin_truth = r2.verdict.outcome;
+  }
+  d.fire_static = table.CapturableStatic(d.conditions, d.p_S);
+  d.tof.clear();
+  for (double f : res.fractions) d.tof.push_back(table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S, f));
+  d.tof_table = table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S);
+  d.rim.clear();
+  if (table.has_rim())
+    for (double m : res.rim_margins) d.rim.push_back(table.CaptureRim(d.conditions, d.p_S, d.v_S, m));
+  {
+    const auto [t_open, t_close] = table.OpenCloseAt(d.conditions);
+    (void)t_close;
+    const NetCrossing x =
+        CrossingAfterOpen(table.TrackAt(d.conditions), d.p_S, d.v_S, t_open, std::min(vp.window, table.times().back()));
+    d.late_cross_time = x.time;
+    d.late_gauge = x.gauge;
+  }
+}
+
+ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTable& table,
+                                  const std::function<void(int, int)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  ValidationResult res = PrepareValidation(cfg, table);
+  const int n_draws = static_cast<int>(res.draws.size());
   // The truth shots.
   const TriangleMesh mesh = LoadTargetMesh(cfg.target_mesh, "target_mesh");
-  const EnvelopeBuildConfig& tc = table.config();
   std::atomic<int> next{0}, done{0};
   std::mutex progress_mutex;
   auto worker = [&] {
     for (int i = next++; i < n_draws; i = next++) {
-      ValidationDraw& d = res.draws[i];
-      ShootConfig s;
-      if (d.loop_state >= 0) {
-        s = LoopStateShot(tc, res.loop_states[d.loop_state]);
-      } else {
-        static_cast<NetShotConfig&>(s) = tc;
-        s.launch = TableLaunch(tc, d.conditions);
-        s.net.wind = {d.conditions.wind_x, 0.0, 0.0};
-      }
-      s.duration = vp.window;
-      s.output.rate_hz = vp.output_rate_hz;
-      s.output.nodes = false;
-      s.contact = cfg.contact;
-      s.capture = cfg.capture;
-      s.capture.stop_at_verdict = true;
-      s.target.mesh = cfg.target_mesh;
-      s.target.motion = "kinematic";
-      if (d.loop_state < 0) {
-        const Eigen::Matrix3d R_WS = ShooterFrame(s.launch);
-        const Vector3d p_W = R_WS * d.p_S, v_W = R_WS * d.v_S;
-        s.target.position = {p_W.x(), p_W.y(), p_W.z()};
-        s.target.velocity = {v_W.x(), v_W.y(), v_W.z()};
-        s.target.yaw = d.yaw;
-      }
-      const ShotResult r = SimulateShot(s, mesh);
-      d.status = r.net.status.name();
-      d.truth = r.verdict.outcome;
-      d.first_contact_time = r.verdict.first_contact_time;
-      if (vp.twin) {
-        const ShotResult r2 = SimulateShot(TwinShot(s, r, vp), mesh);
-        d.has_twin = true;
-        d.twin_status = r2.net.status.name();
-        d.twin_truth = r2.verdict.outcome;
-      }
-      d.fire_static = table.CapturableStatic(d.conditions, d.p_S);
-      for (double f : res.fractions) d.tof.push_back(table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S, f));
-      d.tof_table = table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S);
-      if (table.has_rim())
-        for (double m : res.rim_margins) d.rim.push_back(table.CaptureRim(d.conditions, d.p_S, d.v_S, m));
-      {
-        const auto [t_open, t_close] = table.OpenCloseAt(d.conditions);
-        (void)t_close;
-        const NetCrossing x =
-            CrossingAfterOpen(table.TrackAt(d.conditions), d.p_S, d.v_S, t_open, std::min(vp.window, table.times().back()));
-        d.late_cross_time = x.time;
-        d.late_gauge = x.gauge;
-      }
+      ShootValidationDraw(cfg, table, mesh, res, res.draws[i]);
       const int k = ++done;
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
@@ -666,13 +679,24 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
       }
     }
   };
-  int jobs = vp.jobs > 0 ? vp.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = cfg.validation.jobs > 0 ? cfg.validation.jobs
+                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   jobs = std::max(1, std::min(jobs, n_draws));
   std::vector<std::thread> threads;
   for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
+  ScoreValidation(cfg, table, res);
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
 
+void ScoreValidation(const ValidationConfig& cfg, const EnvelopeTable& table, ValidationResult& res) {
+  const ValidationParams& vp = cfg.validation;
+  res.failed = res.truth_captured = res.truth_grazed = res.truth_missed = 0;
+  res.variants.clear();
+  res.fraction_by_time.clear();
+  res.floor = {};
   for (const auto& d : res.draws) {
     if (d.status != "complete") ++res.failed;
     if (d.truth == CaptureVerdict::Outcome::kCaptured) ++res.truth_captured;
@@ -841,8 +865,51 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
       res.by_source.push_back(src);
     }
   }
-  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return res;
+}
+
+void WriteValidationFiles(const std::string& dir, const ValidationConfig& cfg, const EnvelopeTable& table,
+                          const ValidationResult& r) {
+  namespace fs = std::filesystem;
+  WriteText((fs::path(dir) / "config.resolved.yaml").string(), ToYaml(cfg));
+  WriteJson((fs::path(dir) / "summary.json").string(), r.Summary());
+  {  // (scoped: each file is complete when the next is written)
+    CsvWriter csv((fs::path(dir) / "draws.csv").string(),
+                  {"x_S", "y_S", "z_S", "vx_S", "vy_S", "vz_S", "shooter_vx", "shooter_vy", "shooter_vz", "wind_x",
+                   "truth", "first_contact_time", "fire_static", "fire_tof_corners", "fire_tof", "fire_tof_refit",
+                   "calibration", "twin_truth", "cross_time", "cross_radius", "late_cross_time", "late_gauge",
+                   "source", "trial", "pursuer", "t_run", "axis_pitch_deg", "path_end"});
+    double f_cal = 1;
+    for (const auto& s : r.variants)
+      if (s.name == "tof_refit") f_cal = s.capture_fraction;
+    std::size_t k_cal = 0;
+    for (std::size_t k = 0; k < r.fractions.size(); ++k)
+      if (r.fractions[k] == f_cal) k_cal = k;
+    for (const auto& d : r.draws) {
+      const LoopDecisionState* ls = d.loop_state >= 0 ? &r.loop_states[d.loop_state] : nullptr;
+      csv.Row({d.p_S.x(), d.p_S.y(), d.p_S.z(), d.v_S.x(), d.v_S.y(), d.v_S.z(), d.conditions.shooter_vx,
+               d.conditions.shooter_vy, d.conditions.shooter_vz, d.conditions.wind_x, static_cast<double>(d.truth),
+               d.first_contact_time, d.fire_static ? 1.0 : 0.0, d.tof[0] >= 0 ? 1.0 : 0.0,
+               d.tof_table >= 0 ? 1.0 : 0.0, d.tof[k_cal] >= 0 ? 1.0 : 0.0, d.calibration ? 1.0 : 0.0,
+               d.has_twin ? static_cast<double>(d.twin_truth) : NAN, d.cross_time, d.cross_radius, d.late_cross_time,
+               d.late_gauge, ls ? ls->source : NAN, ls ? ls->trial : NAN, ls ? ls->pursuer : NAN, ls ? ls->t : NAN,
+               ls ? ls->axis_pitch_deg : NAN, ls ? ls->path_end : NAN});
+    }
+    csv.Close();
+  }
+  // The envelope at the grid's centre conditions, for the picture: corner tracks in S.
+  const auto& ax = table.axes();
+  const LaunchConditions mid{0.5 * (ax[0].front() + ax[0].back()), 0.5 * (ax[1].front() + ax[1].back()),
+                             0.5 * (ax[2].front() + ax[2].back()), 0.5 * (ax[3].front() + ax[3].back()),
+                             0.5 * (ax[4].front() + ax[4].back())};
+  const CornerTrack tr = table.TrackAt(mid);
+  CsvWriter ct((fs::path(dir) / "corners_S.csv").string(),
+               {"t", "c0_x", "c0_y", "c0_z", "c1_x", "c1_y", "c1_z", "c2_x", "c2_y", "c2_z", "c3_x", "c3_y", "c3_z"});
+  for (std::size_t k = 0; k < tr.t.size(); ++k) {
+    std::vector<double> row = {tr.t[k]};
+    for (const auto& p : tr.c[k]) row.insert(row.end(), {p.x(), p.y(), p.z()});
+    ct.Row(row);
+  }
+  ct.Close();
 }
 
 }  // namespace netcatch

@@ -16,6 +16,9 @@
 #   python.sweep      netcatch.sweep: serial == 1-worker == 2-worker LocalCluster tables, a point ==
 #                     netcatch.batch, failing trials as rows, bad input (test_sweep.py; needs
 #                     dask[distributed], pyarrow, tqdm: apps/bootstrap.sh installs them)
+#   python.envelope_engine  netcatch.envelope_build / envelope_validate on the Dask engine: the same table
+#                     bytes and draws.csv as the CLI serially, on 1 and on 2 workers; failures, bad input
+#                     (test_envelope_engine.py; needs dask[distributed])
 #   python.studies    apps/study_speed_noise.py and apps/study_net_design.py at their CI size
 #                     (test_studies.py): tables and pictures written, contents checked
 #   python.pip_install  (label packaging, by hand: `ctest --test-dir build -L packaging`) `pip install .`
@@ -34,7 +37,7 @@ endif()
 set(_netcatch_py_core_tests test_config.py test_envelope.py test_net_shot.py test_opening.py test_opening_sweep.py test_pursuit.py
     test_shoot.py test_threads.py test_vision.py)
 set(_netcatch_py_own_entry test_package.py test_sim.py test_readme.py test_sweep.py test_install.py test_studies.py
-    test_shoot_map.py)
+    test_shoot_map.py test_envelope_engine.py)
 file(GLOB _netcatch_py_files RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/test_*.py")
 foreach(_f IN LISTS _netcatch_py_files)
   if(NOT _f IN_LIST _netcatch_py_core_tests AND NOT _f IN_LIST _netcatch_py_own_entry)
@@ -79,6 +82,12 @@ set_tests_properties(python.readme PROPERTIES
 add_test(NAME python.sweep
   COMMAND "${Python_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py")
 set_tests_properties(python.sweep PROPERTIES
+  LABELS python
+  ENVIRONMENT "${_netcatch_py_env}"
+  TIMEOUT 300)
+add_test(NAME python.envelope_engine
+  COMMAND "${Python_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_envelope_engine.py")
+set_tests_properties(python.envelope_engine PROPERTIES
   LABELS python
   ENVIRONMENT "${_netcatch_py_env}"
   TIMEOUT 300)

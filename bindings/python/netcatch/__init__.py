@@ -5,8 +5,8 @@ The package has two layers:
 * the compiled core, the private submodule ``netcatch._core`` (pybind11, the same C++ code as the
   ``netcatch`` CLI); every public name of it is re-exported here: ``net_shot``, ``shoot``, ``run``,
   ``batch``, ``PursuitSim`` (a trial stepped from Python, with a Python estimator plugged in if
-  wanted), ``defaults``, ``describe``, ``resolve_config``, ``EnvelopeTable``, ``envelope_build``,
-  ``envelope_validate``, ``ConfigError`` (and the vision functions when render/ was built);
+  wanted), ``defaults``, ``describe``, ``resolve_config``, ``EnvelopeTable``, ``EnvelopeBuildPlan``,
+  ``ValidationPlan``, ``ConfigError`` (and the vision functions when render/ was built);
 * pure-Python modules on top:
 
   ``load_run(DIR)``, ``load_batch(DIR)``, ``load_shot(DIR)``, ``load(DIR)``
@@ -19,6 +19,10 @@ The package has two layers:
   ``sweep(scenario, grid={...}, trials=N, seed=..., client=None)``, ``load_sweep(DIR)``
       seeded trials over a grid of config values on Dask distributed, as tidy tables with Wilson
       intervals, written as Parquet (``netcatch.sweeps``; needs pandas, dask[distributed], pyarrow).
+  ``envelope_build(config, overrides, out, client="cxx")``, ``envelope_validate(..., client="cxx")``
+      the envelope table build and its validation in this process as the CLI does, or on the same
+      Dask engine as ``sweep`` (``client=None``, a Client, an address, ``"serial"``) with the same
+      table bytes and draws (``netcatch.envelopes``);
 
 pandas and matplotlib are imported only when those functions are used, so ``import netcatch``
 needs numpy alone. ``python -m netcatch ARGS`` runs the netcatch command-line program
@@ -40,6 +44,7 @@ if _DATA is not None and _DATA.is_dir() and not _os.environ.get("NETCATCH_DATA_D
 from . import _core  # noqa: E402
 from ._core import *  # noqa: F401,F403  (the compiled API, re-exported)
 from ._core import ConfigError, __version__  # noqa: F401
+from .envelopes import envelope_build, envelope_validate  # noqa: F401,E402  (numpy only; Dask when asked)
 
 # The exception is defined in the compiled module; it is raised and caught as netcatch.ConfigError.
 ConfigError.__module__ = "netcatch"
@@ -56,6 +61,7 @@ _LAZY = {
     "maps": None,
     "tables": None,
     "sweeps": None,
+    "envelopes": None,
     "plots": None,
 }
 

@@ -18,6 +18,26 @@ class ConfigError(ValueError):
     expected: str
 
 
+class EnvelopeBuildPlan:
+    """The table build in pieces: one full-net shot per grid node (node(i), GIL released), assembled here (netcatch.envelope_build runs the nodes on Dask)."""
+
+    def __init__(self: EnvelopeBuildPlan, config: object = ..., overrides: object = ...) -> None:
+        """Resolves an `envelope build` config (ConfigError for bad input)."""
+
+    @property
+    def num_nodes(self) -> int:
+        ...
+
+    def node(self: EnvelopeBuildPlan, i: typing.SupportsInt | typing.SupportsIndex) -> tuple:
+        """The full-net shot of grid node i: (corners, rim, t_open, t_close, support_A, support_B)."""
+
+    def assemble(self: EnvelopeBuildPlan, nodes: collections.abc.Sequence) -> EnvelopeTable:
+        """The table from every node's data, in node order."""
+
+    def build(self: EnvelopeBuildPlan) -> EnvelopeTable:
+        """EnvelopeTable::Build in this process (the CLI's way)."""
+
+
 class EnvelopeTable:
     """A flying-envelope lookup table built from the full net."""
 
@@ -32,6 +52,9 @@ class EnvelopeTable:
 
     def track(self: EnvelopeTable, shooter_vx: typing.SupportsFloat | typing.SupportsIndex = ..., shooter_vy: typing.SupportsFloat | typing.SupportsIndex = ..., shooter_vz: typing.SupportsFloat | typing.SupportsIndex = ..., wind_x: typing.SupportsFloat | typing.SupportsIndex = ...) -> numpy.typing.NDArray[numpy.float64]:
         """Interpolated corner positions (T, 4, 3) in the shooter frame, m."""
+
+    def write(self: EnvelopeTable, path: str) -> None:
+        """Writes the table file (the bytes `netcatch envelope build` writes)."""
 
     @property
     def times(self) -> list[float]:
@@ -155,6 +178,29 @@ class Renderer:
         ...
 
 
+class ValidationPlan:
+    """`envelope validate` in pieces: the draws prepared here, the truth shots of any range of them anywhere (shoot, GIL released), scored here (finish)."""
+
+    def __init__(self: ValidationPlan, config: object = ..., overrides: object = ...) -> None:
+        """Resolves an `envelope validate` config, loads its table and mesh, prepares the draws (ConfigError for bad input)."""
+
+    @property
+    def num_draws(self) -> int:
+        ...
+
+    def shoot(self: ValidationPlan, first: typing.SupportsInt | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex) -> list:
+        """Shoots draws first .. first+count-1: their outcomes."""
+
+    def finish(self: ValidationPlan, outcomes: collections.abc.Sequence, wall_seconds: typing.SupportsFloat | typing.SupportsIndex) -> object:
+        """Scores every draw's outcome: summary.json's dict."""
+
+    def validate(self: ValidationPlan) -> object:
+        """ValidateEnvelope in this process (validation.jobs threads, the CLI's way): summary.json's dict."""
+
+    def write(self: ValidationPlan, dir: str) -> None:
+        """Writes the CLI's files into the existing folder dir."""
+
+
 def batch(scenario: object = ..., overrides: object = ..., trials: typing.SupportsInt | typing.SupportsIndex = ..., jobs: typing.SupportsInt | typing.SupportsIndex = ..., seed: object = ..., envelope: object = ..., **kwargs) -> dict:
     """Seeded Monte Carlo trials in parallel threads (the code of `netcatch batch`); trial i uses seed + i.
     Returns the summary dict: trials, captures, capture_rate, ci_low, ci_high (Wilson 95 %),
@@ -175,14 +221,6 @@ def describe() -> list:
 
 def detect(image: numpy.ndarray, config: object = ..., overrides: object = ..., roi: typing.Annotated[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], "FixedSize(4)"] | None = ..., **kwargs) -> list:
     """Run the classical detector (render/detector.h) on an (H, W, 3) uint8 RGB image."""
-
-
-def envelope_build(config: object = ..., overrides: object = ..., out: object = ...) -> EnvelopeTable:
-    """Builds a table with the full net (writes it to `out` if given). ConfigError for bad input."""
-
-
-def envelope_validate(config: object = ..., overrides: object = ...) -> object:
-    """Validates the envelope against the full net + contact verdict; returns summary.json's dict."""
 
 
 def net_shot(config: object = ..., overrides: object = ..., **kwargs) -> dict:

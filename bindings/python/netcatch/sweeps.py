@@ -225,15 +225,46 @@ def _scenario_for_workers(scenario):
     return scenario
 
 
-def _check_out(out) -> Optional[pathlib.Path]:
+def _check_out_dir(out, marker: str, what: str) -> Optional[pathlib.Path]:
+    """An output folder `out` (None: none) that is new, empty or a previous one of the same kind
+    (it holds `marker`); ConfigError naming `out` otherwise."""
     if out is None:
         return None
     p = pathlib.Path(out)
     if p.exists() and not p.is_dir():
-        raise _config_error("out", str(p), "is a file; expected a folder for the sweep's tables")
-    if p.is_dir() and any(p.iterdir()) and not (p / "sweep.json").is_file():
-        raise _config_error("out", str(p), "is a non-empty folder that is not a sweep's (no sweep.json); "
-                            "expected a new folder, an empty one or a previous sweep's")
+        raise _config_error("out", str(p), f"is a file; expected a folder for the {what}'s files")
+    if p.is_dir() and any(p.iterdir()) and not (p / marker).is_file():
+        raise _config_error("out", str(p), f"is a non-empty folder that is not a {what}'s (no {marker}); "
+                            f"expected a new folder, an empty one or a previous {what}'s")
+    return p
+
+
+def _write_staged(out: pathlib.Path, write):
+    """write(tmp) into OUT.incomplete-<pid>-<k> beside OUT, then renames it to OUT (the CLI's way:
+    OUT appears whole or not at all; a previous OUT is replaced whole; temporary folders of killed
+    runs are removed)."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = pathlib.Path(tempfile.mkdtemp(prefix=f"{out.name}.incomplete-{os.getpid()}-", dir=out.parent))
+    try:
+        write(tmp)
+        if out.exists():
+            old = out.with_name(f"{out.name}.incomplete-{os.getpid()}-old")
+            out.rename(old)
+            tmp.rename(out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            tmp.rename(out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    for stale in out.parent.glob(f"{out.name}.incomplete-*"):
+        shutil.rmtree(stale, ignore_errors=True)
+
+
+def _check_out(out) -> Optional[pathlib.Path]:
+    p = _check_out_dir(out, "sweep.json", "sweep")
+    if p is None:
+        return None
     try:
         import pyarrow  # noqa: F401
     except ImportError as e:
@@ -337,6 +368,20 @@ class _DaskEngine(_Engine):
                 pass
 
 
+def _check_engine_args(n_workers, timeout, start_method):
+    """The engine's arguments checked (ConfigError naming the argument): (n_workers or None,
+    start_method with its default)."""
+    if n_workers is not None:
+        n_workers = _check_int("n_workers", n_workers, 1)
+    if start_method is None:
+        start_method = "fork" if sys.platform.startswith("linux") else "spawn"
+    if start_method not in ("fork", "spawn", "forkserver"):
+        raise _config_error("start_method", repr(start_method), "must be one of: fork, spawn, forkserver")
+    if isinstance(timeout, bool) or not (isinstance(timeout, (int, float)) and timeout > 0):
+        raise _config_error("timeout", repr(timeout), "must be a number of seconds > 0")
+    return n_workers, start_method
+
+
 def _engine(client, n_workers, timeout, start_method):
     if isinstance(client, str) and client == "serial":
         return _Engine()
@@ -361,7 +406,7 @@ class SweepResult:
     path: Optional[pathlib.Path] = None
 
 
-def _progress_bar(progress, total):
+def _progress_bar(progress, total, unit="trial", desc="netcatch.sweep"):
     show = sys.stderr.isatty() if progress is None else bool(progress)
     if not show:
         return None
@@ -369,7 +414,7 @@ def _progress_bar(progress, total):
         from tqdm.auto import tqdm
     except ImportError:
         return None
-    return tqdm(total=total, unit="trial", desc="netcatch.sweep", file=sys.stderr)
+    return tqdm(total=total, unit=unit, desc=desc, file=sys.stderr)
 
 
 def sweep(scenario=None, grid=None, trials: int = 1, seed: Optional[int] = None, client=None, *,
@@ -393,19 +438,12 @@ def sweep(scenario=None, grid=None, trials: int = 1, seed: Optional[int] = None,
 
     grid = _check_grid(grid)
     trials = _check_int("trials", trials, 1)
-    if n_workers is not None:
-        n_workers = _check_int("n_workers", n_workers, 1)
+    n_workers, start_method = _check_engine_args(n_workers, timeout, start_method)
     if chunk is not None:
         chunk = _check_int("chunk", chunk, 1)
     if estimator is not None and not callable(estimator):
         raise _config_error("estimator", repr(estimator), "must be callable: estimator(pursuer) -> an object "
                             "with initialise / predict / update (as for netcatch.PursuitSim)")
-    if start_method is None:
-        start_method = "fork" if sys.platform.startswith("linux") else "spawn"
-    if start_method not in ("fork", "spawn", "forkserver"):
-        raise _config_error("start_method", repr(start_method), "must be one of: fork, spawn, forkserver")
-    if not (isinstance(timeout, (int, float)) and timeout > 0):
-        raise _config_error("timeout", repr(timeout), "must be a number of seconds > 0")
     base = dict(_flatten_overrides(overrides))
     scen = _scenario_for_workers(scenario)
     keys = list(grid)
@@ -532,11 +570,9 @@ def _points_table(df, keys, points):
 
 
 def _write(out: pathlib.Path, res: SweepResult):
-    """Writes into OUT.incomplete-<pid>-<k> beside OUT, then renames it to OUT (the CLI's way: OUT
-    appears whole or not at all; temporary folders of killed sweeps are removed here)."""
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = pathlib.Path(tempfile.mkdtemp(prefix=f"{out.name}.incomplete-{os.getpid()}-", dir=out.parent))
-    try:
+    """The sweep's tables into OUT, whole or not at all (_write_staged)."""
+
+    def write(tmp: pathlib.Path):
         res.trials.to_parquet(tmp / "trials.parquet", index=False)
         res.points.to_parquet(tmp / "points.parquet", index=False)
         meta = {"scenario": res.scenario if not isinstance(res.scenario, os.PathLike) else os.fspath(res.scenario),
@@ -546,18 +582,8 @@ def _write(out: pathlib.Path, res: SweepResult):
                 "units": {"trials": res.trials.attrs["units"], "points": res.points.attrs["units"]}}
         (tmp / "sweep.json").write_text(json.dumps(meta, indent=2, default=str) + "\n")
         (tmp / "timing.json").write_text(json.dumps(res.timing, indent=2) + "\n")
-        if out.exists():
-            old = out.with_name(f"{out.name}.incomplete-{os.getpid()}-old")
-            out.rename(old)
-            tmp.rename(out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            tmp.rename(out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    for stale in out.parent.glob(f"{out.name}.incomplete-*"):
-        shutil.rmtree(stale, ignore_errors=True)
+
+    _write_staged(out, write)
 
 
 def load_sweep(path) -> SweepResult:

@@ -127,8 +127,26 @@ class EnvelopeTable {
   static constexpr int kFormatVersion = 1;
 
   /// Builds the table: one full-net shot per grid node. progress(done, total) after each node.
+  /// Build = BuildNode for every node, then Assemble.
   static EnvelopeTable Build(const EnvelopeBuildConfig& cfg,
                              const std::function<void(int, int)>& progress = {});
+
+  /// What one grid node holds (one full-net shot), apart so that the nodes can be shot elsewhere
+  /// (netcatch.envelope_build on Dask workers) and assembled here into the same table.
+  struct Node {
+    std::vector<double> corners;  // [sample][12], m in S
+    std::vector<double> rim;      // [sample][rim_angles], m (empty without a rim)
+    double t_open = 0, t_close = 0;  // s
+    std::array<double, kDirections> support_A{}, support_B{};  // m
+  };
+  /// Grid nodes of cfg's table (the product of its axes' sizes).
+  static int NumNodes(const EnvelopeBuildConfig& cfg);
+  /// The full-net shot of grid node `node` (row-major over the axes, last axis fastest).
+  /// Throws std::runtime_error when the shot fails, std::out_of_range for a node outside the grid.
+  static Node BuildNode(const EnvelopeBuildConfig& cfg, int node);
+  /// The table of cfg from its nodes (nodes[i]: node i). Throws std::invalid_argument when the
+  /// count or a node's sizes do not fit cfg's grid and samples.
+  static EnvelopeTable Assemble(const EnvelopeBuildConfig& cfg, const std::vector<Node>& nodes);
   /// Writes the versioned table (JSON: format, version, hash, resolved config, axes, times,
   /// directions, per node corners / t_open / t_close / supports). Byte-reproducible.
   void Write(const std::string& path) const;

@@ -300,8 +300,26 @@ std::vector<ValidationDraw> DrawValidationStates(const ValidationParams& vp, con
                                                  std::uint64_t seed);
 
 /// Runs the validation (truth shots in `jobs` threads). progress(done, total).
+/// ValidateEnvelope = PrepareValidation, ShootValidationDraw for every draw, ScoreValidation:
+/// apart so that the truth shots can run elsewhere (netcatch.envelope_validate on Dask workers,
+/// each preparing the same draws from the same seed) and be scored here with the same result.
 ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTable& table,
                                   const std::function<void(int, int)>& progress = {});
+/// The draws (or the loop's decision states) with their calibration split; no shots.
+ValidationResult PrepareValidation(const ValidationConfig& cfg, const EnvelopeTable& table);
+/// Shoots draw d of a prepared validation res (the truth, its twin) and evaluates the table's
+/// tests on it: fills d's outcome fields (status .. late_gauge) only; reads res's candidate
+/// fractions, margins and loop states (distinct draws may be shot in parallel).
+void ShootValidationDraw(const ValidationConfig& cfg, const EnvelopeTable& table, const TriangleMesh& mesh,
+                         const ValidationResult& res, ValidationDraw& d);
+/// Counts the truths and scores every variant, the no-skill rules and the truth floor on the
+/// shot draws (everything of ValidationResult but wall_seconds).
+void ScoreValidation(const ValidationConfig& cfg, const EnvelopeTable& table, ValidationResult& res);
+/// Writes `envelope validate --out`'s files into the folder `dir`: config.resolved.yaml,
+/// summary.json, draws.csv (one row per draw) and corners_S.csv (the table's corner tracks at the
+/// grid's centre conditions). The picture is the caller's (the CLI runs plot_envelope.py).
+void WriteValidationFiles(const std::string& dir, const ValidationConfig& cfg, const EnvelopeTable& table,
+                          const ValidationResult& r);
 
 /// The perturbed twin of a truth shot `s` whose first run gave `first` (see the header comment).
 ShootConfig TwinShot(const ShootConfig& s, const ShotResult& first, const ValidationParams& vp);
