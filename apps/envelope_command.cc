@@ -167,13 +167,68 @@ int RunEnvelopeValidate(const EnvelopeValidateArgs& a) {
   }
   // The outputs, the picture included, go to a temporary folder moved to --out whole.
   if (!a.out.empty() && !WriteStaged("envelope validate", a.out, [&](const std::string& dir) {
-    WriteValidationFiles(dir, cfg, table, r);
+    WriteValidationFiles(dir, cfg, table, r);  // (complete before the picture reads them)
     RunPlotScript("plot_envelope.py", dir, "envelope.png", a.quiet, a.out);
   }))
     return 2;
   if (!a.out.empty() && !a.quiet)
     std::printf("  outputs: %s/{summary.json, draws.csv, corners_S.csv, config.resolved.yaml}\n", a.out.c_str());
   return 0;
+}
+
+int RunEnvelopeReplay(const EnvelopeReplayArgs& a) {
+  DrawReplay rp;
+  TriangleMesh mesh;
+  try {
+    rp = LoadDrawReplay(a.folder, a.draw);
+    if (!a.out.empty()) rp.shot.output.nodes = true;  // for shot.png (recording changes no step)
+    mesh = LoadTargetMesh(rp.shot.target.mesh, "target_mesh");
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch envelope replay: config error: " << e.what() << " (nothing written)\n";
+    return 2;
+  }
+  if (!a.out.empty() && !CheckOutFolder("envelope replay", a.out)) return 2;
+  const ValidationDraw& d = rp.recorded;
+  if (!a.quiet) {
+    std::printf("netcatch envelope replay: %s draw %ld of %ld (%s)\n", a.folder.c_str(), a.draw, rp.draws,
+                rp.loop.empty() ? "a drawn state" : "a logged loop state");
+    std::printf("  target in S (%.4f, %.4f, %.4f) m, velocity (%.4f, %.4f, %.4f) m/s, yaw %.4f rad; shooter (%.3f, "
+                "%.3f, %.3f) m/s, wind %.3f m/s, axis pitch %.2f deg\n",
+                d.p_S.x(), d.p_S.y(), d.p_S.z(), d.v_S.x(), d.v_S.y(), d.v_S.z(), d.yaw, d.conditions.shooter_vx,
+                d.conditions.shooter_vy, d.conditions.shooter_vz, d.conditions.wind_x, d.conditions.axis_pitch_deg);
+    std::cout << std::flush;
+  }
+  ShotResult r, twin;
+  try {
+    r = SimulateShot(rp.shot, mesh);
+    if (d.has_twin) twin = SimulateShot(TwinShot(rp.shot, r, rp.cfg.validation), mesh);
+  } catch (const ConfigError& e) {
+    std::cerr << "netcatch envelope replay: config error: " << e.what() << "\n";
+    return 2;
+  }
+  const bool same = r.verdict.outcome == d.truth && r.verdict.first_contact_time == d.first_contact_time &&
+                    (!d.has_twin || twin.verdict.outcome == d.twin_truth);
+  bool plotted = false;
+  if (!a.out.empty() && !WriteStaged("envelope replay", a.out, [&](const std::string& dir) {
+        WriteShot(dir, rp.shot, ToYaml(rp.shot), r);
+        if (!a.no_plots) plotted = RunPlotScript("plot_net.py", dir, "shot.png", true);
+      }))
+    return 2;
+  if (!a.quiet) {
+    std::printf("  truth: %s, first contact %.4f s (draws.csv: %s, %.4f s)\n", OutcomeName(r.verdict.outcome),
+                r.verdict.first_contact_time, OutcomeName(d.truth), d.first_contact_time);
+    if (d.has_twin)
+      std::printf("  twin (launch speed x (1 + %g), step x %g): %s (draws.csv: %s)\n",
+                  rp.cfg.validation.twin_speed_change, rp.cfg.validation.twin_step_factor,
+                  OutcomeName(twin.verdict.outcome), OutcomeName(d.twin_truth));
+    std::printf("  %s\n", same ? "the replay agrees with draws.csv"
+                                : "the replay DIFFERS from draws.csv (the code or a data file changed since)");
+    if (!a.out.empty())
+      std::printf("  outputs: %s/{config.resolved.yaml (the shot), corners.csv, target.csv, "
+                  "contacts.csv, verdict.json, stats.json, nodes.npz%s}\n",
+                  a.out.c_str(), plotted ? ", shot.png" : "");
+  }
+  return !r.net.status.ok() || !same ? 3 : 0;
 }
 
 }  // namespace netcatch::apps

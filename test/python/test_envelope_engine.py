@@ -100,7 +100,9 @@ def test_the_draws_are_the_same_on_every_engine(tmp_path, client):
         s = dict(s)
         s.pop("wall_seconds")
         assert s == ref, name
-    truth = [line.split(",")[10] for line in ref_draws.decode().splitlines()[1:]]
+    lines = ref_draws.decode().splitlines()
+    col = lines[0].split(",").index("truth")
+    truth = [line.split(",")[col] for line in lines[1:]]
     assert len(truth) == DRAWS
     assert len(set(truth)) > 1, f"the truth is constant ({truth}): choose draws with captures and misses"
     assert ref["truth_floor"]["n"] == DRAWS
