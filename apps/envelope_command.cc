@@ -167,25 +167,7 @@ int RunEnvelopeValidate(const EnvelopeValidateArgs& a) {
   }
   // The outputs, the picture included, go to a temporary folder moved to --out whole.
   if (!a.out.empty() && !WriteStaged("envelope validate", a.out, [&](const std::string& dir) {
-    WriteText((fs::path(dir) / "config.resolved.yaml").string(), ToYaml(cfg));
-    WriteJson((fs::path(dir) / "summary.json").string(), r.Summary());
-    WriteDrawsCsv((fs::path(dir) / "draws.csv").string(), r);  // (complete before the picture reads it)
-    // The envelope at the grid's centre conditions, for the picture: corner tracks in S.
-    const auto& ax = table.axes();
-    const LaunchConditions mid{0.5 * (ax[0].front() + ax[0].back()), 0.5 * (ax[1].front() + ax[1].back()),
-                               0.5 * (ax[2].front() + ax[2].back()), 0.5 * (ax[3].front() + ax[3].back()),
-                               0.5 * (ax[4].front() + ax[4].back())};
-    const CornerTrack tr = table.TrackAt(mid);
-    {
-    CsvWriter ct((fs::path(dir) / "corners_S.csv").string(),
-                 {"t", "c0_x", "c0_y", "c0_z", "c1_x", "c1_y", "c1_z", "c2_x", "c2_y", "c2_z", "c3_x", "c3_y", "c3_z"});
-    for (std::size_t k = 0; k < tr.t.size(); ++k) {
-      std::vector<double> row = {tr.t[k]};
-      for (const auto& p : tr.c[k]) row.insert(row.end(), {p.x(), p.y(), p.z()});
-      ct.Row(row);
-    }
-    ct.Close();
-    }
+    WriteValidationFiles(dir, cfg, table, r);  // (complete before the picture reads them)
     RunPlotScript("plot_envelope.py", dir, "envelope.png", a.quiet, a.out);
   }))
     return 2;
