@@ -111,6 +111,14 @@ struct SegmentProbe {
   int samples = 0;       // interpolations made
 };
 
+// The geometry of one contacting primitive (body frame), whichever narrow phase found it.
+struct Geometry {
+  double t = 0;      // contact point along a thread, [0, 1] (0 for a node)
+  double depth = 0;  // m, penetration d = R - phi (> 0)
+  Vector3d s_T, q_T, n_T;  // application point on the axis, surface point, normal (mesh into net)
+  int triangle = -1;       // nearest triangle (exact geometry), -1 from the field
+};
+
 }  // namespace
 
 struct NetTargetContact::Impl {
@@ -160,10 +168,6 @@ struct NetTargetContact::Impl {
   std::vector<long> body_stamp;  // body[i] is current when body_stamp[i] == stamp
   long stamp = 0;
 
-  bool SdfClear(int prim, const Vector3d& a_T, const Vector3d& b_T) const {
-    const double c2 = clearance[prim] * clearance[prim];
-    return clearance[prim] > 0 && (a_T - clear_a[prim]).squaredNorm() < c2 && (b_T - clear_b[prim]).squaredNorm() < c2;
-  }
 
   // Thread a-b (body frame) against the field with contact radius R. phi_h is sampled at
   // t_q = q / 16 (the exact path's profile samples) by bisection: an interval [q0, q1] whose lower
@@ -305,15 +309,158 @@ struct NetTargetContact::Impl {
     return cache_valid[prim] && (a_T - cache_a[prim]).squaredNorm() <= skin * skin &&
            (b_T - cache_b[prim]).squaredNorm() <= skin * skin;
   }
-  bool Clear(int prim, const Vector3d& a_T, const Vector3d& b_T, double skin) const {
+  // The primitive (axis a-b, body frame) is still proven clear by its last clearance: it has not
+  // moved that far and, for the exact geometry's clearance (a bound over the cached candidates),
+  // the candidate list still covers it (the field's needs nothing more: phi_h is Lipschitz).
+  bool Cleared(int prim, const Vector3d& a_T, const Vector3d& b_T, double skin) const {
     const double c2 = clearance[prim] * clearance[prim];
     return clearance[prim] > 0 && (a_T - clear_a[prim]).squaredNorm() < c2 &&
-           (b_T - clear_b[prim]).squaredNorm() < c2 && CacheCovers(prim, a_T, b_T, skin);
+           (b_T - clear_b[prim]).squaredNorm() < c2 && (sdf || CacheCovers(prim, a_T, b_T, skin));
   }
   void SetClearance(int prim, const Vector3d& a_T, const Vector3d& b_T, double value) {
     clearance[prim] = value;
     clear_a[prim] = a_T;
     clear_b[prim] = b_T;
+  }
+
+  // The narrow phase of thread j (axis a-b, contact radius R): true with its geometry in g when it
+  // penetrates. fcl: exact closest points on the FCL candidates; sdf: the field.
+  bool Thread(int j, const Vector3d& a_T, const Vector3d& b_T, double R, double skin, ContactResult& res,
+              Geometry* g) {
+    if (Cleared(j, a_T, b_T, skin)) {
+      ++res.clearance_skips;
+      return false;
+    }
+    return sdf ? SdfThread(j, a_T, b_T, R, res, g) : ExactThread(j, a_T, b_T, R, skin, res, g);
+  }
+  // The same for node sphere `prim` (= num_threads + node) at p of radius Ri.
+  bool Node(int prim, const Vector3d& p_T, double Ri, double skin, ContactResult& res, Geometry* g) {
+    if (Cleared(prim, p_T, p_T, skin)) {
+      ++res.clearance_skips;
+      return false;
+    }
+    return sdf ? SdfNode(prim, p_T, Ri, res, g) : ExactNode(prim, p_T, Ri, skin, res, g);
+  }
+
+  bool ExactThread(int j, const Vector3d& a_T, const Vector3d& b_T, double R, double skin, ContactResult& res,
+                   Geometry* g) {
+    const Vector3d d_T = b_T - a_T;
+    if (Candidates(j, a_T, b_T, R, skin)) ++res.narrow_phase_tests; else ++res.cache_hits;
+    double lower = Prefilter(a_T, b_T, R);
+    closest.clear();
+    near.clear();
+    for (int k : tris) {
+      closest.push_back(SegmentTriangle(a_T, b_T, k));
+      if (closest.back().dist < R) near.push_back(k);
+      lower = std::min(lower, closest.back().dist);
+    }
+    if (near.empty()) {
+      SetClearance(j, a_T, b_T, lower - R);
+      return false;
+    }
+    clearance[j] = -1;
+    const int m = Nearest();
+    const Closest& cl = closest[m];
+    double phi;
+    Vector3d n_T;
+    Signed(cl, tris[m], phi, n_T);
+    const double depth = R - phi;
+    if (depth <= 0) return false;
+    // Contact position: centroid of the sampled penetration profile (even loading of a thread
+    // lying flat), the exact closest point when no sample penetrates.
+    double t = cl.t, wsum = 0, wt = 0;
+    for (int q = 0; q < kThreadSamples; ++q) {
+      const double tq = static_cast<double>(q) / (kThreadSamples - 1);
+      const double dq = R - SignedDistanceToNear(a_T + tq * d_T);
+      if (dq > 0) {
+        wsum += dq;
+        wt += dq * tq;
+      }
+    }
+    if (wsum > 0) t = wt / wsum;
+    g->t = t;
+    g->triangle = tris[m];
+    g->depth = depth;
+    g->s_T = a_T + t * d_T;
+    // The application point moves along the axis; keep the normal offset of the nearest pair.
+    g->q_T = cl.q + (g->s_T - cl.s);
+    g->n_T = n_T;
+    return true;
+  }
+
+  bool ExactNode(int prim, const Vector3d& p_T, double Ri, double skin, ContactResult& res, Geometry* g) {
+    if (Candidates(prim, p_T, p_T, Ri, skin)) ++res.narrow_phase_tests; else ++res.cache_hits;
+    const double lower = Prefilter(p_T, p_T, Ri);
+    if (tris.empty()) {
+      SetClearance(prim, p_T, p_T, lower - Ri);
+      return false;
+    }
+    closest.clear();
+    for (int k : tris) closest.push_back(PointTriangle(p_T, k));
+    const int m = Nearest();
+    const Closest& cl = closest[m];
+    if (cl.dist >= Ri) {  // also when inside: deeper than R is out of reach (contact.h)
+      SetClearance(prim, p_T, p_T, std::min(lower, cl.dist) - Ri);
+      return false;
+    }
+    clearance[prim] = -1;
+    double phi;
+    Vector3d n_T;
+    Signed(cl, tris[m], phi, n_T);
+    const double depth = Ri - phi;
+    if (depth <= 0) return false;
+    g->t = 0;
+    g->triangle = tris[m];
+    g->depth = depth;
+    g->s_T = p_T;
+    g->q_T = cl.q;
+    g->n_T = n_T;
+    return true;
+  }
+
+  // The sdf narrow phase (mesh_sdf.h): the geometry is the field's phi_h; a primitive's clearance
+  // (phi_h - R) / K bounds how far it may move before it can touch (K the field's Lipschitz
+  // constant), so one that has not moved that far costs no interpolation.
+  bool SdfThread(int j, const Vector3d& a_T, const Vector3d& b_T, double R, ContactResult& res, Geometry* g) {
+    ++res.narrow_phase_tests;
+    const SegmentProbe pr = ProbeSegment(a_T, b_T, R);
+    res.field_samples += pr.samples;
+    if (pr.clear) {
+      SetClearance(j, a_T, b_T, pr.clearance);
+      return false;
+    }
+    clearance[j] = -1;
+    const double depth = R - pr.phi;
+    if (depth <= 0) return false;
+    const Vector3d d_T = b_T - a_T;
+    const Vector3d s_min = a_T + pr.t * d_T;
+    double phi_n;
+    const Vector3d n_T = FieldNormal(s_min, &phi_n);
+    ++res.field_samples;
+    g->t = pr.centroid;
+    g->depth = depth;
+    g->s_T = a_T + g->t * d_T;
+    g->q_T = s_min - pr.phi * n_T + (g->s_T - s_min);
+    g->n_T = n_T;
+    return true;
+  }
+
+  bool SdfNode(int prim, const Vector3d& p_T, double Ri, ContactResult& res, Geometry* g) {
+    ++res.narrow_phase_tests;
+    ++res.field_samples;
+    double phi;
+    const Vector3d n_T = FieldNormal(p_T, &phi);
+    if (phi >= Ri) {
+      SetClearance(prim, p_T, p_T, (phi - Ri) / MeshSdf::kLipschitz);
+      return false;
+    }
+    clearance[prim] = -1;
+    g->t = 0;
+    g->depth = Ri - phi;
+    g->s_T = p_T;
+    g->q_T = p_T - phi * n_T;
+    g->n_T = n_T;
+    return true;
   }
   // Keeps in `tris` the triangles whose bounding sphere comes within R of segment a-b (a point
   // when a == b); returns the lower bound of the distance to the dropped ones (inf if none).
@@ -541,6 +688,8 @@ NetTargetContact::NetTargetContact(const NetModel& net, const TriangleMesh& mesh
   }
   im.kept.reserve(kMaxTrianglesPerPrimitive);
   im.result.clear();
+  im.body.resize(net.num_nodes);
+  im.body_stamp.assign(net.num_nodes, -1);
   if (params.narrow_phase == "sdf") {
     // The band holds every contact (the largest node radius) plus room for clearances.
     const double band = *std::max_element(node_radius_.begin(), node_radius_.end()) + 4 * params.sdf_cell;
@@ -550,8 +699,6 @@ NetTargetContact::NetTargetContact(const NetModel& net, const TriangleMesh& mesh
                         "a cell giving at most " + std::to_string(MeshSdf::kMaxNodes) +
                             " distance-field nodes over the target mesh (this cell gives " + std::to_string(nodes) + ")");
     im.sdf = MeshSdf::Shared(mesh, params.sdf_cell, band);
-    im.body.resize(net.num_nodes);
-    im.body_stamp.assign(net.num_nodes, -1);
   }
   contacts_.reserve(num_prims);  // Compute never allocates
 }
@@ -625,26 +772,31 @@ ContactResult NetTargetContact::ComputeImpl(const double* r, const double* v, co
   Impl& im = *impl_;
   const NetModel& net = *net_;
   const double R = radius_;
-  const double skin = params_.candidate_skin;
   ContactResult res;
   contacts_.clear();
   const Vector3d center_W = target.p_WT + target.R_WT * im.sphere_center;
   const double reach = reach_;
-
   const Eigen::Matrix3d R_TW = target.R_WT.transpose();
-  auto to_body = [&](int i) -> Vector3d {
-    return R_TW * (Eigen::Map<const Vector3d>(r + 3 * i) - target.p_WT);
+  ++im.stamp;
+  // Body-frame node positions, each computed once per call (a knot ends up to 4 threads).
+  auto body = [&](int i) -> const Vector3d& {
+    if (im.body_stamp[i] != im.stamp) {
+      im.body[i] = R_TW * (Eigen::Map<const Vector3d>(r + 3 * i) - target.p_WT);
+      im.body_stamp[i] = im.stamp;
+    }
+    return im.body[i];
   };
   auto outside_box = [&](const Vector3d& bmin, const Vector3d& bmax, double Rp) {
     return (bmin.array() > im.box_max.array() + Rp).any() || (bmax.array() < im.box_min.array() - Rp).any();
   };
 
   // Applies the force model to one contact whose geometry (body frame) is known.
-  auto apply = [&](NetContact& ct, const Vector3d& s_T, const Vector3d& q_T, const Vector3d& n_T,
-                   const Vector3d& v_net) {
-    ct.point_W = target.p_WT + target.R_WT * s_T;
-    ct.surface_W = target.p_WT + target.R_WT * q_T;
-    ct.normal_W = target.R_WT * n_T;
+  auto apply = [&](NetContact& ct, const Geometry& g, const Vector3d& v_net) {
+    ct.triangle = g.triangle;
+    ct.depth = g.depth;
+    ct.point_W = target.p_WT + target.R_WT * g.s_T;
+    ct.surface_W = target.p_WT + target.R_WT * g.q_T;
+    ct.normal_W = target.R_WT * g.n_T;
     const Vector3d arm = ct.point_W - target.p_WT;
     const Vector3d v_rel = v_net - (target.v_WT + target.w_WT.cross(arm));
     const double vn = v_rel.dot(ct.normal_W);
@@ -660,231 +812,59 @@ ContactResult NetTargetContact::ComputeImpl(const double* r, const double* v, co
     ++res.num_contacts;
   };
 
-  if (im.sdf) {
-    // The sdf narrow phase (mesh_sdf.h): the same broad phase and force law; the geometry is the
-    // field's phi_h, each primitive's clearance (phi_h - R) / K bounds how far it may move before
-    // it can touch (K the field's Lipschitz constant), so a primitive that has not moved that far
-    // costs no interpolation.
-    const int nt = net.num_threads();
-    ++im.stamp;
-    auto body = [&](int i) -> const Vector3d& {
-      if (im.body_stamp[i] != im.stamp) {
-        im.body[i] = to_body(i);
-        im.body_stamp[i] = im.stamp;
-      }
-      return im.body[i];
-    };
-    for (int q = 0; q < num_thread_list; ++q) {
-      const int j = thread_list ? thread_list[q] : q;
-      const int i0 = net.ti[j], i1 = net.tj[j];
-      const Eigen::Map<const Vector3d> a_W(r + 3 * i0), b_W(r + 3 * i1);
-      const Vector3d ab = b_W - a_W;
-      const double len2 = ab.squaredNorm();
-      const double u = len2 > 0 ? Clamp01((center_W - a_W).dot(ab) / len2) : 0.0;
-      if ((a_W + u * ab - center_W).squaredNorm() > reach * reach) continue;
-      const Vector3d& a_T = body(i0);
-      const Vector3d& b_T = body(i1);
-      if (outside_box(a_T.cwiseMin(b_T), a_T.cwiseMax(b_T), R)) continue;
-      ++res.broad_phase_candidates;
-      if (im.SdfClear(j, a_T, b_T)) {
-        ++res.clearance_skips;
-        continue;
-      }
-      ++res.narrow_phase_tests;
-      const SegmentProbe pr = im.ProbeSegment(a_T, b_T, R);
-      res.field_samples += pr.samples;
-      if (pr.clear) {
-        im.SetClearance(j, a_T, b_T, pr.clearance);
-        continue;
-      }
-      im.clearance[j] = -1;
-      const double depth = R - pr.phi;
-      if (depth <= 0) continue;
-      const Vector3d d_T = b_T - a_T;
-      const Vector3d s_min = a_T + pr.t * d_T;
-      double phi_n;
-      const Vector3d n_T = im.FieldNormal(s_min, &phi_n);
-      ++res.field_samples;
-      const double t = pr.centroid;
-      NetContact ct;
-      ct.kind = NetContact::Kind::kThread;
-      ct.index = j;
-      ct.node_i = i0;
-      ct.node_j = i1;
-      ct.t = t;
-      ct.depth = depth;
-      ct.mass = 1.0 / ((1 - t) * (1 - t) * net.inv_mass[i0] + t * t * net.inv_mass[i1]);
-      const Vector3d s_T = a_T + t * d_T;
-      const Vector3d q_T = s_min - pr.phi * n_T + (s_T - s_min);
-      const Vector3d v_net = (1 - t) * Eigen::Map<const Vector3d>(v + 3 * i0) + t * Eigen::Map<const Vector3d>(v + 3 * i1);
-      apply(ct, s_T, q_T, n_T, v_net);
-      for (int x = 0; x < 3; ++x) {
-        net_forces[3 * i0 + x] += (1 - t) * ct.force_W[x];
-        net_forces[3 * i1 + x] += t * ct.force_W[x];
-      }
-      contacts_.push_back(ct);
-    }
-    {
-      for (int q = 0; q < num_node_list; ++q) {
-        const int i = node_list ? node_list[q] : q;
-        const Eigen::Map<const Vector3d> p_W(r + 3 * i);
-        if ((p_W - center_W).squaredNorm() > reach * reach) continue;
-        const Vector3d& p_T = body(i);
-        const double Ri = node_radius_[i];
-        if (outside_box(p_T, p_T, Ri)) continue;
-        ++res.broad_phase_candidates;
-        const int prim = nt + i;
-        if (im.SdfClear(prim, p_T, p_T)) {
-          ++res.clearance_skips;
-          continue;
-        }
-        ++res.narrow_phase_tests;
-        ++res.field_samples;
-        double phi;
-        const Vector3d n_T = im.FieldNormal(p_T, &phi);
-        if (phi >= Ri) {
-          im.SetClearance(prim, p_T, p_T, (phi - Ri) / MeshSdf::kLipschitz);
-          continue;
-        }
-        im.clearance[prim] = -1;
-        NetContact ct;
-        ct.kind = NetContact::Kind::kNode;
-        ct.index = i;
-        ct.node_i = i;
-        ct.depth = Ri - phi;
-        ct.mass = net.mass[i];
-        apply(ct, p_T, p_T - phi * n_T, n_T, Eigen::Map<const Vector3d>(v + 3 * i));
-        for (int x = 0; x < 3; ++x) net_forces[3 * i + x] += ct.force_W[x];
-        contacts_.push_back(ct);
-      }
-    }
-    return res;
-  }
-
-  // Threads.
+  // Threads: broad phase 2 (segment against the target's bounding sphere, world), broad phase 3
+  // (the segment's box against the mesh box, body frame), then the narrow phase.
   const int nt = net.num_threads();
   for (int q = 0; q < num_thread_list; ++q) {
     const int j = thread_list ? thread_list[q] : q;
     const int i0 = net.ti[j], i1 = net.tj[j];
     const Eigen::Map<const Vector3d> a_W(r + 3 * i0), b_W(r + 3 * i1);
-    // Broad phase 2: segment against the target's bounding sphere.
     const Vector3d ab = b_W - a_W;
     const double len2 = ab.squaredNorm();
     const double u = len2 > 0 ? Clamp01((center_W - a_W).dot(ab) / len2) : 0.0;
     if ((a_W + u * ab - center_W).squaredNorm() > reach * reach) continue;
-    // Broad phase 3: the segment's box against the mesh box (body frame).
-    const Vector3d a_T = to_body(i0), b_T = to_body(i1);
+    const Vector3d& a_T = body(i0);
+    const Vector3d& b_T = body(i1);
     if (outside_box(a_T.cwiseMin(b_T), a_T.cwiseMax(b_T), R)) continue;
     ++res.broad_phase_candidates;
-    if (im.Clear(j, a_T, b_T, skin)) {
-      ++res.clearance_skips;
-      continue;
-    }
-
-    const Vector3d d_T = b_T - a_T;
-    if (im.Candidates(j, a_T, b_T, R, skin)) ++res.narrow_phase_tests; else ++res.cache_hits;
-    double lower = im.Prefilter(a_T, b_T, R);
-
-    im.closest.clear();
-    im.near.clear();
-    for (int k : im.tris) {
-      im.closest.push_back(im.SegmentTriangle(a_T, b_T, k));
-      if (im.closest.back().dist < R) im.near.push_back(k);
-      lower = std::min(lower, im.closest.back().dist);
-    }
-    if (im.near.empty()) {
-      im.SetClearance(j, a_T, b_T, lower - R);
-      continue;
-    }
-    im.clearance[j] = -1;
-    const int m = im.Nearest();
-    const Closest& cl = im.closest[m];
-    double phi;
-    Vector3d n_T;
-    im.Signed(cl, im.tris[m], phi, n_T);
-    const double depth = R - phi;
-    if (depth <= 0) continue;
-
-    // Contact position: centroid of the sampled penetration profile (even loading of a thread
-    // lying flat), the exact closest point when no sample penetrates.
-    double t = cl.t, wsum = 0, wt = 0;
-    for (int q = 0; q < kThreadSamples; ++q) {
-      const double tq = static_cast<double>(q) / (kThreadSamples - 1);
-      const double dq = R - im.SignedDistanceToNear(a_T + tq * d_T);
-      if (dq > 0) {
-        wsum += dq;
-        wt += dq * tq;
-      }
-    }
-    if (wsum > 0) t = wt / wsum;
-
+    Geometry g;
+    if (!im.Thread(j, a_T, b_T, R, params_.candidate_skin, res, &g)) continue;
     NetContact ct;
     ct.kind = NetContact::Kind::kThread;
     ct.index = j;
     ct.node_i = i0;
     ct.node_j = i1;
-    ct.t = t;
-    ct.triangle = im.tris[m];
-    ct.depth = depth;
-    ct.mass = 1.0 / ((1 - t) * (1 - t) * net.inv_mass[i0] + t * t * net.inv_mass[i1]);
-    const Vector3d s_T = a_T + t * d_T;
-    // The application point moves along the axis; keep the normal offset of the nearest pair.
-    const Vector3d q_T = cl.q + (s_T - cl.s);
-    const Vector3d v_net = (1 - t) * Eigen::Map<const Vector3d>(v + 3 * i0) + t * Eigen::Map<const Vector3d>(v + 3 * i1);
-    apply(ct, s_T, q_T, n_T, v_net);
+    ct.t = g.t;
+    ct.mass = 1.0 / ((1 - g.t) * (1 - g.t) * net.inv_mass[i0] + g.t * g.t * net.inv_mass[i1]);
+    const Vector3d v_net =
+        (1 - g.t) * Eigen::Map<const Vector3d>(v + 3 * i0) + g.t * Eigen::Map<const Vector3d>(v + 3 * i1);
+    apply(ct, g, v_net);
     for (int x = 0; x < 3; ++x) {
-      net_forces[3 * i0 + x] += (1 - t) * ct.force_W[x];
-      net_forces[3 * i1 + x] += t * ct.force_W[x];
+      net_forces[3 * i0 + x] += (1 - g.t) * ct.force_W[x];
+      net_forces[3 * i1 + x] += g.t * ct.force_W[x];
     }
     contacts_.push_back(ct);
   }
 
-  // Node spheres.
-  {
-    for (int q = 0; q < num_node_list; ++q) {
-      const int i = node_list ? node_list[q] : q;
-      const Eigen::Map<const Vector3d> p_W(r + 3 * i);
-      if ((p_W - center_W).squaredNorm() > reach * reach) continue;
-      const Vector3d p_T = to_body(i);
-      const double Ri = node_radius_[i];
-      if (outside_box(p_T, p_T, Ri)) continue;
-      ++res.broad_phase_candidates;
-      const int prim = nt + i;
-      if (im.Clear(prim, p_T, p_T, skin)) {
-        ++res.clearance_skips;
-        continue;
-      }
-      if (im.Candidates(prim, p_T, p_T, Ri, skin)) ++res.narrow_phase_tests; else ++res.cache_hits;
-      const double lower = im.Prefilter(p_T, p_T, Ri);
-      if (im.tris.empty()) {
-        im.SetClearance(prim, p_T, p_T, lower - Ri);
-        continue;
-      }
-      im.closest.clear();
-      for (int k : im.tris) im.closest.push_back(im.PointTriangle(p_T, k));
-      const int m = im.Nearest();
-      const Closest& cl = im.closest[m];
-      if (cl.dist >= Ri) {  // also when inside: deeper than R is out of reach (contact.h)
-        im.SetClearance(prim, p_T, p_T, std::min(lower, cl.dist) - Ri);
-        continue;
-      }
-      im.clearance[prim] = -1;
-      double phi;
-      Vector3d n_T;
-      im.Signed(cl, im.tris[m], phi, n_T);
-      const double depth = Ri - phi;
-      if (depth <= 0) continue;
-      NetContact ct;
-      ct.kind = NetContact::Kind::kNode;
-      ct.index = i;
-      ct.node_i = i;
-      ct.triangle = im.tris[m];
-      ct.depth = depth;
-      ct.mass = net.mass[i];
-      apply(ct, p_T, cl.q, n_T, Eigen::Map<const Vector3d>(v + 3 * i));
-      for (int x = 0; x < 3; ++x) net_forces[3 * i + x] += ct.force_W[x];
-      contacts_.push_back(ct);
-    }
+  // Node spheres: the same broad phase for a point.
+  for (int q = 0; q < num_node_list; ++q) {
+    const int i = node_list ? node_list[q] : q;
+    const Eigen::Map<const Vector3d> p_W(r + 3 * i);
+    if ((p_W - center_W).squaredNorm() > reach * reach) continue;
+    const Vector3d& p_T = body(i);
+    const double Ri = node_radius_[i];
+    if (outside_box(p_T, p_T, Ri)) continue;
+    ++res.broad_phase_candidates;
+    Geometry g;
+    if (!im.Node(nt + i, p_T, Ri, params_.candidate_skin, res, &g)) continue;
+    NetContact ct;
+    ct.kind = NetContact::Kind::kNode;
+    ct.index = i;
+    ct.node_i = i;
+    ct.mass = net.mass[i];
+    apply(ct, g, Eigen::Map<const Vector3d>(v + 3 * i));
+    for (int x = 0; x < 3; ++x) net_forces[3 * i + x] += ct.force_W[x];
+    contacts_.push_back(ct);
   }
   return res;
 }
