@@ -67,7 +67,7 @@ int RunShootCommand(const ShootCommandArgs& a) {
                   v.first_contact_time, v.contact_time, v.contact_held ? "yes" : "no", v.enclosure_depth,
                   cfg.capture.enclosure_margin);
     std::printf("\n  window: %s\n", cfg.capture.stop_at_verdict
-                                          ? "ends at the verdict (at `duration` without contact); --full-window runs the whole duration"
+                                          ? "ends at the verdict (without contact: once none is possible before `duration`); --full-window runs the whole duration"
                                           : "the whole duration (capture.stop_at_verdict: false)");
     std::printf("  outputs: %s/{config.resolved.yaml, corners.csv, target.csv, contacts.csv, verdict.json, stats.json%s%s}\n",
                 out.c_str(), cfg.output.nodes ? ", nodes.npz" : "", plotted ? ", shot.png" : "");

@@ -5,7 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <mutex>
 #include <numeric>
+#include <queue>
 
 #include <Eigen/Geometry>
 
@@ -319,6 +322,96 @@ bool FiniteArray(const double* y, std::size_t n) {
 
 }  // namespace
 
+namespace {
+
+// max_i sum_j m_j D_ij / M, D_ij the rest-length distance along the threads (Dijkstra from every
+// node; ~5 ms for the default net), cached for the process by topology, rest lengths and masses.
+double MeanThreadDistanceRadius(const NetModel& m) {
+  struct Entry {
+    std::vector<int> ti, tj;
+    std::vector<double> l0, mass;
+    double value;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> cache;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const Entry& e : cache)
+      if (e.ti == m.ti && e.tj == m.tj && e.l0 == m.l0 && e.mass == m.mass) return e.value;
+  }
+  const int N = m.num_nodes;
+  std::vector<std::vector<std::pair<int, double>>> adj(N);
+  for (int j = 0; j < m.num_threads(); ++j) {
+    adj[m.ti[j]].push_back({m.tj[j], m.l0[j]});
+    adj[m.tj[j]].push_back({m.ti[j], m.l0[j]});
+  }
+  const double M = m.total_mass();
+  std::vector<double> D(N);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  double worst = 0;
+  for (int src = 0; src < N; ++src) {
+    std::fill(D.begin(), D.end(), std::numeric_limits<double>::infinity());
+    D[src] = 0;
+    heap.push({0.0, src});
+    while (!heap.empty()) {
+      const auto [d, i] = heap.top();
+      heap.pop();
+      if (d > D[i]) continue;
+      for (const auto& [k, l] : adj[i])
+        if (d + l < D[k]) {
+          D[k] = d + l;
+          heap.push({D[k], k});
+        }
+    }
+    double sum = 0;
+    for (int i = 0; i < N; ++i) sum += m.mass[i] * D[i];  // +inf for a node tied to nothing: no bound
+    worst = std::max(worst, sum / M);
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() >= 8) cache.erase(cache.begin());
+  cache.push_back({m.ti, m.tj, m.l0, m.mass, worst});
+  return worst;
+}
+
+}  // namespace
+
+FreeFlightBound::FreeFlightBound(const NetModel& m) : m_(m) {
+  applies_ = m.drag != DragModel::kAir;
+  double worst = 0;
+  for (int j = 0; j < m.num_threads(); ++j) worst = std::max(worst, 1.0 / (m.l0[j] * std::sqrt(m.k[j])));
+  if (applies_) rest_radius_ = MeanThreadDistanceRadius(m);
+  // s = sqrt(2 E) max_j 1 / (l0_j sqrt(k_j)), doubled for the schemes' energy error (shoot.h).
+  stretch_per_root_energy_ = 2.0 * std::sqrt(2.0) * worst;
+}
+
+void FreeFlightBound::CentreOfMass(const double* y, Vector3d* x_c, Vector3d* v_c) const {
+  const int N = m_.num_nodes;
+  Vector3d x = Vector3d::Zero(), v = Vector3d::Zero();
+  double M = 0;
+  for (int i = 0; i < N; ++i) {
+    x += m_.mass[i] * Eigen::Map<const Vector3d>(y + 3 * i);
+    v += m_.mass[i] * Eigen::Map<const Vector3d>(y + 3 * N + 3 * i);
+    M += m_.mass[i];
+  }
+  *x_c = x / M;
+  *v_c = v / M;
+}
+
+double FreeFlightBound::Radius(const double* y) const {
+  if (!applies_) return std::numeric_limits<double>::infinity();
+  const int N = m_.num_nodes;
+  Vector3d x_c, v_c;
+  CentreOfMass(y, &x_c, &v_c);
+  double E = 0;
+  for (int i = 0; i < N; ++i) E += 0.5 * m_.mass[i] * (Eigen::Map<const Vector3d>(y + 3 * N + 3 * i) - v_c).squaredNorm();
+  for (int j = 0; j < m_.num_threads(); ++j) {
+    const double e = (Eigen::Map<const Vector3d>(y + 3 * m_.tj[j]) - Eigen::Map<const Vector3d>(y + 3 * m_.ti[j])).norm() - m_.l0[j];
+    if (e > 0) E += 0.5 * m_.k[j] * e * e;
+  }
+  return (1.0 + stretch_per_root_energy_ * std::sqrt(E)) * rest_radius_;
+}
+
 void ShootConfig::Validate() const {
   NetShotConfig::Validate();
   for (int d = 0; d < 3; ++d)
@@ -393,7 +486,12 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   bool stopped_by_caller = false, stopped_at_verdict = false;
   const ContactCoupling* ccp = nullptr;  // set below (the verdict stop needs the first contact)
+  double miss_proven_at = -1;  // the output time a miss was proven at (capture.stop_at_verdict)
   auto keep_going = [&](std::size_t k) {
+    if (miss_proven_at >= 0) {
+      stopped_at_verdict = true;
+      return false;
+    }
     if (cfg.capture.stop_at_verdict && ccp && ccp->first_contact_time() >= 0 &&
         times[k] >= ccp->first_contact_time() + cfg.capture.judge_delay - 1e-12) {
       stopped_at_verdict = true;
@@ -404,7 +502,48 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     return !stopped_by_caller;
   };
   ccp = &cc;
+  // A miss is proven once nothing can touch before the window's end (shoot.h "Stopping at the
+  // verdict"); checked at the output times before any contact.
+  const FreeFlightBound bound(m);
+  const bool prove_miss = cfg.capture.stop_at_verdict && bound.applies();
+  auto check_miss = [&](double t, const double* y, const RigidPose& pose) {
+    if (!prove_miss || miss_proven_at >= 0 || cc.first_contact_time() >= 0) return;
+    const double t_end = times.back();
+    Vector3d x_c, v_c;
+    bound.CentreOfMass(y, &x_c, &v_c);
+    const double clear =
+        bound.Radius(y) + cc.contact().reach() + cc.contact().reach_center().norm() + 0.05;
+    const Vector3d g = V(cfg.gravity), a_free = V(cfg.target.acceleration);
+    const int n = std::max(1, static_cast<int>(std::ceil((t_end - t) / 1e-3)));
+    const double dt = (t_end - t) / n;
+    double a_max = a_free.norm();
+    for (int k = 0; k <= n; ++k) {
+      const double s = k * dt;
+      Vector3d p, v;
+      if (body.free()) {
+        p = pose.p_WT + pose.v_WT * s + 0.5 * s * s * a_free;
+        v = pose.v_WT + a_free * s;
+      } else if (!cfg.target.path.empty()) {
+        Vector3d a;
+        TargetPathAt(cfg.target.path, t + s, p, v, a);
+        a_max = std::max(a_max, a.norm());
+      } else {
+        const RigidPose q = body.KinematicAt(t + s);
+        p = q.p_WT;
+        v = q.v_WT;
+      }
+      // Sample k stands for [s - dt/2, s + dt/2]: the distance moves by at most the relative
+      // speed there times dt/2 plus the relative acceleration's (dt/2)^2 / 2 (100 m/s^2 spare
+      // for a tabulated path's interpolant).
+      const double A = g.norm() + a_max + 100.0;
+      const double d = (x_c + v_c * s + 0.5 * s * s * g - p).norm();
+      const double allowance = (v_c + g * s - v).norm() * 0.5 * dt + 0.125 * A * dt * dt;
+      if (d - allowance <= clear) return;
+    }
+    miss_proven_at = t;
+  };
   auto record = [&](double t, const double* y, const RigidPose& pose, int num_contacts, const ContactResult& c) {
+    check_miss(t, y, pose);
     res.trajectory.Append(t, y);
     TargetTrajectory& tt = out.target;
     tt.t.push_back(t);
@@ -662,7 +801,9 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
   }
   if (res.status.code == RunStatus::Code::kTimeout && stopped_at_verdict) {
     res.status.code = RunStatus::Code::kComplete;
-    res.status.message = "stopped at the verdict (capture.stop_at_verdict)";
+    res.status.message = miss_proven_at >= 0 ? "stopped at the verdict: no contact possible after t = " +
+                                                   FormatValue(miss_proven_at) + " s (capture.stop_at_verdict)"
+                                             : "stopped at the verdict (capture.stop_at_verdict)";
   } else if (res.status.code == RunStatus::Code::kTimeout)
     res.status.message = stopped_by_caller ? "stopped by the caller at t = " + std::to_string(res.status.t_reached) + " s"
                                            : "wall-time limit solver.timeout = " + std::to_string(cfg.solver.timeout) +
@@ -683,6 +824,11 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
   ev.nodes = res.trajectory.positions.data();
   ev.target = out.target.p.data();
   out.verdict = EvaluateCapture(ev, cfg.capture);
+  if (miss_proven_at >= 0 && res.status.code == RunStatus::Code::kComplete) {
+    out.verdict.window_end = times.back();  // the proof covers the whole window
+    out.verdict.note = "shot ended at t = " + FormatValue(miss_proven_at) +
+                       " s: the net cannot reach the target before the window's end (capture.stop_at_verdict)";
+  }
   if (res.status.code != RunStatus::Code::kComplete)
     out.verdict.note = "run ended early (" + res.status.name() + "): verdict at t = " +
                        std::to_string(out.verdict.window_end) + " s";

@@ -1,7 +1,8 @@
 """netcatch.shoot: a net shot at a target from Python (same code as `netcatch shoot`).
 
 A centred hit is captured (the default launch's bunched centre passes (8, 0.05, -0.75) at ~0.39 s),
-a target 3 m off the axis is missed and its net is the free flight of netcatch.net_shot, a bad key or
+a target 3 m off the axis is missed and its net is the free flight of netcatch.net_shot (ended early
+once the miss is proven, the whole of it with capture.stop_at_verdict false), a bad key or
 mesh raises ConfigError naming it, the verdict equals the CLI's, and the GIL is released."""
 import json
 import os
@@ -52,7 +53,15 @@ def test_far_miss_is_missed_and_net_flies_free():
     assert r["stats"]["contact"]["queries"] == 0
     net_default = Path(__file__).resolve().parents[2] / "data" / "scenarios" / "net_default.yaml"
     free = netcatch.net_shot(str(net_default), {"duration": 0.5, "output.rate_hz": 200})
-    np.testing.assert_array_equal(r["corners"], free["corners"])
+    # The shot ends at its verdict (capture.stop_at_verdict): a miss once the net provably cannot
+    # reach the target before `duration` (shoot.h); until then it is the free flight, bit for bit.
+    n = len(r["corners"])
+    assert 1 < n < len(free["corners"]) and "cannot reach" in r["verdict"]["note"]
+    assert r["verdict"]["window_end"] == 0.5
+    np.testing.assert_array_equal(r["corners"], free["corners"][:n])
+    full = netcatch.shoot(overrides={"target.position": [8.0, 3.0, -0.75], "capture.stop_at_verdict": False},
+                          duration=0.5)
+    np.testing.assert_array_equal(full["corners"], free["corners"])
 
 
 def test_bad_key_and_mesh_raise_config_error():

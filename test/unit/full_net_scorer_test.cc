@@ -155,7 +155,11 @@ TEST(FullNetScorer, FarOffAxisIsMissed) {
   EXPECT_EQ(v.kind, ShotVerdict::Kind::kMissed) << v.detail;
   EXPECT_EQ(v.t_contact, -1);
   EXPECT_EQ(scorer.last().contact_queries, 0);  // culled by the broad phase throughout
-  EXPECT_NEAR(scorer.last().target.t.back(), 1.0, 1e-12);  // flew the whole window
+  // The scorer's shots stop at their verdict: this miss once the net provably cannot reach the
+  // target (shoot.h), the verdict covering the whole 1 s window.
+  EXPECT_LT(scorer.last().target.t.back(), 1.0);
+  EXPECT_EQ(scorer.last().verdict.window_end, 1.0);
+  EXPECT_NE(v.detail.find("no contact in 1.00 s"), std::string::npos) << v.detail;
 }
 
 TEST(FullNetScorer, BuiltIntoMakeShotScorer) {

@@ -229,6 +229,102 @@ TEST(Shoot, ClearMissIsMissedAndCostsNothing) {
   EXPECT_EQ(far.net.trajectory.positions, free_flight.trajectory.positions);
 }
 
+// Issue 11: capture.stop_at_verdict also ends a shot without contact once the net provably
+// cannot reach the target before the window's end (shoot.h, FreeFlightBound). The bound itself:
+// from states along the flight of several launches, every later node stays within
+// FreeFlightBound::Radius of the centre of mass, and every thread within the stretch the
+// continuous-time energy argument allows (half the radius' allowance: the bound doubles it for
+// the schemes' energy error; measured here how much of it is used).
+TEST(Shoot, FreeFlightBoundHoldsThroughTheFlight) {
+  struct Launch {
+    const char* model;
+    double corner_speed, spread_deg;
+  };
+  double worst_radius = 0, worst_stretch = 0;
+  for (const Launch& l : {Launch{"folded", 22, 25}, Launch{"folded", 30, 45}, Launch{"packed", 22, 25},
+                          Launch{"accordion", 22, 25}}) {
+    ShootConfig cfg = Shot(80.0, 0.0, "kinematic");  // culled at every step: a free flight
+    cfg.launch.model = l.model;
+    cfg.launch.corner_speed = l.corner_speed;
+    cfg.launch.spread_angle_deg = l.spread_deg;
+    cfg.output.rate_hz = 200;
+    const NetShotResult flight = SimulateNet(cfg);
+    ASSERT_TRUE(flight.status.ok());
+    const NetModel& m = flight.model;
+    const FreeFlightBound bound(m);
+    ASSERT_TRUE(bound.applies());
+    for (double t0 : {0.0, 0.1, 0.25, 0.5}) {
+      ShootConfig upto = cfg;
+      upto.duration = std::max(t0, 1.0 / cfg.output.rate_hz);
+      const ShotResult s = SimulateShot(upto, Mavic());
+      ASSERT_EQ(s.final_state.size(), 6u * m.num_nodes);
+      const double radius = bound.Radius(s.final_state.data());
+      const double stretch = 0.5 * (radius / bound.rest_radius() - 1);  // the energy argument's s
+      double seen_radius = 0, seen_stretch = 0;
+      for (std::size_t k = 0; k < flight.trajectory.t.size(); ++k) {
+        if (flight.trajectory.t[k] < upto.duration - 1e-9) continue;
+        const double* r = flight.trajectory.at(k);
+        Vector3d x_c = Vector3d::Zero();
+        for (int i = 0; i < m.num_nodes; ++i) x_c += m.mass[i] * Eigen::Map<const Vector3d>(r + 3 * i);
+        x_c /= m.total_mass();
+        for (int i = 0; i < m.num_nodes; ++i)
+          seen_radius = std::max(seen_radius, (Eigen::Map<const Vector3d>(r + 3 * i) - x_c).norm());
+        for (int j = 0; j < m.num_threads(); ++j) {
+          const double l = (Eigen::Map<const Vector3d>(r + 3 * m.tj[j]) - Eigen::Map<const Vector3d>(r + 3 * m.ti[j])).norm();
+          seen_stretch = std::max(seen_stretch, l / m.l0[j] - 1);
+        }
+      }
+      EXPECT_LE(seen_radius, radius) << l.model << " from t = " << t0;
+      EXPECT_LE(seen_stretch, stretch) << l.model << " from t = " << t0;
+      worst_radius = std::max(worst_radius, seen_radius / radius);
+      worst_stretch = std::max(worst_stretch, seen_stretch / stretch);
+    }
+  }
+  std::printf("[ free-flight bound ] largest node distance from the centre / bound %.3f; largest thread strain / "
+              "energy bound %.3f\n",
+              worst_radius, worst_stretch);
+}
+
+// A shot stopped at its verdict gives the verdict of the whole window: near misses (the net's
+// box reaches the target's sphere on some of them, nothing touches) end early, grazes still get
+// their contact (a bound that ignored the net's extent would call them misses at t = 0).
+TEST(Shoot, MissStopsEarlyWithTheSameVerdict) {
+  struct Case {
+    double x, y, z;
+    Vec3d velocity;
+    const char* motion;
+  };
+  const Case cases[] = {{8, 1.2, -0.75, {0, 0, 0}, "kinematic"},    {8, -1.3, -0.75, {0, 0, 0}, "free"},
+                        {8, 0.0, 0.5, {0, 0, 0}, "kinematic"},      {8, 0.0, -2.1, {0, 0, 0}, "kinematic"},
+                        {8, 1.0, 0.2, {0, 0, 0}, "free"},           {11, -1.6, -1.0, {-4, 1, 0}, "kinematic"},
+                        {5, 1.4, 0.3, {2, 0, 0}, "kinematic"},      {13, 0.0, -3.5, {0, 0, 1}, "kinematic"},
+                        {8, 0.65, -0.2, {0, 0, 0}, "kinematic"},    {8, 0.85, 0.05, {0, 0, 0}, "free"}};
+  int early = 0, contacts = 0;
+  for (const Case& c : cases) {
+    ShootConfig cfg = Shot(c.y, c.z, c.motion);
+    cfg.target.position = {c.x, c.y, c.z};
+    cfg.target.velocity = c.velocity;
+    cfg.output.nodes = false;
+    const ShotResult full = SimulateShot(cfg, Mavic());
+    cfg.capture.stop_at_verdict = true;
+    const ShotResult stopped = SimulateShot(cfg, Mavic());
+    const std::string what = std::to_string(c.x) + " " + std::to_string(c.y) + " " + std::to_string(c.z);
+    ASSERT_TRUE(full.net.status.ok() && stopped.net.status.ok()) << what;
+    EXPECT_EQ(stopped.verdict.outcome, full.verdict.outcome) << what;
+    EXPECT_EQ(stopped.verdict.first_contact_time, full.verdict.first_contact_time) << what;
+    EXPECT_GT(full.target.t.back(), 0.999);
+    if (full.verdict.outcome == CaptureVerdict::Outcome::kMissed) {
+      EXPECT_EQ(stopped.verdict.window_end, full.verdict.window_end) << what;
+      EXPECT_NE(stopped.verdict.note.find("cannot reach"), std::string::npos) << stopped.verdict.note;
+      if (stopped.target.t.back() < 0.7) ++early;
+    } else {
+      ++contacts;
+    }
+  }
+  EXPECT_EQ(contacts, 2);  // the two grazes
+  EXPECT_GE(early, 6);     // most misses end before 0.7 s of the 1 s window
+}
+
 // Linear momentum of net + free target with g = 0 and no thrust: the contact forces are equal and
 // opposite and applied in the same step, so the total is conserved to round-off through impact.
 TEST(Shoot, FreeTargetConservesMomentum) {

@@ -35,15 +35,17 @@ struct CaptureParams {
   double judge_delay = 0.15;       // s, the verdict is taken this long after first contact
   double hold_time = 0.1;          // s, contact held over the hold_time before the verdict
   double enclosure_margin = 0.0;   // m, target centre this far inside the net's outline
-  bool stop_at_verdict = true;     // end the simulation at the verdict time (false: the whole
-                                   // `duration` window, to see what the net does afterwards)
+  bool stop_at_verdict = true;     // end the simulation once the verdict is known: at the
+                                   // judgement time after a contact, or once no contact is
+                                   // possible before the window's end (a miss, shoot.h); false:
+                                   // the whole `duration` window, to see what the net does afterwards
 
   template <class V>
   void Visit(V& v) {
     v("judge_delay", judge_delay, Field{"s", "verdict taken this long after first contact"}.Positive());
     v("hold_time", hold_time, Field{"s", "contact must be held over this time before the verdict"}.NonNegative());
     v("stop_at_verdict", stop_at_verdict,
-      Field{"-", "end the shot once the verdict is taken (false: run the whole duration)"});
+      Field{"-", "end the shot once the verdict is known, also a proven miss (false: run the whole duration)"});
     v("enclosure_margin", enclosure_margin, Field{"m", "target centre inside the net outline by this"}.NonNegative());
   }
 };

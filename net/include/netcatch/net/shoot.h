@@ -46,6 +46,18 @@
 // Broad phase: at every step the net's bounding box is compared with the target's bounding
 // sphere (one pass over the nodes); only a net that may touch it pays for the contact query, so
 // a shot far from the target costs what a free flight costs.
+//
+// Stopping at the verdict (capture.stop_at_verdict): a shot with a contact ends at its judgement
+// time (capture.h); a shot without one ends at the first output time at which it is proven that
+// nothing can touch before the window's end, the verdict then being a miss (issue 11, misses are
+// most of a validation's shots): at that time the target's bounding sphere (radius reach, contact.h)
+// and the ball about the net's ballistic centre of mass that holds every node
+// (FreeFlightBound::Radius) stay apart over the rest of the window, checked on the relative path
+// at 1 ms intervals with the relative speed times half an interval as the allowance between
+// samples and a 5 cm margin (the schemes' O(h) error of the ballistic path is below 1 mm). The
+// target's path is its kinematic one or, for a free target, the parabola its thrust holds while
+// untouched. The same verdict as the full window (shoot_test MissStopsEarlyWithTheSameVerdict);
+// the verdict's window_end is the window's end, its note says when the shot was ended.
 #pragma once
 
 #include <string>
@@ -155,6 +167,46 @@ struct ShotResult {
                                // Euler: sum F h; RK4: its stage weights); zero for CVODE methods
   double max_penetration = 0;  // m, largest penetration over every contact query (every substep /
                                // RHS call, CVODE's trial stages included), not just at the outputs
+};
+
+/// How far the nodes of a net in free flight can get from its centre of mass, from a given state
+/// on (issue 11: the proof that ends a missed shot early, capture.stop_at_verdict).
+///
+/// While nothing touches the net, its forces are its threads' (eq. (3)) and, with drag_model
+/// paper or none, the printed drag C_d |v_ij| v_ij between the two ends of a thread: all internal
+/// (equal and opposite), so with uniform gravity the centre of mass is exactly ballistic,
+///     x_c(t + s) = x_c + v_c s + g s^2 / 2,
+/// and none of them raises the internal energy E = sum m_i |v_i - v_c|^2 / 2 + sum_j k_j e_j^2 / 2
+/// (e_j = max(0, l_j - l0_j)): the tension's damping and the clamp T >= 0 only dissipate
+/// (T = k e + c de/dt > 0: power -c (de/dt)^2; clamped: k e de/dt <= 0 since de/dt < -k e / c),
+/// the printed drag's power is -C_d |v_ij|^3. So from now on every thread is at most
+/// l0_j + sqrt(2 E / k_j) <= l0_j (1 + s) long, s = sqrt(2 E) max_j 1 / (l0_j sqrt(k_j)), and with
+/// D_ij the rest-length distance along the threads between nodes i and j, |x_i - x_j| <= (1 + s) D_ij,
+/// hence (x_i - x_c = sum_j m_j (x_i - x_j) / M)
+///     max_i |x_i - x_c| <= (1 + s) max_i sum_j m_j D_ij / M
+/// (D from a Dijkstra per node, once per net in the process: ~2.4 m for the default 2 m net, whose
+/// corner masses carry 3/4 of its mass).
+/// The discrete schemes do not keep E exactly (symplectic Euler's energy oscillates, most in the
+/// fast thread modes it runs at h w ~ 2): the bound doubles s, i.e. allows 4 E; its margin is
+/// measured in shoot_test (FreeFlightBoundHoldsThroughTheFlight). The air drag model acts on
+/// each node from outside: no bound (applies() false).
+class FreeFlightBound {
+ public:
+  explicit FreeFlightBound(const NetModel& m);
+  /// False for the air drag model (external forces: the centre is not ballistic).
+  bool applies() const { return applies_; }
+  /// Centre of mass position and velocity of the AoS state y = [r; v] (6N).
+  void CentreOfMass(const double* y, Eigen::Vector3d* x_c, Eigen::Vector3d* v_c) const;
+  /// The bound on max_i |x_i - x_c| (m) over the free flight from state y on (+inf if !applies()).
+  double Radius(const double* y) const;
+  /// Radius at zero internal energy: max_i sum_j m_j D_ij / M (m).
+  double rest_radius() const { return rest_radius_; }
+
+ private:
+  const NetModel& m_;
+  bool applies_ = false;
+  double rest_radius_ = 0;
+  double stretch_per_root_energy_ = 0;  // 2 sqrt(2) max_j 1 / (l0_j sqrt(k_j)), 1 / sqrt(J)
 };
 
 /// Resolves `target.mesh` (absolute, relative to the working folder, or to the data folder) and
