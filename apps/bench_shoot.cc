@@ -3,8 +3,10 @@
 //
 //  1. Shots of the default scene (data/scenarios/shoot_default.yaml, 1 s window) with no target
 //     (SimulateNet: the free shot), a target so far away that the broad phase culls every step, a
-//     near miss (the broad phase passes, nothing touches), an edge graze and a centred capture
-//     (also stopped at its verdict), for each contact variant (narrow phase x stepping scheme).
+//     near miss (the broad phase passes, nothing touches; also stopped at its verdict: once the net
+//     provably cannot reach the target, shoot.h), an edge graze and a centred capture (also stopped
+//     at its verdict), for each contact variant (narrow phase x stepping scheme). Every other case
+//     runs the whole 1 s window (capture.stop_at_verdict false).
 //     Per shot: wall and CPU seconds per simulated second (thread CPU time: on the shared machine
 //     the wall clock also counts other people's work) and their ratios to the free shot. The runs
 //     are interleaved repetition by repetition so that a change of machine load hits every case;
@@ -96,6 +98,7 @@ int RunBenchShoot(const BenchShootArgs& a) {
   const std::vector<Case> cases = {{"free shot (no target)", false, {0, 0, 0}, false},
                                    {"far (culled)", true, {8.0, 40.0, -0.75}, false},
                                    {"near miss", true, {8.0, 1.2, -0.75}, false},
+                                   {"near miss, stop at verdict", true, {8.0, 1.2, -0.75}, true},
                                    {"edge graze", true, {8.0, 0.65, -0.2}, false},
                                    {"centred capture", true, {8.0, 0.05, -0.75}, false},
                                    {"centred capture, stop at verdict", true, {8.0, 0.05, -0.75}, true}};
@@ -154,9 +157,10 @@ int RunBenchShoot(const BenchShootArgs& a) {
       const ShotResult& s = row.last;
       const double active =
           s.multirate_steps > 0 ? static_cast<double>(s.multirate_active) / static_cast<double>(s.multirate_steps) : 0.0;
-      std::printf("  %-34s CPU %.4f s/s = %5.2fx free, wall %.4f s/s = %5.2fx; %ld queries, %ld culled, "
-                  "%ld near substeps, %.1f active nodes; max penetration %.2f mm; %s\n",
-                  cases[c].name.c_str(), cpu, cpu / free_cpu, wall, wall / free_wall, s.contact_queries,
+      std::printf("  %-34s CPU %.4f s/s = %5.2fx free, wall %.4f s/s = %5.2fx; %.3f s simulated; %ld queries, "
+                  "%ld culled, %ld near substeps, %.1f active nodes; max penetration %.2f mm; %s\n",
+                  cases[c].name.c_str(), cpu, cpu / free_cpu, wall, wall / free_wall, s.net.status.t_reached,
+                  s.contact_queries,
                   s.contact_skipped, s.near_substeps, active, 1e3 * s.max_penetration, OutcomeName(s.verdict.outcome));
       jcases.push_back({{"variant", variants[v].label},
                         {"case", cases[c].name},
