@@ -7,10 +7,12 @@ add_library(netcatch_net
   src/fixed_step.cc
   src/net_shot.cc
   src/opening.cc
+  src/calibrate.cc
   src/bullet_net.cc
   src/envelope.cc
   src/aim.cc
   src/shoot_map.cc
+  src/warnings.cc
   src/contact.cc
   src/mesh_sdf.cc
   src/capture.cc
