@@ -1,15 +1,71 @@
 // Explicit fixed-step schemes for the net. See fixed_step.h.
 #include "netcatch/net/fixed_step.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
+#include <complex>
 #include <cstring>
+#include <limits>
 
 namespace netcatch {
 
+namespace {
+
+// Amplification of classical RK4 at z = h lambda: R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24.
+double Rk4Gain(std::complex<double> z) {
+  return std::abs(1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0))));
+}
+
+// The largest h with |R(h lambda)| <= 1 along the ray of lambda (the RK4 region is star-shaped
+// about the origin in the left half-plane; every |z| >= 4 there is outside it).
+double Rk4StepLimit(std::complex<double> lambda) {
+  double lo = 0, hi = 4.0 / std::abs(lambda);
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (Rk4Gain(mid * lambda) <= 1.0 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+}  // namespace
+
+double StableFixedStep(const std::string& scheme, double w_max, double beta) {
+  if (scheme != "rk4") {
+    // Symplectic Euler on x'' = -w^2 x - 2 zeta w x': the update matrix [[1 - w^2 h^2, h (1 - 2 zeta w h)],
+    // [-w^2 h, 1 - 2 zeta w h]] has determinant 1 - 2 zeta w h and trace 2 - w^2 h^2 - 2 zeta w h; both
+    // eigenvalues stay in the unit disc (Jury) iff w h < 2 (sqrt(1 + zeta^2) - zeta). The bound
+    // falls with w (zeta grows with it), so the fastest mode decides.
+    const double zeta = 0.5 * beta * w_max;
+    return 2.0 / (w_max * (std::sqrt(1.0 + zeta * zeta) + zeta));
+  }
+  // RK4: the eigenvalues lambda = w (-zeta +- i sqrt(1 - zeta^2)) (real when zeta > 1) of every
+  // mode up to w_max must lie in the stability region; with damping the binding mode need not be
+  // the fastest, so the modes are scanned. 2.78 / 2.83: the margin the undamped limit always kept.
+  constexpr int kModes = 512;
+  double h = std::numeric_limits<double>::infinity();
+  for (int q = 1; q <= kModes; ++q) {
+    const double w = w_max * q / kModes;
+    const double zeta = 0.5 * beta * w;
+    if (zeta < 1) {
+      h = std::min(h, Rk4StepLimit(w * std::complex<double>(-zeta, std::sqrt(1 - zeta * zeta))));
+    } else {
+      const double d = std::sqrt(zeta * zeta - 1);
+      h = std::min(h, Rk4StepLimit(std::complex<double>(-w * (zeta + d), 0.0)));
+      h = std::min(h, Rk4StepLimit(std::complex<double>(-w * (zeta - d), 0.0)));
+    }
+  }
+  return h * 2.78 / (2.0 * std::sqrt(2.0));
+}
+
+double RayleighStiffnessFactor(const NetModel& m) {
+  double beta = 0;
+  for (int t = 0; t < m.num_threads(); ++t)
+    if (m.k[t] > 0) beta = std::max(beta, m.c[t] / m.k[t]);
+  return beta;
+}
+
 double AutoFixedStep(const NetModel& m, const std::string& scheme) {
-  const double w = MaxAngularFrequencyBound(m);
-  return (scheme == "rk4" ? 2.78 : 2.0) / w;
+  return StableFixedStep(scheme, MaxAngularFrequencyBound(m), RayleighStiffnessFactor(m));
 }
 
 __attribute__((target_clones("avx2", "default"))) void SymplecticEulerSoA(int n, double h, double g,

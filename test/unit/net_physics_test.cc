@@ -193,6 +193,18 @@ TEST(Conservation, AirDragRemovesMomentum) {
   EXPECT_LT(c1[0] - c0[0], 0.99 * vx * 0.1);  // slowed by the air
 }
 
+// A net built from key=value overrides, its dynamics, its launch state and that state's energy.
+struct NetAtLaunch {
+  NetShotConfig cfg;
+  NetModel m;
+  NetDynamics dyn;  // holds a reference to m (declared before it)
+  std::vector<double> s;
+  double e0;
+  explicit NetAtLaunch(const std::vector<std::string>& sets)
+      : cfg(test::Config(sets)), m(BuildNetModel(cfg.net, cfg.gravity)), dyn(m),
+        s(LaunchState(m, cfg.net, cfg.launch)), e0(test::MechanicalEnergy(m, s.data())) {}
+};
+
 // With damping 0 and no drag, kinetic + elastic energy is conserved; CVODE's drift shrinks with rtol.
 TEST(Conservation, EnergyDriftTightensWithTolerance) {
   std::vector<double> drift;
@@ -229,18 +241,16 @@ TEST(Conservation, SymplecticEulerEnergyBounded) {
     const NetShotConfig cfg0 = test::Config({"net.nodes_per_side=5"});
     const NetModel m0 = BuildNetModel(cfg0.net, cfg0.gravity);
     const double h = f * AutoFixedStep(m0, "symplectic-euler");
-    const NetShotConfig cfg = test::Config({"net.nodes_per_side=5", "net.drag_model=none", "net.damping_ratio=0",
-                                            "gravity=[0, 0, 0]", "solver.method=explicit"});
-    const NetModel m = BuildNetModel(cfg.net, cfg.gravity);
-    NetDynamics dyn(m);
-    std::vector<double> s = FoldedLaunchState(m, cfg.net, cfg.launch);
-    const double e0 = test::MechanicalEnergy(m, s.data());
+    NetAtLaunch net({"net.nodes_per_side=5", "net.drag_model=none", "net.damping_ratio=0", "gravity=[0, 0, 0]",
+                     "solver.method=explicit"});
+    const NetModel& m = net.m;
+    const double e0 = net.e0;
     double worst = 0;
     long steps = 0;
     double hu = 0;
     std::vector<double> times;
     for (int k = 0; k <= 100; ++k) times.push_back(0.002 * k);
-    IntegrateFixedStep(dyn, "symplectic-euler", h, times, s,
+    IntegrateFixedStep(net.dyn, "symplectic-euler", h, times, net.s,
                        [&](double, const double* y) {
                          worst = std::max(worst, std::fabs(test::MechanicalEnergy(m, y) - e0) / e0);
                          return true;
@@ -250,6 +260,154 @@ TEST(Conservation, SymplecticEulerEnergyBounded) {
   }
   EXPECT_LT(err[1], err[0]);
   EXPECT_LT(err[0], 0.05);
+}
+
+// The automatic explicit step with damping (eq. (3)'s dashpot is C = beta K with beta = 2 xi /
+// omega_n1). Independent check: the spectral radius of each scheme's update matrix for the damped
+// oscillator x'' = -w^2 x - 2 zeta w x' (zeta = beta w / 2), built step by step here, is <= 1 just
+// below the step the code returns and > 1 just above it (at the binding mode, found by scanning).
+double SpectralRadius(const std::string& scheme, double w, double zeta, double h) {
+  // One step applied to the basis vectors (x, v) = (1, 0) and (0, 1).
+  auto step = [&](double x, double v, double* xo, double* vo) {
+    auto acc = [&](double xx, double vv) { return -w * w * xx - 2 * zeta * w * vv; };
+    if (scheme == "rk4") {
+      const double k1x = v, k1v = acc(x, v);
+      const double k2x = v + 0.5 * h * k1v, k2v = acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+      const double k3x = v + 0.5 * h * k2v, k3v = acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+      const double k4x = v + h * k3v, k4v = acc(x + h * k3x, v + h * k3v);
+      *xo = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+      *vo = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    } else {
+      *vo = v + h * acc(x, v);
+      *xo = x + h * *vo;
+    }
+  };
+  double a, b, c, d;
+  step(1, 0, &a, &c);
+  step(0, 1, &b, &d);
+  const double tr = a + d, det = a * d - b * c, disc = tr * tr / 4 - det;
+  if (disc >= 0) return std::max(std::fabs(tr / 2 + std::sqrt(disc)), std::fabs(tr / 2 - std::sqrt(disc)));
+  return std::sqrt(det);  // complex pair: |lambda|^2 = det
+}
+
+TEST(ExplicitStep, StableStepIsTheDampedStabilityLimit) {
+  const double w_max = 3.0e4;  // rad/s
+  for (const std::string scheme : {"symplectic-euler", "rk4"}) {
+    const double margin = scheme == "rk4" ? 2.78 / (2 * std::sqrt(2.0)) : 1.0;  // the step keeps RK4's 1.7 %
+    for (double zeta_max : {0.0, 0.06, 0.5, 1.0, 3.0, 20.0}) {
+      const double beta = 2 * zeta_max / w_max;
+      const double h = StableFixedStep(scheme, w_max, beta);
+      double below = 0, above = 0;
+      for (int q = 1; q <= 2000; ++q) {  // every mode up to w_max
+        const double w = w_max * q / 2000, zeta = 0.5 * beta * w;
+        below = std::max(below, SpectralRadius(scheme, w, zeta, h * (1 - 1e-6)));
+        above = std::max(above, SpectralRadius(scheme, w, zeta, h / margin * 1.003));
+      }
+      EXPECT_LE(below, 1.0 + 1e-9) << scheme << " zeta(w_max) " << zeta_max;
+      EXPECT_GT(above, 1.0) << scheme << " zeta(w_max) " << zeta_max << ": the step could be longer";
+    }
+  }
+  // Without damping: the undamped limits at the Gershgorin bound (2/w and 2.78/w).
+  EXPECT_DOUBLE_EQ(StableFixedStep("symplectic-euler", w_max, 0.0), 2.0 / w_max);
+  EXPECT_NEAR(StableFixedStep("rk4", w_max, 0.0), 2.78 / w_max, 1e-9 / w_max);
+}
+
+TEST(ExplicitStep, HeavilyDampedNetStaysFiniteAtTheAutomaticStep) {
+  // xi = 5 at the thread mode: zeta ~ 3 at the fastest mode. An automatic step that ignores the
+  // damping (2 / w) blows up within a few hundredths of a second; the damped limit does not, and
+  // the damped net only loses energy.
+  for (const std::string scheme : {"symplectic-euler", "rk4"}) {
+    const NetShotConfig cfg = test::Config({"net.nodes_per_side=9", "net.drag_model=none", "net.damping_ratio=5",
+                                            "gravity=[0, 0, 0]", "duration=0.05", "output.rate_hz=1000",
+                                            "solver.method=explicit", "solver.explicit_scheme=" + scheme});
+    const NetShotResult r = SimulateNet(cfg);
+    ASSERT_TRUE(r.status.ok()) << scheme << ": " << r.status.message;
+    const NetModel& m = r.model;
+    const double w = MaxAngularFrequencyBound(m);
+    EXPECT_LT(r.stats.fixed_step, 0.5 * 2.0 / w) << scheme;  // the damping shortens the step
+  }
+  // Energy: record kinetic + elastic energy at every output; it never rises.
+  NetAtLaunch net({"net.nodes_per_side=9", "net.drag_model=none", "net.damping_ratio=5", "gravity=[0, 0, 0]",
+                   "solver.method=explicit"});
+  const NetModel& m = net.m;
+  const double e0 = net.e0;
+  std::vector<double> times;
+  for (int k = 0; k <= 50; ++k) times.push_back(0.001 * k);
+  double last = e0, rise = 0;
+  long steps = 0;
+  double hu = 0;
+  const RunStatus st = IntegrateFixedStep(net.dyn, "symplectic-euler", AutoFixedStep(m, "symplectic-euler"), times, net.s,
+                                          [&](double, const double* y) {
+                                            const double e = test::MechanicalEnergy(m, y);
+                                            rise = std::max(rise, e - last);
+                                            last = e;
+                                            return true;
+                                          },
+                                          &steps, &hu);
+  ASSERT_TRUE(st.ok()) << st.message;
+  EXPECT_LE(rise, 1e-6 * e0);
+  EXPECT_LT(last, e0);
+}
+
+// The thread material of data/nets/damped.yaml (issue 9 D6): xi is the damping ratio of the net's
+// first natural frequency omega_n1, its breathing mode on the corner weights. The ring-down shot:
+// the flat net at rest (fold_scale 1: every thread at its rest length), the weights fired radially
+// at 1 m/s, no gravity, no drag. The weights stay taut for half a period of the breathing mode and
+// leave with the restitution of a one-sided Kelvin-Voigt line, exp(-pi zeta / sqrt(1 - zeta^2)).
+struct RingDown {
+  double taut_s = 0;      // s, from launch until the corner diagonal is back at its start
+  double restitution = 0; // diagonal rate after / before (before: 2 m/s, the weights' radial speed)
+};
+
+RingDown RingDownShot(const std::vector<std::string>& extra) {
+  std::vector<std::string> sets = {"launch.fold_scale=1",        "launch.speed=0",       "launch.corner_speed=1",
+                                   "launch.spread_angle_deg=89.9", "gravity=[0, 0, 0]",  "net.drag_model=none",
+                                   "duration=0.1",               "output.rate_hz=10000", "output.nodes=false"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  const NetShotConfig cfg = LoadConfig<NetShotConfig>(DataDir() + "/nets/damped.yaml", sets);
+  const NetShotResult r = SimulateNet(cfg);
+  EXPECT_TRUE(r.status.ok()) << r.status.message;
+  const NetModel& m = r.model;
+  auto diagonal = [&](std::size_t k) {
+    const double* p = r.trajectory.at(k);
+    double d[3];
+    for (int q = 0; q < 3; ++q) d[q] = p[3 * m.corner_node[2] + q] - p[3 * m.corner_node[0] + q];
+    return test::Norm3(d);
+  };
+  const double dt = 1e-4, d0 = diagonal(0);
+  RingDown out;
+  for (std::size_t k = 5; k + 15 < r.trajectory.t.size(); ++k)
+    if (diagonal(k) < d0) {
+      const double a = diagonal(k - 1) - d0, b = diagonal(k) - d0;
+      out.taut_s = r.trajectory.t[k - 1] + a / (a - b) * dt;
+      out.restitution = (diagonal(k + 5) - diagonal(k + 15)) / (10 * dt) / 2.0;
+      return out;
+    }
+  ADD_FAILURE() << "the corner weights never came back";
+  return out;
+}
+
+TEST(ThreadDamping, OmegaN1IsTheNetsBreathingMode) {
+  const NetShotConfig cfg = LoadConfig<NetShotConfig>(DataDir() + "/nets/damped.yaml", {});
+  ASSERT_FALSE(cfg.net.first_natural_frequency.is_auto);
+  const RingDown elastic = RingDownShot({"net.damping_ratio=0"});
+  const double omega = std::numbers::pi / elastic.taut_s;  // half a period taut
+  EXPECT_NEAR(cfg.net.first_natural_frequency.value, omega, 0.05 * omega) << "measured " << omega << " rad/s";
+  EXPECT_NEAR(elastic.restitution, 1.0, 0.01);  // undamped: the weights come back as fast
+}
+
+TEST(ThreadDamping, SnapTautLosesTheConfiguredShareOfEnergy) {
+  const NetShotConfig cfg = LoadConfig<NetShotConfig>(DataDir() + "/nets/damped.yaml", {});
+  const double xi = cfg.net.damping_ratio;
+  const RingDown damped = RingDownShot({});
+  const double e = std::exp(-std::numbers::pi * xi / std::sqrt(1 - xi * xi));
+  EXPECT_NEAR(damped.restitution, e, 0.01) << "energy returned " << damped.restitution * damped.restitution;
+  RecordProperty("restitution_damped", std::to_string(damped.restitution));
+  // The default net's dashpot, tuned at the thread's own mode, leaves the breathing mode nearly
+  // elastic (measured 0.992 of the speed returned; nylon's loss gives 0.924).
+  const RingDown old = RingDownShot({"net.damping_ratio=0.1", "net.first_natural_frequency=auto"});
+  EXPECT_GT(old.restitution, 0.98);
+  EXPECT_GT(old.restitution, damped.restitution + 0.05);
 }
 
 }  // namespace

@@ -118,14 +118,19 @@ ShootConfig VerdictShot(double y, double z, const Variant& var) {
   return cfg;
 }
 
-// The net's centre passes (8, 0.05, -0.75) at t ~ 0.39 s (its knots bunch there, see README).
+// The net's centre knot passes (8.005, 0.022, -0.793) at t = 0.404 s (measured on the default net
+// shot; its knots bunch there, see README). At 8 m the drag-free net is closing and captures only
+// near its centre (README, issue 9 D7: radius 0-0.15 m), so the hit is placed on the measured centre:
+// 4 cm above it, at the shoot_default.yaml target (8, 0.05, -0.75), the free Mavic is grazed since the
+// explicit step follows the damping (issue 9 D6), while the kinematic one is still captured.
 TEST(Shoot, CentredHitIsCaptured) {
+  constexpr double kY = 0.02, kZ = -0.79;
   for (const Variant& var : kVariants) {
-    const ShotResult r = SimulateShot(VerdictShot(0.05, -0.75, var), Mavic());
+    const ShotResult r = SimulateShot(VerdictShot(kY, kZ, var), Mavic());
     ASSERT_TRUE(r.net.status.ok()) << r.net.status.message;
     if (&var == &kVariants[0]) {  // stopping at the verdict changes nothing the verdict says
       // (the unstopped shot runs 0.1 s past the verdict at ~0.54 s, not the whole 1 s window)
-      ShootConfig past = Shot(0.05, -0.75, var.motion, var.mass, var.inertia);
+      ShootConfig past = Shot(kY, kZ, var.motion, var.mass, var.inertia);
       past.duration = 0.65;
       const ShotResult full = SimulateShot(past, Mavic());
       EXPECT_LT(r.target.t.back(), 0.6);

@@ -40,8 +40,19 @@ RunStatus IntegrateFixedStep(NetDynamics& dyn, const std::string& scheme, double
                              const std::vector<double>& times, std::vector<double>& s,
                              const StateRecorder& record, long* steps, double* h_used);
 
-/// The "auto" fixed step of a scheme for this model: the linear stability limit at the
-/// Gershgorin frequency bound (2/omega for symplectic Euler, 2.78/omega for RK4).
+/// The "auto" fixed step of a scheme for this model: the linear stability limit of the damped net,
+/// StableFixedStep(scheme, MaxAngularFrequencyBound(m), RayleighStiffnessFactor(m)). Without
+/// damping it is 2/omega (symplectic Euler) and 2.78/omega (RK4) at the Gershgorin bound omega.
 double AutoFixedStep(const NetModel& m, const std::string& scheme);
+
+/// The linear stability limit (s) of a scheme ("symplectic-euler" or "rk4") on a system whose
+/// modes have angular frequencies up to w_max (rad/s) and stiffness-proportional damping
+/// C = beta K: eq. (3)'s c_j = 2 xi k_j / omega_n1 gives beta = 2 xi / omega_n1 (s) for every
+/// thread, so a mode of frequency w has the damping ratio zeta = beta w / 2. Damping shrinks the
+/// limit once zeta is of order 1 (symplectic Euler: 2 / (w (sqrt(1 + zeta^2) + zeta))).
+double StableFixedStep(const std::string& scheme, double w_max, double beta);
+
+/// beta = max_j c_j / k_j (s) of the model's threads (the same for all of them in BuildNetModel).
+double RayleighStiffnessFactor(const NetModel& m);
 
 }  // namespace netcatch
