@@ -384,10 +384,21 @@ YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
   return out;
 }
 
+// Whether `p` names something, without throwing: a path the OS refuses (a name too long, a component
+// that is a file, no permission to search) is a ConfigError naming `key`, not a filesystem_error.
+bool PathExists(const fs::path& p, const std::string& key, const std::string& shown) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(p, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+    throw ConfigError(key, "'" + shown + "'", "must be a readable file path (" + ec.message() + ")");
+  return fs::exists(st);
+}
+
 YAML::Node LoadFile(const std::string& path, const std::string& key, int depth) {
   if (depth > 8) throw ConfigError(key, "'" + path + "'", "includes nest too deeply (a cycle?)");
-  if (!fs::exists(path)) throw ConfigError(key, "'" + path + "'", "must be an existing YAML file (not found)");
-  if (fs::is_directory(path)) throw ConfigError(key, "'" + path + "'", "must be a YAML file, not a folder");
+  if (!PathExists(path, key, path)) throw ConfigError(key, "'" + path + "'", "must be an existing YAML file (not found)");
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw ConfigError(key, "'" + path + "'", "must be a YAML file, not a folder");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -406,11 +417,12 @@ YAML::Node LoadFile(const std::string& path, const std::string& key, int depth) 
     if (p.is_relative()) {
       const fs::path local = fs::path(path).parent_path() / p;
       const fs::path data = fs::path(DataDir()) / p;
-      if (!fs::exists(local) && !fs::exists(data))
+      const bool in_local = PathExists(local, "includes", item.Scalar());
+      if (!in_local && !PathExists(data, "includes", item.Scalar()))
         throw ConfigError("includes", "'" + item.Scalar() + "'",
                           "must be an existing YAML file (looked in " + local.parent_path().string() + " and " +
                               data.parent_path().string() + ")");
-      p = fs::exists(local) ? local : data;
+      p = in_local ? local : data;
     }
     merged = Merge(merged, LoadFile(p.string(), "includes", depth + 1));
   }

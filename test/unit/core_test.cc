@@ -99,6 +99,32 @@ TEST(ConfigSchema, MissingFileIsAConfigError) {
   EXPECT_THROW(LoadYamlWithIncludes("/nonexistent/x.yaml"), ConfigError);
 }
 
+TEST(ConfigSchema, APathTheSystemRefusesIsAConfigErrorNamingItsKey) {
+  // A name longer than NAME_MAX, or a path through a regular file, makes std::filesystem throw
+  // (found by the config fuzzer: an include mutated to a 5,000-character name). Both are errors
+  // naming the key that holds the path, for the top-level file and for an include alike.
+  const auto dir = std::filesystem::temp_directory_path() / "netcatch_core_test_badpath";
+  std::filesystem::create_directories(dir);
+  const std::string too_long(5000, 'd');
+  {
+    std::ofstream(dir / "plain.yaml") << "duration: 0.2\n";
+    std::ofstream(dir / "long_include.yaml") << "includes: [" << too_long << ".yaml]\n";
+    std::ofstream(dir / "through_file.yaml") << "includes: [plain.yaml/x.yaml]\n";
+  }
+  const auto key_of = [](const std::string& path) {
+    try {
+      LoadYamlWithIncludes(path);
+    } catch (const ConfigError& e) {
+      return e.key();
+    }
+    return std::string("(loaded)");
+  };
+  EXPECT_EQ(key_of((dir / "long_include.yaml").string()), "includes");
+  EXPECT_EQ(key_of((dir / "through_file.yaml").string()), "includes");
+  EXPECT_EQ(key_of((dir / (too_long + ".yaml")).string()), "config file");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Rng, StreamsAreSeededAndIndependentOfEachOther) {
   auto a = RngStreams(5).Stream("targets");
   auto b = RngStreams(5).Stream("targets");
