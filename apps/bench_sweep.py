@@ -59,8 +59,21 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     sets = a.set if a.set is not None else ["duration=20", "scorer.kind=envelope"]
 
+    import warnings
+
     import netcatch
     import yaml
+
+    # paper_field's fire.test = static is warned about by every batch call (pursuit/scenario.h
+    # ScenarioWarnings): said once here, not once per task (forked workers inherit the filter).
+    warnings.filterwarnings("ignore", message="fire.test = static")
+
+    # pandas is imported here, before anything is timed: a one-time cost of the process (printed),
+    # paid by a user's first sweep but not by the next ones, and not the engine's.
+    t0 = time.perf_counter()
+    import pandas  # noqa: F401
+    import dask.distributed  # noqa: F401
+    t_import = time.perf_counter() - t0
 
     overrides = {}
     for s in sets:
@@ -74,7 +87,7 @@ def main(argv=None) -> int:
 
     print(f"bench_sweep: {a.trials} trials of {a.scenario} ({', '.join(sets)}), seeds {a.seed}..{a.seed + a.trials - 1}; "
           f"netcatch batch --jobs {a.workers} vs netcatch.sweep on LocalCluster({a.workers} processes); "
-          f"{os.cpu_count()} CPUs, load {load()}")
+          f"{os.cpu_count()} CPUs, load {load()}; pandas + dask.distributed imported first in {t_import:.2f} s")
     batch_best = sweep_best = sweep_run_best = ext_best = math.inf
     batch_rows = sweep_res = None
     cpu_ratio = []
@@ -106,7 +119,9 @@ def main(argv=None) -> int:
         tm = res.timing
         cpu_ratio.append(cs / cb)
         print(f"  [{rep + 1}] netcatch.sweep LocalCluster({a.workers}): {ts:8.2f} s wall, of which cluster start-up "
-              f"{tm['startup_seconds']:.2f} s, run {tm['run_seconds']:.2f} s; {tm['tasks']} tasks of {tm['chunk']} trials, "
+              f"{tm['startup_seconds']:.2f} s, tasks {tm['tasks_seconds']:.2f} s, close {tm['close_seconds']:.2f} s, tables "
+              f"{tm['tables_seconds']:.2f} s; {tm['tasks']} tasks of {tm['chunk']} trials, envelope builds "
+              f"{tm['envelope_build_seconds']:.2f} s, "
               f"{tm['compute_seconds']:.1f} s in tasks ({tm['task_cpu_seconds']:.1f} s CPU), per-task overhead "
               f"{1e3 * tm['overhead_per_task_seconds']:.1f} ms; {cs:.1f} s CPU in all (client, scheduler, nannies, "
               f"workers; start method {tm['start_method']}) (load {l0} -> {load()})")

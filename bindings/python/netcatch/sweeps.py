@@ -19,6 +19,7 @@ Where the tasks run (client=):
   None        an embedded dask.distributed LocalCluster of `n_workers` processes (default: the CPU
               count), one thread each, closed afterwards; on Linux its workers are forked from this
               process (start_method="fork": ~0.5 s to start 2 workers against ~3 s for "spawn");
+              Dask's worker profiler is off in it (QUIET_CLUSTER: ~15 % of the CPU of short trials);
   a Client    that client's cluster (LocalCluster, dask-jobqueue, Kubernetes, ...); its workers need
               the same netcatch installed;
   a str       a scheduler address ("tcp://host:8786"): connected within `timeout` s or ConnectionError;
@@ -291,6 +292,16 @@ class _Engine:
         pass
 
 
+# The embedded LocalCluster's Dask settings (its processes inherit them): the workers' statistical
+# profiler, which samples every thread's stack every 10 ms, off; the event-loop tick check (20 ms)
+# and the system monitor (500 ms) slowed down. Measured (apps/bench_sweep.py's trials, 400 of them
+# on 2 workers at load 12): the profiler thread's CPU is counted in the worker process, and the
+# three cost 1.4 s of 8.5 s of CPU (tasks 7.15 -> 6.15 s, the rest 1.4 -> 1.0 s; wall 17.2 -> 14.6
+# s). A cluster the user brings keeps its own settings (the same keys in its Dask config).
+QUIET_CLUSTER = {"distributed.worker.profile.enabled": False, "distributed.admin.tick.interval": "1s",
+                 "distributed.admin.system-monitor.interval": "5s"}
+
+
 class _DaskEngine(_Engine):
     def __init__(self, client, n_workers, timeout, start_method):
         try:
@@ -310,7 +321,7 @@ class _DaskEngine(_Engine):
                 dash = None  # no dashboard without bokeh (and no warning about it)
             import dask
 
-            with dask.config.set({"distributed.worker.multiprocessing-method": start_method}):
+            with dask.config.set({"distributed.worker.multiprocessing-method": start_method, **QUIET_CLUSTER}):
                 cluster = dd.LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
                                           host="127.0.0.1", dashboard_address=dash,
                                           # a failed task is a task_error row; the workers' heartbeat
@@ -492,6 +503,7 @@ def sweep(scenario=None, grid=None, trials: int = 1, seed: Optional[int] = None,
             pids.add(res["pid"])
             if bar is not None:
                 bar.update(count)
+        t_done = time.perf_counter()
     finally:
         if bar is not None:
             bar.close()
@@ -510,17 +522,20 @@ def sweep(scenario=None, grid=None, trials: int = 1, seed: Optional[int] = None,
     df = df.sort_values(["point", "trial"], kind="stable").reset_index(drop=True)
     df.attrs["units"] = {**TRIAL_UNITS, **{k: "grid value" for k in keys}}
     pts = _points_table(df, keys, points)
+    t_tables = time.perf_counter()
 
     wall = t_end - t_start
     timing = {
         "engine": engine.name, "n_workers": engine.n_workers, "tasks": len(tasks), "chunk": chunk,
         "trials": total, "wall_seconds": wall, "startup_seconds": t_ready - t_start,
-        "run_seconds": t_end - t_ready, "compute_seconds": compute, "task_cpu_seconds": cpu,
+        "run_seconds": t_end - t_ready, "tasks_seconds": t_done - t_ready, "close_seconds": t_end - t_done,
+        "tables_seconds": t_tables - t_end, "compute_seconds": compute, "task_cpu_seconds": cpu,
         "envelope_build_seconds": build, "start_method": getattr(engine, "start_method", None),
         "processes": len(pids - {None}),
-        # What the engine added per task: worker-seconds available while the tasks ran, less the
-        # seconds spent inside them, over the tasks (includes idle workers at the end).
-        "overhead_per_task_seconds": max(0.0, ((t_end - t_ready) * max(1, engine.n_workers) - compute) / len(tasks)),
+        # What the engine added per task: worker-seconds available from the cluster's start to the
+        # last result, less the seconds spent inside the tasks, over the tasks (includes workers
+        # idle in the tail; not the cluster's close).
+        "overhead_per_task_seconds": max(0.0, ((t_done - t_ready) * max(1, engine.n_workers) - compute) / len(tasks)),
     }
     result = SweepResult(trials=df, points=pts, grid=grid, seed=seed0, scenario=scen, overrides=base,
                          timing=timing)
