@@ -56,7 +56,7 @@ def test_the_table_is_the_same_bytes_on_every_engine(tmp_path, client):
         assert r.returncode == 0, r.stderr
     tables = {}
     for name, kw in {"cxx": {}, "serial": dict(client="serial"), "one": dict(client=None, n_workers=1),
-                     "two": dict(client=client)}.items():
+                     "two": dict(client=client, chunk=1)}.items():
         paths[name] = tmp_path / f"{name}.json"
         tables[name] = netcatch.envelope_build(overrides=BUILD, out=paths[name], progress=False, **kw)
     ref = paths["cxx"].read_bytes()
@@ -146,6 +146,7 @@ def test_an_unreachable_scheduler_is_a_clear_error_and_nothing_is_written(tmp_pa
     (netcatch.envelope_build, dict(overrides={"table.shooter_vxx": [0.0]}), "table.shooter_vxx"),
     (netcatch.envelope_build, dict(overrides=BUILD, n_workers=0), "n_workers"),
     (netcatch.envelope_build, dict(overrides=BUILD, timeout=0), "timeout"),
+    (netcatch.envelope_build, dict(overrides=BUILD, chunk=0), "chunk"),
     (netcatch.envelope_validate, dict(overrides={"validation.draws": 0}), "validation.draws"),
     (netcatch.envelope_validate, dict(overrides={"validation.table": "no/such.json"}), "validation.table"),
     (netcatch.envelope_validate, dict(overrides=VALIDATE, chunk=0), "chunk"),

@@ -11,8 +11,9 @@ client= says where the work runs:
   None        an embedded dask.distributed LocalCluster of n_workers processes (as netcatch.sweep);
   a Client, a scheduler address (reached within `timeout` s or ConnectionError), a Cluster;
   "serial"    the engine's tasks one after another in this process (the reference of the tests).
-The build's tasks are grid nodes (one full-net shot each); the validation's are ranges of `chunk`
-consecutive draws (default: about 32 tasks per worker). Every process prepares the same draws from
+The tasks are ranges of `chunk` consecutive grid nodes (one full-net shot each) or draws (default:
+about 32 tasks per worker; a node of the default table is ~50 ms of CPU, so one node per task would
+be mostly Dask's overhead). Every process prepares the same draws from
 the same seed (validation.seed), so a draw's truth shots do not depend on where they ran; the
 results are assembled and scored here by the same C++ code as the CLI's (EnvelopeTable::Assemble,
 ScoreValidation). Hence the same table bytes and the same draws.csv rows on any engine; only
@@ -56,9 +57,18 @@ def _plan(kind: str, config, overrides):
     return plan
 
 
-def build_node(config, overrides, i: int):
-    """Task: grid node i's full-net shot (EnvelopeBuildPlan.node) in this process."""
-    return _plan("build", config, overrides).node(i)
+def build_nodes(config, overrides, first: int, count: int):
+    """Task: the full-net shots of grid nodes first .. first+count-1 (EnvelopeBuildPlan.node) in this
+    process."""
+    plan = _plan("build", config, overrides)
+    return [plan.node(i) for i in range(first, first + count)]
+
+
+def _spans(n: int, chunk: Optional[int], workers: int):
+    """Tasks of `chunk` consecutive items (default: about 32 tasks per worker) as (first, count)."""
+    if chunk is None:
+        chunk = max(1, math.ceil(n / (32 * max(1, workers))))
+    return [(first, min(chunk, n - first)) for first in range(0, n, chunk)]
 
 
 def shoot_draws(config, overrides, first: int, count: int):
@@ -97,23 +107,27 @@ def _out_file(out) -> Optional[pathlib.Path]:
     return p
 
 
-def envelope_build(config=None, overrides=None, out=None, *, client="cxx", n_workers: Optional[int] = None,
-                   timeout: float = 10.0, progress: Optional[bool] = None, start_method: Optional[str] = None):
+def envelope_build(config=None, overrides=None, out=None, *, client="cxx", chunk: Optional[int] = None,
+                   n_workers: Optional[int] = None, timeout: float = 10.0, progress: Optional[bool] = None,
+                   start_method: Optional[str] = None):
     """Builds an envelope table (`netcatch envelope build`; module doc): config None (the shipped
     scenarios/envelope_default.yaml), a path or a dict; overrides as netcatch.run's; out: the table
-    file; client: "cxx" | None | Client | address | Cluster | "serial". Returns the EnvelopeTable."""
+    file; client: "cxx" | None | Client | address | Cluster | "serial"; chunk: grid nodes per task.
+    Returns the EnvelopeTable."""
     plan = _core.EnvelopeBuildPlan(config, overrides)
     out_path = _out_file(out)
     n_workers, start_method = _check_engine_args(n_workers, timeout, start_method)
+    if chunk is not None:
+        chunk = _check_int("chunk", chunk, 1)
     if isinstance(client, str) and client == "cxx":
         table = plan.build()
     else:
         engine = _engine(client, n_workers or (os.cpu_count() or 1), timeout, start_method)
         cfg = _scenario_for_workers(config)
-        n = plan.num_nodes
-        nodes = _run(engine, [(build_node, (cfg, overrides, i)) for i in range(n)], [(i, 1) for i in range(n)],
-                     "envelope_build", progress, "node")
-        table = plan.assemble(nodes)
+        spans = _spans(plan.num_nodes, chunk, engine.n_workers)
+        parts = _run(engine, [(build_nodes, (cfg, overrides, f, c)) for f, c in spans], spans, "envelope_build",
+                     progress, "node")
+        table = plan.assemble([node for part in parts for node in part])
     if out_path is not None:
         out_path.parent.mkdir(parents=True, exist_ok=True)
         tmp = out_path.with_name(f"{out_path.name}.incomplete-{os.getpid()}")
@@ -144,10 +158,7 @@ def envelope_validate(config=None, overrides=None, out=None, *, client="cxx", ch
         t0 = time.perf_counter()
         engine = _engine(client, n_workers or (os.cpu_count() or 1), timeout, start_method)
         cfg = _scenario_for_workers(config)
-        n = plan.num_draws
-        if chunk is None:
-            chunk = max(1, math.ceil(n / (32 * max(1, engine.n_workers))))
-        spans = [(first, min(chunk, n - first)) for first in range(0, n, chunk)]
+        spans = _spans(plan.num_draws, chunk, engine.n_workers)
         parts = _run(engine, [(shoot_draws, (cfg, overrides, f, c)) for f, c in spans], spans, "envelope_validate",
                      progress, "draw")
         summary = plan.finish([o for part in parts for o in part], time.perf_counter() - t0)
@@ -156,4 +167,4 @@ def envelope_validate(config=None, overrides=None, out=None, *, client="cxx", ch
     return summary
 
 
-__all__ = ["envelope_build", "envelope_validate", "build_node", "shoot_draws"]
+__all__ = ["envelope_build", "envelope_validate", "build_nodes", "shoot_draws"]
