@@ -7,6 +7,7 @@
 #include "netcatch/core/output.h"
 #include "netcatch/core/rng.h"
 #include "test_util.h"
+#include "scratch.h"
 
 namespace netcatch {
 namespace {
@@ -77,7 +78,7 @@ TEST(ConfigSchema, AQuotedStringIsNeverANumber) {
   EXPECT_EQ(ok.duration, 1e-2);
   EXPECT_EQ(ok.solver.method, "adams");
   // From a file: a quoted value survives the includes merge as text.
-  const auto dir = std::filesystem::temp_directory_path() / "netcatch_core_test_quoted";
+  const auto dir = test::ScratchPath("core_test_quoted");
   std::filesystem::create_directories(dir);
   {
     std::ofstream(dir / "base.yaml") << "duration: 0.2\n";
@@ -103,7 +104,7 @@ TEST(ConfigSchema, APathTheSystemRefusesIsAConfigErrorNamingItsKey) {
   // A name longer than NAME_MAX, or a path through a regular file, makes std::filesystem throw
   // (found by the config fuzzer: an include mutated to a 5,000-character name). Both are errors
   // naming the key that holds the path, for the top-level file and for an include alike.
-  const auto dir = std::filesystem::temp_directory_path() / "netcatch_core_test_badpath";
+  const auto dir = test::ScratchPath("core_test_badpath");
   std::filesystem::create_directories(dir);
   const std::string too_long(5000, 'd');
   {
@@ -137,7 +138,7 @@ TEST(Rng, StreamsAreSeededAndIndependentOfEachOther) {
 }
 
 TEST(Npz, WritesNumpyReadableHeaderAndData) {
-  const std::string path = (std::filesystem::temp_directory_path() / "netcatch_test.npz").string();
+  const std::string path = (test::ScratchPath("test.npz")).string();
   WriteNpz(path, {{"a", {2, 3}, {1, 2, 3, 4, 5, 6}, {}, false}, {"b", {2}, {}, {7, 8}, true}});
   std::ifstream in(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -10,6 +10,7 @@
 
 #include "netcatch/net/envelope_validation.h"
 #include "netcatch/pursuit/decision_log.h"
+#include "scratch.h"
 
 namespace netcatch::pursuit {
 namespace {
@@ -70,7 +71,7 @@ TEST(DecisionLog, FilesRoundTripAndBadInputIsNamed) {
   namespace fs = std::filesystem;
   const PursuitScenario cfg = Short();
   const PursuitResult r = RunPursuit(cfg);
-  const fs::path dir = fs::temp_directory_path() / "netcatch_decision_log_test";
+  const fs::path dir = test::ScratchPath("decision_log_test");
   fs::remove_all(dir);
   WriteDecisionLog(dir.string(), r.decision_header, r.decisions, r.decision_paths);
   const std::string hash = r.decision_header["table_hash"].get<std::string>();

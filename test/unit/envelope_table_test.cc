@@ -12,6 +12,7 @@
 #include "netcatch/core/config.h"
 #include "netcatch/net/envelope_table.h"
 #include "netcatch/net/net_shot.h"
+#include "scratch.h"
 
 namespace netcatch {
 namespace {
@@ -104,15 +105,14 @@ TEST(EnvelopeTable, MultilinearBetweenNodes) {
 }
 
 TEST(EnvelopeTable, BuildsAreByteReproducibleAndShippedTableIsCurrent) {
-  const auto dir = std::filesystem::temp_directory_path();
-  const std::string p1 = (dir / "netcatch_table_a.json").string(), p2 = (dir / "netcatch_table_b.json").string();
+  const std::string p1 = test::ScratchPath("table_a.json").string(), p2 = test::ScratchPath("table_b.json").string();
   Small().Write(p1);
   EnvelopeTable::Build(SmallSpec()).Write(p2);
   EXPECT_EQ(Slurp(p1), Slurp(p2));
   // The shipped table is what its config builds today (rebuild: netcatch envelope build).
   const EnvelopeBuildConfig shipped =
       LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
-  const std::string p3 = (dir / "netcatch_table_default.json").string();
+  const std::string p3 = test::ScratchPath("table_default.json").string();
   EnvelopeTable::Build(shipped).Write(p3);
   EXPECT_TRUE(Slurp(p3) == Slurp(DataDir() + "/envelope/default.json"))
       << "data/envelope/default.json is stale: run `netcatch envelope build`";
@@ -129,7 +129,7 @@ TEST(EnvelopeTable, BuildsAreByteReproducibleAndShippedTableIsCurrent) {
 }
 
 TEST(EnvelopeTable, RefusesOtherNetParametersAndBadFiles) {
-  const std::string p = (std::filesystem::temp_directory_path() / "netcatch_table_c.json").string();
+  const std::string p = (test::ScratchPath("table_c.json")).string();
   Small().Write(p);
   EnvelopeBuildConfig other = SmallSpec();
   other.net.young_modulus *= 1.2;
@@ -155,7 +155,7 @@ TEST(EnvelopeTable, RefusesOtherNetParametersAndBadFiles) {
     }
   };
   expect_error("/nonexistent/table.json");
-  const std::string junk = (std::filesystem::temp_directory_path() / "netcatch_table_junk.json").string();
+  const std::string junk = (test::ScratchPath("table_junk.json")).string();
   std::ofstream(junk) << "{ not json";
   expect_error(junk);
   std::ofstream(junk, std::ios::trunc) << R"({"format": "something else", "version": 1})";

@@ -18,6 +18,7 @@
 
 #include "netcatch/core/config.h"
 #include "netcatch/pursuit/full_net_scorer.h"
+#include "scratch.h"
 
 namespace netcatch::pursuit {
 namespace {
@@ -181,7 +182,7 @@ TEST(FullNetScorer, BuiltIntoMakeShotScorer) {
   }
   // A net scenario that cannot take a target (Bullet) is named as fire.net_scenario.
   p.mesh = "meshes/target_mavic.obj";
-  const std::string path = (std::filesystem::temp_directory_path() / "netcatch_full_net_bullet.yaml").string();
+  const std::string path = (test::ScratchPath("full_net_bullet.yaml")).string();
   {
     std::ofstream(path) << "includes: [" << DataDir() << "/scenarios/net_default.yaml]\nsolver:\n  method: bullet\n";
   }

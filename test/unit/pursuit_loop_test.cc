@@ -20,6 +20,7 @@
 #include "netcatch/pursuit/scenario.h"
 #include "netcatch/pursuit/so3_controller.h"
 #include "netcatch/pursuit/target_motion.h"
+#include "scratch.h"
 
 namespace netcatch::pursuit {
 namespace {
@@ -238,7 +239,7 @@ Tracks Extract(const PursuitResult& r, int n) {
 // horizontal distance = radius, height = radius tan(45 deg) above, 90 deg apart, yawed at the
 // target. Stated bounds: 0.25 m, 0.25 m, 3 deg, 3 deg.
 TEST(Formation, HoldsItsGeometryOnAStraightFlyingTarget) {
-  const auto dir = std::filesystem::temp_directory_path() / "netcatch_formation_test";
+  const auto dir = test::ScratchPath("formation_test");
   std::filesystem::create_directories(dir);
   {
     std::ofstream f(dir / "line.csv");

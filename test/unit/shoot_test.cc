@@ -16,6 +16,7 @@
 
 #include "netcatch/core/config.h"
 #include "netcatch/net/shoot.h"
+#include "scratch.h"
 
 namespace netcatch {
 namespace {
@@ -476,10 +477,10 @@ TEST(Shoot, BadInputNamesTheKey) {
   expect_key([&] { LoadConfig<ShootConfig>(path, {"target.motion=flying"}); }, "target.motion");
   expect_key([&] { LoadTargetMesh("meshes/no_such_mesh.obj"); }, "target.mesh");
   // An open mesh (one triangle) cannot bound a volume for contact.
-  const std::string open = (std::filesystem::temp_directory_path() / "netcatch_open_mesh.obj").string();
+  const std::string open = (test::ScratchPath("open_mesh.obj")).string();
   std::ofstream(open) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   expect_key([&] { LoadTargetMesh(open); }, "target.mesh");
-  const std::string junk = (std::filesystem::temp_directory_path() / "netcatch_junk_mesh.obj").string();
+  const std::string junk = (test::ScratchPath("junk_mesh.obj")).string();
   std::ofstream(junk) << "this is not a mesh\n";
   expect_key([&] { LoadTargetMesh(junk); }, "target.mesh");
 }
