@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_util.h"
 #include "commands.h"
 #include "netcatch/core/config.h"
 #include "netcatch/core/output.h"
@@ -51,6 +52,7 @@ NetShotConfig DefaultShot(const std::vector<std::string>& sets) {
 }  // namespace
 
 int RunBenchNet(const BenchNetArgs& a) {
+  if (!a.json.empty() && !CheckOutFile("bench net", "--json", a.json)) return 2;
   nlohmann::json out;
   g_scenario = a.scenario;
   std::printf("scenario: %s\n", a.scenario.c_str());
@@ -173,7 +175,9 @@ int RunBenchNet(const BenchNetArgs& a) {
   }
   out["scaling"] = scale;
   out["duration_s"] = duration;
-  if (!a.json.empty()) WriteJson(a.json, out);
+  if (!a.json.empty() &&
+      !WriteOutFile("bench net", "--json", a.json, [&](const std::string& path) { WriteJson(path, out); }))
+    return 2;
   return 0;
 }
 

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_util.h"
 #include "commands.h"
 #include "netcatch/core/config.h"
 #include "netcatch/core/output.h"
@@ -65,6 +66,7 @@ struct Case {
 }  // namespace
 
 int RunBenchShoot(const BenchShootArgs& a) {
+  if (!a.json.empty() && !CheckOutFile("bench shoot", "--json", a.json)) return 2;
   const std::string path = DataDir() + "/scenarios/shoot_default.yaml";
   const std::vector<Variant> variants = {{"fcl/substep", {"contact.narrow_phase=fcl", "contact.stepping=substep"}},
                                          {"sdf/substep", {"contact.narrow_phase=sdf", "contact.stepping=substep"}},
@@ -259,7 +261,9 @@ int RunBenchShoot(const BenchShootArgs& a) {
   std::printf("load average after: %.2f %.2f %.2f\n", load_after[0], load_after[1], load_after[2]);
   out["load_average_before"] = load_before;
   out["load_average_after"] = load_after;
-  if (!a.json.empty()) WriteJson(a.json, out);
+  if (!a.json.empty() &&
+      !WriteOutFile("bench shoot", "--json", a.json, [&](const std::string& path) { WriteJson(path, out); }))
+    return 2;
   return 0;
 }
 

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <string>
 
+#include "cli_util.h"
 #include "commands.h"
 #include "netcatch/core/output.h"
 #include "netcatch/render/vision_scenes.h"
@@ -18,6 +19,7 @@ namespace netcatch::apps {
 using namespace netcatch::render;
 
 int RunBenchVision(const BenchVisionArgs& a) {
+  if (!a.json.empty() && !CheckOutFile("bench vision", "--json", a.json)) return 2;
   if (a.threads >= 0) setenv("LP_NUM_THREADS", std::to_string(a.threads).c_str(), 1);
   const char* lp = std::getenv("LP_NUM_THREADS");
   VisionRunConfig cfg;
@@ -73,7 +75,9 @@ int RunBenchVision(const BenchVisionArgs& a) {
   j["detect_global_1280x720_fps"] = fps(n_global, t0);
   std::printf("  %-28s %8.1f frames/s   (goal >= 30; %zu detections)\n", "detect_global_1280x720_fps",
               j["detect_global_1280x720_fps"].get<double>(), found);
-  if (!a.json.empty()) WriteJson(a.json, j);
+  if (!a.json.empty() &&
+      !WriteOutFile("bench vision", "--json", a.json, [&](const std::string& path) { WriteJson(path, j); }))
+    return 2;
   return 0;
 }
 

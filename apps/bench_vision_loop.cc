@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "cli_util.h"
 #include "commands.h"
 #include "netcatch/core/output.h"
 #include "netcatch/pursuit/runner.h"
@@ -62,6 +63,7 @@ double SettledError(const PursuitResult& r, double settle) {
 }  // namespace
 
 int RunBenchVisionLoop(const BenchVisionLoopArgs& a) {
+  if (!a.json.empty() && !CheckOutFile("bench vision-loop", "--json", a.json)) return 2;
   if (a.threads >= 0) setenv("LP_NUM_THREADS", std::to_string(a.threads).c_str(), 1);
   const char* lp = std::getenv("LP_NUM_THREADS");
   nlohmann::json j;
@@ -149,7 +151,9 @@ int RunBenchVisionLoop(const BenchVisionLoopArgs& a) {
     std::fprintf(stderr, "netcatch bench vision-loop: config error: %s\n", e.what());
     return 2;
   }
-  if (!a.json.empty()) WriteJson(a.json, j);
+  if (!a.json.empty() &&
+      !WriteOutFile("bench vision-loop", "--json", a.json, [&](const std::string& path) { WriteJson(path, j); }))
+    return 2;
   return 0;
 }
 

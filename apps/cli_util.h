@@ -109,6 +109,43 @@ bool WriteStaged(const char* cmd, const std::string& out, F&& write) {
   }
 }
 
+/// Checks a single-file output (envelope build --out FILE, the benchmarks' --json FILE) before the
+/// work starts: it is not a folder, and its nearest existing ancestor is a folder (the missing ones
+/// are created when it is written). Otherwise prints "netcatch <cmd>: config error: <opt>: ..." and
+/// returns false (exit 2, nothing written).
+inline bool CheckOutFile(const char* cmd, const char* opt, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    std::cerr << "netcatch " << cmd << ": config error: " << opt << ": '" << path
+              << "' is a folder; expected a file name\n";
+    return false;
+  }
+  fs::path up = fs::path(path).parent_path();
+  while (!up.empty() && !fs::exists(up, ec)) up = up.parent_path();
+  if (up.empty() || fs::is_directory(up, ec)) return true;
+  std::cerr << "netcatch " << cmd << ": config error: " << opt << ": '" << path << "': " << up << " is not a folder\n";
+  return false;
+}
+
+/// Writes a single-file output: the missing parent folders, then write(path), which writes through
+/// WriteText / WriteJson (a temporary file beside it, renamed into place: a failure leaves no cut
+/// file under the name). A failure (read-only, no space) prints "netcatch <cmd>: config error: <opt>:
+/// '<path>' cannot be written: <why> (nothing written)" and returns false (exit 2).
+template <class F>
+bool WriteOutFile(const char* cmd, const char* opt, const std::string& path, F&& write) {
+  try {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    write(path);
+    return true;
+  } catch (const std::runtime_error& e) {  // std::filesystem_error is one too
+    std::cerr << "netcatch " << cmd << ": config error: " << opt << ": '" << path << "' cannot be written: " << e.what()
+              << " (nothing written)\n";
+    return false;
+  }
+}
+
 /// Runs apps/<script> <out_dir> when python3 with numpy + matplotlib is available (the picture
 /// is optional: says so and carries on otherwise). Returns true when the script succeeded. The
 /// message names shown_dir (the final --out folder while out_dir is its temporary stand-in).

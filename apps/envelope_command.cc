@@ -31,10 +31,7 @@ int RunEnvelopeBuild(const EnvelopeBuildArgs& a) {
     if (stem.rfind("envelope_", 0) == 0) stem = stem.substr(9);
     out = (fs::path(DataDir()) / "envelope" / (stem + ".json")).string();
   }
-  if (fs::is_directory(out)) {
-    std::cerr << "netcatch envelope build: config error: --out: '" << out << "' is a folder, expected a file\n";
-    return 2;
-  }
+  if (!CheckOutFile("envelope build", "--out", out)) return 2;
   if (!a.quiet) {
     std::cout << "netcatch envelope build: " << path << "\n";
     PrintDiffFromDefaults(cfg);
@@ -53,8 +50,7 @@ int RunEnvelopeBuild(const EnvelopeBuildArgs& a) {
     return 3;
   }
   bar.Done();
-  if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
-  table.Write(out);
+  if (!WriteOutFile("envelope build", "--out", out, [&](const std::string& f) { table.Write(f); })) return 2;
   if (!a.quiet)
     std::printf("  %d grid nodes x %zu samples; hash %s\n  table: %s\n", table.num_nodes(), table.times().size(),
                 table.hash().c_str(), out.c_str());

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include "cli_util.h"
 #include "commands.h"
@@ -119,16 +120,18 @@ int RunPursuitCommand(const RunCommandArgs& a) {
 
 int RunBatchCommand(const BatchCommandArgs& a) {
   LoadedScenario l;
+  std::shared_ptr<const Envelope> env;
   try {
     l = Load(a.scenario, a.overrides, a.seed);
     // Build-time errors (missing waypoint file, unavailable scorer) are input errors too: try one
-    // trial's construction before any output exists.
+    // trial's construction before any output exists. The batch shares this envelope.
     PursuitScenario probe = l.cfg;
     probe.duration = 1.0 / probe.rates.control_hz;
     RunOptions o;
     o.log = false;
     o.scenario_dir = l.dir;
-    o.envelope = std::make_shared<const Envelope>(BuildEnvelope(probe.fire, probe.gun));
+    env = std::make_shared<const Envelope>(BuildEnvelope(probe.fire, probe.gun));
+    o.envelope = env;
     (void)RunPursuit(probe, o);
   } catch (const ConfigError& e) {
     std::cerr << "netcatch batch: config error: " << e.what() << "\n";
@@ -147,7 +150,7 @@ int RunBatchCommand(const BatchCommandArgs& a) {
       if (tty && done == total) std::fprintf(stderr, "\n");
     }
   };
-  const BatchResult b = RunBatch(l.cfg, a.trials, a.jobs, l.dir, progress);
+  const BatchResult b = RunBatch(l.cfg, a.trials, a.jobs, l.dir, progress, env);
   if (!WriteStaged("batch", out, [&](const std::string& dir) {
         WriteText((fs::path(dir) / "config.resolved.yaml").string(), ToYaml(l.cfg));
         WriteText((fs::path(dir) / "seed.txt").string(), std::to_string(l.cfg.seed) + "\n");
@@ -174,7 +177,22 @@ int RunBatchCommand(const BatchCommandArgs& a) {
     }
     if (b.mean_time_to_capture >= 0) std::printf("  mean time to capture %.2f s", b.mean_time_to_capture);
     else std::printf("  no capture");
-    std::printf("; mean shots fired %.2f; failed trials %d\n", b.mean_shots, b.failed);
+    std::printf("; mean shots fired %.2f; failed trials %d", b.mean_shots, b.failed);
+    if (b.failed > 0) {
+      // Which statuses, and the first failed trial's message (summary.json's per_trial has each).
+      std::map<std::string, int> by;
+      const BatchRow* first = nullptr;
+      for (const BatchRow& r : b.rows)
+        if (r.status != "complete") {
+          ++by[r.status];
+          if (!first) first = &r;
+        }
+      const char* sep = " (";
+      for (const auto& [name, k] : by) std::printf("%s%s %d", sep, name.c_str(), k), sep = ", ";
+      std::printf("); first: trial %d (seed %llu): %s", first->trial, static_cast<unsigned long long>(first->seed),
+                  first->message.c_str());
+    }
+    std::printf("\n");
     std::printf("  wall %.2f s (envelope %.2f s); outputs: %s/summary.json\n", b.wall_seconds, b.envelope_build_seconds,
                 out.c_str());
   }
@@ -182,6 +200,7 @@ int RunBatchCommand(const BatchCommandArgs& a) {
 }
 
 int RunBenchPursuit(const BenchPursuitArgs& a) {
+  if (!a.json.empty() && !CheckOutFile("bench pursuit", "--json", a.json)) return 2;
   nlohmann::json j;
   try {
     // 1) paper_sim, 30 s, 4 pursuers, no shot (no capture mode), logging on: real-time factor on one core.
@@ -215,7 +234,9 @@ int RunBenchPursuit(const BenchPursuitArgs& a) {
     std::cerr << "netcatch bench pursuit: config error: " << e.what() << "\n";
     return 2;
   }
-  if (!a.json.empty()) WriteJson(a.json, j);
+  if (!a.json.empty() &&
+      !WriteOutFile("bench pursuit", "--json", a.json, [&](const std::string& path) { WriteJson(path, j); }))
+    return 2;
   return 0;
 }
 

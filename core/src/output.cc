@@ -17,6 +17,15 @@
 
 namespace netcatch {
 
+namespace {
+// "error writing PATH: <why>": the reason of the failed write (ENOSPC on a full disk, EFBIG past a
+// file-size limit, EIO), when errno holds one. Writers clear errno when they open their file.
+std::string WriteFailure(const std::string& path) {
+  const int err = errno;
+  return "error writing " + path + (err ? std::string(": ") + std::strerror(err) : std::string());
+}
+}  // namespace
+
 std::string RunStatus::name() const {
   switch (code) {
     case Code::kComplete: return "complete";
@@ -30,7 +39,8 @@ std::string RunStatus::name() const {
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
     : path_(path), out_(path), columns_(header.size()) {
-  if (!out_) throw std::runtime_error("cannot write " + path);
+  if (!out_) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  errno = 0;
   for (std::size_t i = 0; i < header.size(); ++i) out_ << (i ? "," : "") << header[i];
   out_ << "\n";
 }
@@ -48,7 +58,7 @@ void CsvWriter::Row(const double* v, std::size_t n) {
 
 void CsvWriter::Close() {
   out_.close();
-  if (!out_) throw std::runtime_error("error writing " + path_);
+  if (!out_) throw std::runtime_error(WriteFailure(path_));
 }
 
 namespace {
@@ -111,6 +121,7 @@ namespace {
 void WriteNpzTo(const std::string& tmp, const std::string& path, const std::vector<NpyArray>& arrays) {
   std::ofstream out(tmp, std::ios::binary);
   if (!out) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  errno = 0;
   struct Cleanup {
     const std::string& f;
     bool armed = true;
@@ -147,7 +158,7 @@ void WriteNpzTo(const std::string& tmp, const std::string& path, const std::vect
   out.write(central.data(), std::streamsize(central.size()));
   out.write(end.data(), std::streamsize(end.size()));
   out.close();
-  if (!out) throw std::runtime_error("error writing " + path);
+  if (!out) throw std::runtime_error(WriteFailure(path));
   cleanup.armed = false;
 }
 }  // namespace
@@ -169,11 +180,13 @@ void WriteText(const std::string& path, const std::string& text) {
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    errno = 0;
     out << text;
     out.close();
     if (!out) {
+      const std::string why = WriteFailure(path);
       std::remove(tmp.c_str());
-      throw std::runtime_error("error writing " + path);
+      throw std::runtime_error(why);
     }
   }
   RenameInto(tmp, path);
@@ -215,7 +228,16 @@ void RemoveStale(const fs::path& final) {
 std::string StagedDir::RefusalReason(const std::string& final_dir) {
   std::error_code ec;
   const fs::path p = FinalPath(final_dir);
-  if (!fs::exists(p, ec)) return "";
+  if (!fs::exists(p, ec)) {
+    // Its nearest existing ancestor must be a folder (the rest is created), or nothing can be
+    // written: say so before the run, not after it.
+    fs::path up = p.parent_path();
+    while (!up.empty() && !fs::exists(up, ec)) up = up.parent_path();
+    if (up.empty() || fs::is_directory(up, ec)) return "";
+    std::string why = "'";
+    why.append(final_dir).append("' cannot be created: '").append(up.string()).append("' is not a folder");
+    return why;
+  }
   if (!fs::is_directory(p, ec)) return "'" + final_dir + "' exists and is not a folder";
   if (fs::is_empty(p, ec) || fs::exists(p / "config.resolved.yaml", ec)) return "";
   return "'" + final_dir + "' is a folder that is neither empty nor a netcatch output folder (it has no "

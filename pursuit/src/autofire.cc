@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -131,8 +132,16 @@ Envelope BuildEnvelope(const FireParams& fire, const GunParams& gun, const std::
   cfg.launch.shooter_velocity = {0, 0, 0};
   cfg.output.nodes = false;
   const NetShotResult shot = SimulateNet(cfg);
-  if (!shot.status.ok())
-    throw std::runtime_error("envelope net shot ended with status " + shot.status.name() + ": " + shot.status.message);
+  if (!shot.status.ok()) {
+    // The net as configured cannot be flown (e.g. its solver gives up): an input problem of the
+    // run, reported before anything is written (exit 2), not an internal error.
+    char when[64];
+    std::snprintf(when, sizeof when, " at t = %.4f s", shot.status.t_reached);
+    throw ConfigError(key, "'" + fire.net_scenario + "'",
+                      "a net shot that flies to its end (the envelope is built from its shot along the gun axis, "
+                      "which ended with status " + shot.status.name() + when +
+                      (shot.status.message.empty() ? "" : ": " + shot.status.message) + ")");
+  }
   Envelope e;
   EnvelopeParams ep;
   ep.open_fraction = fire.open_fraction;

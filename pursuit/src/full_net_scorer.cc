@@ -108,6 +108,7 @@ ShotVerdict FullNetScorer::Score(const ShotRecord& shot) {
     std::snprintf(buf, sizeof buf, "target in S [%.2f, %.2f, %.2f] m; no contact in %.2f s; path dev %.3f m",
                   p_S.x(), p_S.y(), p_S.z(), cv.window_end, dev);
   v.detail = buf;
+  v.status = last_.net.status;
   if (!last_.net.status.ok()) v.detail += "; shot status " + last_.net.status.name() + ": " + last_.net.status.message;
   if (!cv.note.empty()) v.detail += "; " + cv.note;
   return v;

@@ -56,6 +56,7 @@ nlohmann::json SummaryJson(const PursuitResult& r) {
                      {"t_contact", NumberOrNull(s.verdict.t_contact >= 0 ? s.verdict.t_contact : NAN)},
                      {"scorer", s.verdict.scorer},
                      {"detail", s.verdict.detail},
+                     {"shot_status", ToJson(s.verdict.status)},
                      {"estimate_in_shooter_frame", {s.p_S_estimate.x(), s.p_S_estimate.y(), s.p_S_estimate.z()}},
                      {"truth_in_shooter_frame", {s.p_S_true.x(), s.p_S_true.y(), s.p_S_true.z()}}});
   j["shots"] = shots;
@@ -249,6 +250,13 @@ nlohmann::json BatchJson(const BatchResult& b) {
   j["ci_high"] = b.ci_high;
   j["ci_method"] = "Wilson score, 95 %, over the trials that completed";
   j["failed_trials"] = b.failed;
+  {
+    // The failed trials by status (per_trial names each one's and its message).
+    nlohmann::json by = nlohmann::json::object();
+    for (const auto& r : b.rows)
+      if (r.status != "complete") by[r.status] = by.value(r.status, 0) + 1;
+    j["failed_by_status"] = by;
+  }
   j["valid_trials"] = b.valid;
   j["scorer"] = b.scorer;
   j["scorer_note"] = b.scorer == "envelope" ? "captures are the envelope model's opinion, not the full net + contact physics"

@@ -120,13 +120,29 @@ void PursuitSim::ScoreShot(const PendingShot& sh, double t_now, const std::strin
   ToShooter(sh.rec.frame, sh.rec.target.front().p, sh.rec.target.front().v, o.p_S_true, vS);
   Event(t_now, o.shooter, "verdict",
         ShotVerdict::Name(o.verdict.kind) + " (scorer " + o.verdict.scorer + "): " + o.verdict.detail);
-  // The trial's verdict is its best shot's: captured > grazed > missed.
-  if (res_.verdict == "none" || res_.verdict == "missed" ||
-      (res_.verdict == "grazed" && o.verdict.kind == ShotVerdict::Kind::kCaptured))
-    res_.verdict = ShotVerdict::Name(o.verdict.kind);
-  if (o.verdict.kind == ShotVerdict::Kind::kCaptured && res_.t_capture < 0)
-    res_.t_capture = o.verdict.t_contact >= 0 ? o.verdict.t_contact : o.t_fire;
-  if (o.verdict.kind == ShotVerdict::Kind::kCaptured || cfg_.fire.after_miss == "end") trial_over_ = true;
+  if (!o.verdict.status.ok()) {
+    // The scorer's own simulation failed (a CVODE failure, a non-finite net, its solver.timeout):
+    // its verdict covers part of the flight only. It is not counted; the trial ends with that
+    // status (the first such shot's), so a batch records it per trial instead of a false miss.
+    if (res_.status.ok()) {
+      const RunStatus& s = o.verdict.status;
+      res_.status.code = s.code;
+      res_.status.solver_flag = s.solver_flag;
+      char head[200];
+      std::snprintf(head, sizeof head, "shot %zu (pursuer %d, fired at t = %.3f s): the %s scorer's shot ended with %s at +%.4f s",
+                    res_.shot_list.size() + 1, o.shooter, o.t_fire, o.verdict.scorer.c_str(), s.name().c_str(), s.t_reached);
+      res_.status.message = std::string(head) + (s.message.empty() ? "" : ": " + s.message);
+    }
+    trial_over_ = true;
+  } else {
+    // The trial's verdict is its best shot's: captured > grazed > missed.
+    if (res_.verdict == "none" || res_.verdict == "missed" ||
+        (res_.verdict == "grazed" && o.verdict.kind == ShotVerdict::Kind::kCaptured))
+      res_.verdict = ShotVerdict::Name(o.verdict.kind);
+    if (o.verdict.kind == ShotVerdict::Kind::kCaptured && res_.t_capture < 0)
+      res_.t_capture = o.verdict.t_contact >= 0 ? o.verdict.t_contact : o.t_fire;
+    if (o.verdict.kind == ShotVerdict::Kind::kCaptured || cfg_.fire.after_miss == "end") trial_over_ = true;
+  }
   res_.shot_list.push_back(o);
   for (PursuitObserver* obs : observers_) obs->OnShot(*this, res_.shot_list.back());
 }

@@ -7,6 +7,10 @@ Run by ctest (test/cli/CMakeLists.txt), one ctest per group of functions test_<g
     cli.pursuit_default  `netcatch run` with no scenario (what `bootstrap.sh run` runs): outputs and verdicts
     cli.envelope         `netcatch envelope build|validate`: exit codes, --out, summary.json, draws.csv, picture
     cli.bench            `netcatch bench net|shoot|pursuit --quick`: exit 0, figures printed and in --json
+    cli.faults           outputs that cannot be written (a read-only or full file system: a small
+                         tmpfs mounted in a private mount namespace; a file in the way) and a net
+                         shot that cannot be flown: exit 2 naming --out / --json / fire.net_scenario
+                         and why, nothing left on the file system
 
 By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_robust_cli.py -q
 """
@@ -14,6 +18,7 @@ By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_robust
 import csv
 import json
 import os
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -291,3 +296,95 @@ def test_bench_pursuit_quick(tmp_path):
     assert d["paper_sim"]["real_time_factor"] > 0
     assert d["paper_field_batch"]["trials"] == 2
     assert 0 <= d["paper_field_batch"]["capture_rate"] <= 1
+
+
+# ----------------------------------------------------------------------------------------------
+# cli.faults
+# The command runs inside a private mount namespace (unshare) where a tmpfs with `opts` is mounted
+# on `mnt`: read-only ("ro") or tiny ("size=16k", full after a few files). The listing of `mnt`
+# after the command is printed from inside the namespace (the mount ends with it).
+IN_TMPFS = r"""
+dir="$1"; opts="$2"; shift 2
+mount -t tmpfs -o "$opts" tmpfs "$dir" || exit 97
+"$@"; rc=$?
+echo "@@listing"; ls -A "$dir"
+exit $rc
+"""
+
+
+def in_tmpfs(tmp_path, opts, *args):
+    """(exit code, stderr, the tmpfs's entries after the run) of `netcatch args` with --out etc. under
+    tmp_path/mnt, a tmpfs mounted with opts. Skips where mount namespaces are not available."""
+    if shutil.which("unshare") is None:
+        pytest.skip("unshare (util-linux) not found")
+    mnt = tmp_path / "mnt"
+    mnt.mkdir()
+    ns = ["unshare", "--mount"] if os.geteuid() == 0 else ["unshare", "--user", "--map-root-user", "--mount"]
+    r = subprocess.run([*ns, "sh", "-c", IN_TMPFS, "sh", str(mnt), opts, netcatch_bin(), *map(str, args)],
+                       capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=600, cwd=tmp_path)
+    if r.returncode == 97 or "@@listing" not in r.stdout:
+        pytest.skip(f"cannot mount a tmpfs in a private mount namespace here: {r.stderr.strip()}")
+    listing = r.stdout.split("@@listing\n", 1)[1].split()
+    assert list(mnt.iterdir()) == [], "the tmpfs was not private: the command wrote on the real folder"
+    return r.returncode, r.stderr, listing
+
+
+# Each writing command, its output under mnt/, and a tmpfs size its outputs do not fit in.
+WRITERS = {
+    "net": (["net", *sets("solver.method=explicit", "output.nodes=true", "duration=0.2"), "--quiet",
+             "--out", "mnt/shot"], "16k"),
+    "run": (["run", *sets("duration=3"), "--quiet", "--no-plots", "--out", "mnt/run"], "16k"),
+    "batch": (["batch", "--trials", "2", *sets("duration=3"), "--quiet", "--out", "mnt/batch"], "4k"),
+    "envelope_build": (["envelope", "build", "--quiet", "--out", "mnt/table.json"], "16k"),
+}
+
+
+@pytest.mark.parametrize("cmd", list(WRITERS))
+def test_faults_read_only_file_system(tmp_path, cmd):
+    argv, _ = WRITERS[cmd]
+    rc, err, listing = in_tmpfs(tmp_path, "ro", *argv)
+    assert rc == 2, f"exit {rc}: {err}"
+    assert "--out" in err and "Read-only file system" in err and "nothing written" in err, err
+    assert listing == [], f"left on the read-only file system: {listing}"
+
+
+@pytest.mark.parametrize("cmd", list(WRITERS))
+def test_faults_full_file_system(tmp_path, cmd):
+    argv, size = WRITERS[cmd]
+    rc, err, listing = in_tmpfs(tmp_path, f"size={size}", *argv)
+    assert rc == 2, f"exit {rc}: {err}"
+    assert "--out" in err and "No space left on device" in err and "nothing written" in err, err
+    assert listing == [], f"a full disk left {listing}: a cut folder or temporary file"
+
+
+@pytest.mark.parametrize("args,opt", [
+    (["run", "--quiet", "--no-plots", "--out"], "--out"),
+    (["batch", "--trials", "1", "--quiet", "--out"], "--out"),
+    (["envelope", "build", "--quiet", "--out"], "--out"),
+    (["bench", "pursuit", "--quick", "--trials", "1", "--json"], "--json"),
+    (["bench", "net", "--quick", "--only", "explicit", "--json"], "--json"),
+], ids=["run", "batch", "envelope_build", "bench_pursuit", "bench_net"])
+def test_faults_a_file_in_the_way(tmp_path, args, opt):
+    """The output's folder is a regular file: exit 2 naming the option before any work; the file
+    unchanged and nothing else written."""
+    (tmp_path / "afile").write_text("keep me\n")
+    r = nc(*args, tmp_path / "afile" / "out", cwd=tmp_path)
+    assert r.returncode == 2, explain(r)
+    assert opt in r.stderr and "afile" in r.stderr and "not a folder" in r.stderr, explain(r)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
+    assert (tmp_path / "afile").read_text() == "keep me\n"
+
+
+@pytest.mark.parametrize("cmd", ["run", "batch"])
+def test_faults_envelope_shot_that_cannot_fly(tmp_path, cmd):
+    """The net the envelope is built from cannot be flown (BDF-KLU allowed 5 steps per output
+    interval gives up with CV_TOO_MUCH_WORK): exit 2 naming fire.net_scenario and CVODE's flag,
+    no output (it was exit 1, an internal error)."""
+    net = tmp_path / "net.yaml"
+    net.write_text("solver:\n  method: bdf-klu\n  max_num_steps: 5\n")
+    extra = ["--trials", "2"] if cmd == "batch" else ["--no-plots"]
+    r = nc(cmd, *extra, *sets("fire.table=none", f"fire.net_scenario={net}"), "--out", tmp_path / "out",
+           cwd=tmp_path)
+    assert r.returncode == 2, explain(r)
+    assert "fire.net_scenario" in r.stderr and "CV_TOO_MUCH_WORK" in r.stderr, explain(r)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["net.yaml"]

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <stdexcept>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -530,6 +531,136 @@ TEST(Batch, WilsonInterval) {
   WilsonInterval(0, 10, 1.96, lo, hi);
   EXPECT_EQ(lo, 0.0);
   EXPECT_NEAR(hi, 0.2775, 5e-4);
+}
+
+// Faults in a batch (issue 13 D6): a trial that throws is recorded with status `error` and its
+// message while the other trials run and count. The scorer throws on the shots whose true target
+// x at fire time has an odd millimetre, a property of the shot itself, so the same trials throw
+// whichever thread runs them; each row must equal the same trial run alone.
+TEST(Batch, ATrialThatThrowsIsRecordedAndTheOthersRun) {
+  struct Flaky final : ShotScorer {
+    static bool Throws(const ShotRecord& r) {
+      return static_cast<long long>(std::floor(std::fabs(r.target.front().p.x()) * 1000)) % 2 == 1;
+    }
+    std::string name() const override { return "flaky"; }
+    double window() const override { return 0.2; }
+    ShotVerdict Score(const ShotRecord& r) override {
+      if (Throws(r)) throw std::runtime_error("flaky scorer: shot at t = " + std::to_string(r.t_fire));
+      ShotVerdict v;
+      v.kind = ShotVerdict::Kind::kGrazed;
+      v.scorer = "flaky";
+      return v;
+    }
+  };
+  RegisterShotScorer("full_net", [](const Envelope&, const ScorerParams&) { return std::make_unique<Flaky>(); });
+  PursuitScenario c = OracleScenario();
+  c.duration = 8;
+  c.target.motion.motion = "random";  // each seed its own target path, so its own shots
+  c.target.motion.center = {0, 0, 12};
+  c.pursuers.start_center = {0, 0, 12};
+  c.pursuers.start_height = 4;
+  c.modes.commands = {"0 surround", "6 capture 0"};  // one shooter: one shot per trial
+  c.scorer.kind = "full_net";
+  c.fire.after_miss = "end";
+  c.Validate();
+  const int trials = 8;
+  const BatchResult b = RunBatch(c, trials, 2, ".", {}, TestEnvelope());
+  int threw = 0, ran = 0, fired = 0;
+  for (int i = 0; i < trials; ++i) {
+    PursuitScenario ci = c;
+    ci.seed = c.seed + i;
+    RunOptions o;
+    o.envelope = TestEnvelope();
+    o.log = false;
+    const BatchRow& row = b.rows[i];
+    EXPECT_EQ(row.trial, i);
+    EXPECT_EQ(row.seed, ci.seed);
+    try {
+      const PursuitResult r = RunPursuit(ci, o);
+      ++ran;
+      fired += r.shots > 0;
+      EXPECT_EQ(row.status, r.status.name()) << "trial " << i;
+      EXPECT_EQ(row.verdict, r.verdict) << "trial " << i;
+      EXPECT_EQ(row.shots, r.shots) << "trial " << i;
+    } catch (const std::runtime_error& e) {
+      ++threw;
+      EXPECT_EQ(row.status, "error") << "trial " << i;
+      EXPECT_EQ(row.verdict, "none") << "trial " << i;
+      EXPECT_EQ(row.message, e.what()) << "trial " << i;
+    }
+  }
+  RegisterShotScorer("full_net", nullptr);
+  // The rule must split the trials, or the test shows nothing.
+  ASSERT_GT(threw, 0);
+  ASSERT_GT(ran, 0);
+  ASSERT_GT(fired, 0) << "no trial that ran fired a shot";
+  EXPECT_EQ(b.failed, threw);
+  EXPECT_EQ(b.valid, ran);
+  EXPECT_EQ(b.grazed + b.captures + b.missed + b.not_scored, ran);
+  const nlohmann::json j = BatchJson(b);
+  EXPECT_EQ(j.at("failed_trials").get<int>(), threw);
+  EXPECT_EQ(j.at("failed_by_status").at("error").get<int>(), threw);
+  EXPECT_EQ(j.at("per_trial").size(), std::size_t(trials));
+}
+
+// A CVODE failure inside a full-net scoring shot (BDF-KLU allowed 5 steps per output interval: it
+// gives up with CV_TOO_MUCH_WORK in the first 5 ms) is the trial's status, integrator_failure with
+// CVODE's flag, not a miss hidden in the verdict text; the batch records it per trial and counts
+// none of those trials. The same trial with the explicit solver completes.
+TEST(Batch, ACvodeFailureInAScoringShotIsTheTrialsStatus) {
+  const auto dir = std::filesystem::temp_directory_path() / "netcatch_batch_cvode_fault";
+  std::filesystem::create_directories(dir);
+  auto net_yaml = [&](const std::string& name, const std::string& solver) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << "duration: 0.6\nsolver:\n" << solver;
+    return path;
+  };
+  auto env_for = [&](const std::string& yaml) {
+    auto e = std::make_shared<Envelope>(*TestEnvelope());
+    e->table = nullptr;  // the scorer shoots e->net_scenario's net
+    e->net_scenario = yaml;
+    return std::shared_ptr<const Envelope>(e);
+  };
+  const auto failing = env_for(net_yaml("failing.yaml", "  method: bdf-klu\n  max_num_steps: 5\n"));
+  const auto working = env_for(net_yaml("working.yaml", "  method: explicit\n"));
+  PursuitScenario c = OracleScenario();
+  c.duration = 8;
+  c.target.motion.center = {0, 0, 12};
+  c.pursuers.start_center = {0, 0, 12};
+  c.pursuers.start_height = 4;
+  c.modes.commands = {"0 surround", "6 capture 0"};  // one shooter: one shot per trial
+  c.scorer.kind = "full_net";
+  c.Validate();
+
+  RunOptions o;
+  o.log = false;
+  o.envelope = working;
+  const PursuitResult ok = RunPursuit(c, o);
+  ASSERT_TRUE(ok.status.ok()) << ok.status.message;
+  ASSERT_GE(ok.shots, 1) << "no shot fired: the scenario tests nothing";
+  EXPECT_TRUE(ok.shot_list.front().verdict.status.ok());
+
+  o.envelope = failing;
+  const PursuitResult bad = RunPursuit(c, o);
+  EXPECT_EQ(bad.status.code, RunStatus::Code::kIntegratorFailure) << bad.status.name() << ": " << bad.status.message;
+  EXPECT_EQ(bad.status.solver_flag, -1);  // CV_TOO_MUCH_WORK (cvode.h)
+  EXPECT_NE(bad.status.message.find("shot 1 (pursuer"), std::string::npos) << bad.status.message;
+  EXPECT_NE(bad.status.message.find("CV_TOO_MUCH_WORK"), std::string::npos) << bad.status.message;
+  ASSERT_EQ(bad.shot_list.size(), 1u);
+  EXPECT_EQ(bad.shot_list.front().verdict.status.code, RunStatus::Code::kIntegratorFailure);
+  EXPECT_EQ(bad.verdict, "none") << "a verdict on 5 ms of flight was counted";
+  // The trial ended at that shot's verdict, not at `duration`.
+  EXPECT_LT(bad.status.t_reached, c.duration - 0.5);
+  EXPECT_EQ(SummaryJson(bad).at("shots").at(0).at("shot_status").at("status"), "integrator_failure");
+
+  const BatchResult b = RunBatch(c, 3, 2, ".", {}, failing);
+  EXPECT_EQ(b.failed, 3);
+  EXPECT_EQ(b.valid, 0);
+  for (const BatchRow& row : b.rows) {
+    EXPECT_EQ(row.status, "integrator_failure") << "trial " << row.trial;
+    EXPECT_NE(row.message.find("CV_TOO_MUCH_WORK"), std::string::npos) << row.message;
+  }
+  EXPECT_EQ(BatchJson(b).at("failed_by_status").at("integrator_failure").get<int>(), 3);
 }
 
 }  // namespace

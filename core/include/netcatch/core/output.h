@@ -88,7 +88,8 @@ class StagedDir {
   /// Moves the folder into place (replacing a previous one whole); throws std::runtime_error on failure.
   void Commit();
 
-  /// Empty when final_dir may be written: absent, an empty folder or a netcatch output folder.
+  /// Empty when final_dir may be written: absent (under a folder, or under folders still to create),
+  /// an empty folder or a netcatch output folder.
   /// Otherwise the reason, for a "--out: ..." config error (exit 2, before anything is written).
   static std::string RefusalReason(const std::string& final_dir);
 

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "netcatch/core/config.h"
+#include "netcatch/core/status.h"
 #include "netcatch/net/capture.h"
 #include "netcatch/net/contact.h"
 #include "netcatch/net/envelope.h"
@@ -134,6 +135,11 @@ struct ShotVerdict {
   double t_contact = -1;   // s (run time) of first contact, -1 = none
   std::string scorer;      // "envelope" | "full_net" ...
   std::string detail;
+  /// How the scorer's own simulation ended (full_net: the net + contact shot's status, e.g.
+  /// integrator_failure with CVODE's flag; complete for the envelope scorer). A verdict whose
+  /// shot did not complete was taken on part of the flight: the runner ends the trial with that
+  /// status instead of counting the verdict (runner.h).
+  RunStatus status;
   static std::string Name(Kind k);
 };
 
@@ -155,7 +161,8 @@ struct Envelope {
   double rim_margin = -1;     // m, fire.rim_margin (< 0: the table's)
 };
 /// Builds the envelope from the configured net shot along the gun axis. Throws ConfigError naming
-/// fire.net_scenario for a missing/bad file, std::runtime_error if the shot fails.
+/// fire.net_scenario for a missing/bad file, or for a shot that does not complete (its status and
+/// CVODE's message in the expectation).
 Envelope BuildEnvelope(const FireParams& fire, const GunParams& gun, const std::string& key_prefix = "fire");
 
 /// The table's launch conditions of a shooter: its velocity in the gun's heading frame H (x_H the

@@ -13,7 +13,9 @@
 //     after the dwell; shots whose scoring window has passed are scored;
 //   every physics step: SO(3) controller (attitude loop) and RK4 of every pursuer; the target moves.
 // The run ends at `duration`, at the first verdict that ends the trial (fire.after_miss), or with a
-// non-finite state (status non_finite), or when a plug-in estimator fails (status estimator_error).
+// non-finite state (status non_finite), when a plug-in estimator fails (status estimator_error),
+// or when a scorer's own shot fails (full_net: the shot's status, e.g. integrator_failure with
+// CVODE's flag; the message names the shot; that verdict is not counted).
 // The ground is z = 0 (pursuers cannot sink below it).
 // Every random draw comes from a named stream of RngStreams(cfg.seed): same config + seed =>
 // identical logs.
@@ -107,7 +109,8 @@ void WritePursuitRun(const std::string& dir, const PursuitScenario& cfg, const P
 struct BatchRow {
   int trial = 0;
   std::uint64_t seed = 0;
-  std::string status;   // complete | non_finite | timeout | error
+  std::string status;   // RunStatus::name() (complete | integrator_failure | non_finite | timeout |
+                        // estimator_error), or error: the trial threw (message: what())
   std::string verdict;  // captured | grazed | missed | none
   std::string message;
   double t_capture = -1, t_first_fire = -1, min_separation = 0, mean_position_error = 0, wall_seconds = 0;
@@ -115,7 +118,7 @@ struct BatchRow {
 };
 struct BatchResult {
   std::vector<BatchRow> rows;
-  int trials = 0, captures = 0, failed = 0, valid = 0;
+  int trials = 0, captures = 0, failed = 0, valid = 0;  // failed: rows whose status is not complete
   int grazed = 0, missed = 0, not_scored = 0;  // the completed trials' verdicts (captures above; none: no shot scored)
   double capture_rate = 0, ci_low = 0, ci_high = 0;  // Wilson 95 % over the valid (non-failed) trials
   double mean_time_to_capture = -1, mean_shots = 0;

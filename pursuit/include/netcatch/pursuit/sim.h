@@ -5,7 +5,8 @@
 // this object. One Step() is one control step (the story of a step is in runner.h):
 //
 //   t = step_index() / control_hz
-//   cancel? -> status timeout;  separation bookkeeping;  shots whose window is over are scored;
+//   cancel? -> status timeout;  separation bookkeeping;  shots whose window is over are scored
+//   (a shot whose scorer simulation failed gives the trial that status and ends it);
 //   a trial that is over (captured, or fire.after_miss: end) with no shot pending ends here;
 //   ground-station commands due at t (scripted modes.commands, then injected Command()s);
 //   every estimation step: bearings, every estimation network steps  -> observers' OnEstimation;
