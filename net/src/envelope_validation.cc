@@ -702,9 +702,7 @@ void SelectLoopStates(const ValidationParams& vp, const EnvelopeTable& table, st
 
 }  // namespace
 
-ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTable& table,
-                                  const std::function<void(int, int)>& progress) {
-  const auto start = std::chrono::steady_clock::now();
+ValidationResult PrepareValidation(const ValidationConfig& cfg, const EnvelopeTable& table) {
   const ValidationParams& vp = cfg.validation;
   ValidationResult res;
   res.fractions = {1.0, 0.8, 0.6, 0.5, 0.4, 0.3, 0.25, 0.2, 0.15, 0.1, 0.075, 0.05};
@@ -719,42 +717,56 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
     SelectLoopStates(vp, table, cfg.seed, res);
   }
   res.requirement = {vp.skill_recall_lo, vp.skill_mcc_lo};
+  res.table_hash = table.hash();
   const int n_draws = static_cast<int>(res.draws.size());
   const int n_cal = static_cast<int>(std::lround(vp.calibration_fraction * n_draws));
   for (int i = 0; i < n_draws; ++i) res.draws[i].calibration = i < n_cal;
+  return res;
+}
 
+void ShootValidationDraw(const ValidationConfig& cfg, const EnvelopeTable& table, const TriangleMesh& mesh,
+                         const ValidationResult& res, ValidationDraw& d) {
+  const ValidationParams& vp = cfg.validation;
+  const ShootConfig s = DrawShot(cfg, table, d, d.loop_state >= 0 ? &res.loop_states[d.loop_state] : nullptr);
+  const ShotResult r = SimulateShot(s, mesh);
+  d.status = r.net.status.name();
+  d.truth = r.verdict.outcome;
+  d.first_contact_time = r.verdict.first_contact_time;
+  if (vp.twin) {
+    const ShotResult r2 = SimulateShot(TwinShot(s, r, vp), mesh);
+    d.has_twin = true;
+    d.twin_status = r2.net.status.name();
+    d.twin_truth = r2.verdict.outcome;
+  }
+  d.fire_static = table.CapturableStatic(d.conditions, d.p_S);
+  d.tof.clear();
+  for (double f : res.fractions) d.tof.push_back(table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S, f));
+  d.tof_table = table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S);
+  d.rim.clear();
+  if (table.has_rim())
+    for (double m : res.rim_margins) d.rim.push_back(table.CaptureRim(d.conditions, d.p_S, d.v_S, m));
+  {
+    const auto [t_open, t_close] = table.OpenCloseAt(d.conditions);
+    (void)t_close;
+    const NetCrossing x =
+        CrossingAfterOpen(table.TrackAt(d.conditions), d.p_S, d.v_S, t_open, std::min(vp.window, table.times().back()));
+    d.late_cross_time = x.time;
+    d.late_gauge = x.gauge;
+  }
+}
+
+ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTable& table,
+                                  const std::function<void(int, int)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  ValidationResult res = PrepareValidation(cfg, table);
+  const int n_draws = static_cast<int>(res.draws.size());
   // The truth shots.
   const TriangleMesh mesh = LoadTargetMesh(cfg.target_mesh, "target_mesh");
-  res.table_hash = table.hash();
   std::atomic<int> next{0}, done{0};
   std::mutex progress_mutex;
   auto worker = [&] {
     for (int i = next++; i < n_draws; i = next++) {
-      ValidationDraw& d = res.draws[i];
-      const ShootConfig s = DrawShot(cfg, table, d, d.loop_state >= 0 ? &res.loop_states[d.loop_state] : nullptr);
-      const ShotResult r = SimulateShot(s, mesh);
-      d.status = r.net.status.name();
-      d.truth = r.verdict.outcome;
-      d.first_contact_time = r.verdict.first_contact_time;
-      if (vp.twin) {
-        const ShotResult r2 = SimulateShot(TwinShot(s, r, vp), mesh);
-        d.has_twin = true;
-        d.twin_status = r2.net.status.name();
-        d.twin_truth = r2.verdict.outcome;
-      }
-      d.fire_static = table.CapturableStatic(d.conditions, d.p_S);
-      for (double f : res.fractions) d.tof.push_back(table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S, f));
-      d.tof_table = table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S);
-      if (table.has_rim())
-        for (double m : res.rim_margins) d.rim.push_back(table.CaptureRim(d.conditions, d.p_S, d.v_S, m));
-      {
-        const auto [t_open, t_close] = table.OpenCloseAt(d.conditions);
-        (void)t_close;
-        const NetCrossing x =
-            CrossingAfterOpen(table.TrackAt(d.conditions), d.p_S, d.v_S, t_open, std::min(vp.window, table.times().back()));
-        d.late_cross_time = x.time;
-        d.late_gauge = x.gauge;
-      }
+      ShootValidationDraw(cfg, table, mesh, res, res.draws[i]);
       const int k = ++done;
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
@@ -762,13 +774,24 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
       }
     }
   };
-  int jobs = vp.jobs > 0 ? vp.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = cfg.validation.jobs > 0 ? cfg.validation.jobs
+                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   jobs = std::max(1, std::min(jobs, n_draws));
   std::vector<std::thread> threads;
   for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
+  ScoreValidation(cfg, table, res);
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
 
+void ScoreValidation(const ValidationConfig& cfg, const EnvelopeTable& table, ValidationResult& res) {
+  const ValidationParams& vp = cfg.validation;
+  res.failed = res.truth_captured = res.truth_grazed = res.truth_missed = 0;
+  res.variants.clear();
+  res.fraction_by_time.clear();
+  res.floor = {};
   for (const auto& d : res.draws) {
     if (d.status != "complete") ++res.failed;
     if (d.truth == CaptureVerdict::Outcome::kCaptured) ++res.truth_captured;
@@ -937,8 +960,28 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
       res.by_source.push_back(src);
     }
   }
-  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return res;
+}
+
+void WriteValidationFiles(const std::string& dir, const ValidationConfig& cfg, const EnvelopeTable& table,
+                          const ValidationResult& r) {
+  namespace fs = std::filesystem;
+  WriteText((fs::path(dir) / "config.resolved.yaml").string(), ToYaml(cfg));
+  WriteJson((fs::path(dir) / "summary.json").string(), r.Summary());
+  WriteDrawsCsv((fs::path(dir) / "draws.csv").string(), r);
+  // The envelope at the grid's centre conditions, for the picture: corner tracks in S.
+  const auto& ax = table.axes();
+  const LaunchConditions mid{0.5 * (ax[0].front() + ax[0].back()), 0.5 * (ax[1].front() + ax[1].back()),
+                             0.5 * (ax[2].front() + ax[2].back()), 0.5 * (ax[3].front() + ax[3].back()),
+                             0.5 * (ax[4].front() + ax[4].back())};
+  const CornerTrack tr = table.TrackAt(mid);
+  CsvWriter ct((fs::path(dir) / "corners_S.csv").string(),
+               {"t", "c0_x", "c0_y", "c0_z", "c1_x", "c1_y", "c1_z", "c2_x", "c2_y", "c2_z", "c3_x", "c3_y", "c3_z"});
+  for (std::size_t k = 0; k < tr.t.size(); ++k) {
+    std::vector<double> row = {tr.t[k]};
+    for (const auto& p : tr.c[k]) row.insert(row.end(), {p.x(), p.y(), p.z()});
+    ct.Row(row);
+  }
+  ct.Close();
 }
 
 }  // namespace netcatch
