@@ -4,8 +4,12 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -75,6 +79,54 @@ class ProgressBar {
   bool drawn_ = false;
   int last_line_pct_ = -100;  // non-terminal progress lines
   double last_line_t_ = 0;
+};
+
+/// Size guard (issue 13): a command whose predicted cost is far above its usual says so on stderr
+/// before it starts: "netcatch <cmd>: a large <what>: about <N> s of CPU<wall> (<usual>); progress is
+/// reported as it runs (<limit> limits the wall time)". `wall` is appended as given (e.g. ", 40 s
+/// wall on 2 threads"). Used by `net` (nodes x steps) and `run` / `batch` (trials x duration).
+inline void WarnLargeCost(const char* cmd, const std::string& what, double cpu_seconds, const std::string& wall,
+                          const std::string& usual, const std::string& limit) {
+  std::fprintf(stderr,
+               "netcatch %s: a large %s: about %.0f s of CPU%s (%s); progress is reported as it runs (%s limits "
+               "the wall time)\n",
+               cmd, what.c_str(), cpu_seconds, wall.c_str(), usual.c_str(), limit.c_str());
+}
+
+/// A wall-clock limit (`run` / `batch` --timeout S): `flag()` turns true S seconds after the
+/// construction (never with S <= 0); handed to the run as RunOptions::cancel. The watchdog thread
+/// ends with the object.
+class WallLimit {
+ public:
+  explicit WallLimit(double seconds) : seconds_(seconds) {
+    if (seconds_ > 0)
+      watchdog_ = std::thread([this] {
+        std::unique_lock<std::mutex> lock(mu_);
+        if (!cv_.wait_for(lock, std::chrono::duration<double>(seconds_), [this] { return done_; })) expired_ = true;
+      });
+  }
+  ~WallLimit() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    if (watchdog_.joinable()) watchdog_.join();
+  }
+  WallLimit(const WallLimit&) = delete;
+  WallLimit& operator=(const WallLimit&) = delete;
+  /// The flag the run polls; null without a limit.
+  const std::atomic<bool>* flag() const { return seconds_ > 0 ? &expired_ : nullptr; }
+  bool expired() const { return expired_.load(); }
+  double seconds() const { return seconds_; }
+
+ private:
+  double seconds_;
+  std::atomic<bool> expired_{false};
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::thread watchdog_;
 };
 
 #ifndef NETCATCH_APPS_DIR

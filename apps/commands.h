@@ -100,6 +100,7 @@ struct RunCommandArgs {
   std::vector<std::string> overrides;  // key.path=value
   std::string out;                     // empty = out/<scenario name>
   long long seed = -1;                 // -1 = the scenario's seed
+  double timeout = 0;                  // s of wall time, 0 = none: the run ends with status timeout
   bool quiet = false;
   bool no_plots = false;
 };
@@ -113,6 +114,7 @@ struct BatchCommandArgs {
   int trials = 100;
   int jobs = 1;
   long long seed = -1;   // base seed; trial i uses base + i
+  double timeout = 0;    // s of wall time for the whole batch, 0 = none (RunBatch's cancel)
   bool quiet = false;
 };
 int RunBatchCommand(const BatchCommandArgs& a);

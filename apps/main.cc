@@ -7,8 +7,8 @@
 //   netcatch shoot map [CONFIG.yaml] --range R1:R2:N --offset Y1:Y2:N [--height Z1:Z2:N]
 //                  [--perturb K] [--jobs J] [--out DIR]            capture map
 //   netcatch bench net [--json FILE] [--quick]                      integrator benchmark
-//   netcatch run [SCENARIO] [--seed N] [--set k=v ...] [--out DIR]   one closed-loop pursuit trial
-//   netcatch batch [SCENARIO] --trials N [--jobs J] [--out DIR]      Monte Carlo pursuit trials
+//   netcatch run [SCENARIO] [--seed N] [--set k=v ...] [--out DIR] [--timeout S]  one closed-loop pursuit trial
+//   netcatch batch [SCENARIO] --trials N [--jobs J] [--out DIR] [--timeout S]     Monte Carlo pursuit trials
 //   netcatch bench pursuit [--json FILE]                             pursuit-loop speed
 //   netcatch vision eval [CONFIG.yaml] [--set k=v] [--out DIR]      detector/bearing evaluation
 //   netcatch vision dataset [CONFIG.yaml] --frames N --out DIR      YOLO-labelled renders
@@ -127,6 +127,9 @@ int main(int argc, char** argv) {
   crun->add_option("--set", run.overrides, "override a config key: key.path=value (repeatable)")->allow_extra_args(false);
   crun->add_option("--out", run.out, "output folder (default: out/<scenario name>)");
   crun->add_option("--seed", run.seed, "run seed (default: the scenario's seed)");
+  crun->add_option("--timeout", run.timeout,
+                   "wall-time limit, s: the run ends there with status timeout, its outputs written (exit 3)")
+      ->check(CLI::NonNegativeNumber);
   crun->add_flag("--quiet", run.quiet, "print only errors");
   crun->add_flag("--no-plots", run.no_plots, "do not make the PNG plots");
 
@@ -138,6 +141,10 @@ int main(int argc, char** argv) {
   cbatch->add_option("--trials", batch.trials, "number of trials")->check(CLI::PositiveNumber);
   cbatch->add_option("--jobs", batch.jobs, "parallel threads")->check(CLI::PositiveNumber);
   cbatch->add_option("--seed", batch.seed, "base seed: trial i uses seed + i (default: the scenario's seed)");
+  cbatch->add_option("--timeout", batch.timeout,
+                     "wall-time limit of the whole batch, s: running trials end with status timeout, the rest "
+                     "are not started; summary written (exit 3)")
+      ->check(CLI::NonNegativeNumber);
   cbatch->add_flag("--quiet", batch.quiet, "print only errors");
 
   netcatch::apps::BenchPursuitArgs bpur;

@@ -44,12 +44,11 @@ int RunNetCommand(const NetCommandArgs& a) {
                                                    : cfg.solver.fixed_step.value;
     const double steps = std::ceil(cfg.duration / h);
     const double estimate = m.num_nodes * steps * (cfg.solver.explicit_scheme == "rk4" ? 44e-9 : 11e-9);
-    if (estimate > 10)
-      std::fprintf(stderr,
-                   "netcatch net: a large shot: %d nodes x %.3g steps of %.3g s: about %.0f s of CPU "
-                   "(the default shot takes 0.06 s); progress is reported as it runs (solver.timeout "
-                   "limits the wall time)\n",
-                   m.num_nodes, steps, h, estimate);
+    if (estimate > 10) {
+      char what[120];
+      std::snprintf(what, sizeof what, "shot: %d nodes x %.3g steps of %.3g s", m.num_nodes, steps, h);
+      WarnLargeCost("net", what, estimate, "", "the default shot takes 0.06 s", "solver.timeout");
+    }
   }
   ProgressBar bar("integrating", a.quiet);
   ProgressFn progress = [&](double frac) {

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 #include <map>
 
 #include "cli_util.h"
@@ -39,6 +40,26 @@ LoadedScenario Load(const std::string& scenario, const std::vector<std::string>&
 }
 
 bool CheckOut(const std::string& out, const char* cmd) { return CheckOutFolder(cmd, out); }
+
+// Size guard of `run` / `batch` (issue 13): the loop's cost per simulated second, measured on a
+// probe of the scenario itself (its first second, or its whole duration when shorter: no log, no
+// pictures), times the simulated seconds asked for. Full-net scored shots come on top (scorer
+// full_net: ~0.1-2 s each). Returns the one-thread probe's wall seconds per simulated second (~ its CPU).
+double LoopCostPerSimSecond(const PursuitScenario& cfg, const std::shared_ptr<const Envelope>& env,
+                            const std::string& dir) {
+  PursuitScenario probe = cfg;
+  probe.duration = std::min(cfg.duration, 1.0);
+  RunOptions o;
+  o.log = false;
+  o.scenario_dir = dir;
+  o.envelope = env;
+  const PursuitResult r = RunPursuit(probe, o);
+  return r.sim_seconds > 0 ? r.wall_seconds / r.sim_seconds : 0.0;
+}
+
+// What `usual` means for the loop's guard: the shipped scenarios' runs (pursuit_default 40 s,
+// paper_field 60 s) take well under a second each with synthetic bearings.
+constexpr double kLargeLoopSeconds = 60;  // s of wall time predicted: warn above this
 
 std::string PlotScript() {
   const fs::path src = fs::path(NETCATCH_APPS_DIR) / "plot_pursuit.py";
@@ -82,15 +103,34 @@ int RunPursuitCommand(const RunCommandArgs& a) {
                 env->net_scenario.c_str(), env->build_seconds, env->model->t_open(), env->model->t_close(), lo, hi);
     std::cout << std::flush;
   }
+  WallLimit limit(a.timeout);
   try {
+    // Size guard: a run far longer than the shipped scenarios' says what it will cost first.
+    if (!a.quiet && l.cfg.duration > 120) {
+      const double cpu = l.cfg.duration * LoopCostPerSimSecond(l.cfg, env, l.dir);
+      if (cpu > kLargeLoopSeconds) {
+        char what[96];
+        std::snprintf(what, sizeof what, "run: %.6g s simulated", l.cfg.duration);
+        WarnLargeCost("run", what, cpu, "", "the shipped scenarios' runs take under a second", "--timeout S");
+      }
+    }
+    ProgressBar bar("simulating", a.quiet);
     RunOptions o;
     o.envelope = env;
     o.scenario_dir = l.dir;
+    o.cancel = limit.flag();
+    o.progress = [&](double f) {
+      char t[48];
+      std::snprintf(t, sizeof t, "%.6g of %.6g s", f * l.cfg.duration, l.cfg.duration);
+      bar.Update(f, t);
+    };
     r = RunPursuit(l.cfg, o);
   } catch (const ConfigError& e) {
     std::cerr << "netcatch run: config error: " << e.what() << "\n";
     return 2;
   }
+  if (limit.expired() && r.status.code == RunStatus::Code::kTimeout)
+    r.status.message = "--timeout " + FormatValue(a.timeout) + " s: the wall limit was reached";
   PursuitScenario cfg = l.cfg;
   // The pictures are drawn in the temporary folder too: the folder appears with all of its files.
   const bool plots = cfg.output.plots && !a.no_plots;
@@ -122,18 +162,14 @@ int RunPursuitCommand(const RunCommandArgs& a) {
 int RunBatchCommand(const BatchCommandArgs& a) {
   LoadedScenario l;
   std::shared_ptr<const Envelope> env;
+  double cost_per_s = 0;  // s of CPU per simulated second (the size guard)
   try {
     l = Load(a.scenario, a.overrides, a.seed);
-    // Build-time errors (missing waypoint file, unavailable scorer) are input errors too: try one
-    // trial's construction before any output exists. The batch shares this envelope.
-    PursuitScenario probe = l.cfg;
-    probe.duration = 1.0 / probe.rates.control_hz;
-    RunOptions o;
-    o.log = false;
-    o.scenario_dir = l.dir;
-    env = std::make_shared<const Envelope>(BuildEnvelope(probe.fire, probe.gun));
-    o.envelope = env;
-    (void)RunPursuit(probe, o);
+    // Build-time errors (missing waypoint file, unavailable scorer) are input errors too: a probe
+    // trial (the scenario's first second) runs before any output exists; it also measures the
+    // loop's cost for the estimate. The batch shares this envelope.
+    env = std::make_shared<const Envelope>(BuildEnvelope(l.cfg.fire, l.cfg.gun));
+    cost_per_s = LoopCostPerSimSecond(l.cfg, env, l.dir);
   } catch (const ConfigError& e) {
     std::cerr << "netcatch batch: config error: " << e.what() << "\n";
     return 2;
@@ -141,18 +177,30 @@ int RunBatchCommand(const BatchCommandArgs& a) {
   const std::string out = a.out.empty() ? (fs::path("out") / (fs::path(l.path).stem().string() + "_batch")).string() : a.out;
   if (!CheckOut(out, "batch")) return 2;
   PrintWarnings("batch", ScenarioWarnings(l.cfg));  // once per batch, not per trial
-  const bool tty = isatty(STDERR_FILENO) && !a.quiet;
-  if (!a.quiet) std::cout << "netcatch batch: " << l.path << ", " << a.trials << " trials on " << a.jobs << " threads, seeds "
-                          << l.cfg.seed << ".." << l.cfg.seed + a.trials - 1 << "\n" << std::flush;
-  auto progress = [&](int done, int total) {
-    if (!a.quiet) {
-      const int w = 40, k = done * w / total;
-      std::fprintf(stderr, "%s  trials [%-40s] %d/%d%s", tty ? "\r" : "", std::string(k, '#').c_str(), done, total,
-                   tty ? "" : "\n");
-      if (tty && done == total) std::fprintf(stderr, "\n");
+  if (!a.quiet) {
+    std::cout << "netcatch batch: " << l.path << ", " << a.trials << " trials on " << a.jobs << " threads, seeds "
+              << l.cfg.seed << ".." << l.cfg.seed + a.trials - 1 << "\n";
+    // Size guard (trials x duration): the estimate from a probe of the scenario's first second.
+    const double cpu = double(a.trials) * l.cfg.duration * cost_per_s;
+    const int threads = std::max(1, std::min({a.jobs, a.trials, int(std::max(1u, std::thread::hardware_concurrency()))}));
+    std::printf("  estimate: about %.3g s of CPU, %.3g s wall on %d threads (the loop alone; %s)\n", cpu,
+                cpu / threads, threads,
+                l.cfg.scorer.kind == "full_net" ? "each full-net scored shot adds ~0.1-2 s" : "envelope scorer");
+    std::cout << std::flush;
+    if (cpu / threads > kLargeLoopSeconds) {
+      char what[96], wall[64];
+      std::snprintf(what, sizeof what, "batch: %d trials x %.6g s simulated", a.trials, l.cfg.duration);
+      std::snprintf(wall, sizeof wall, ", %.0f s wall on %d threads", cpu / threads, threads);
+      WarnLargeCost("batch", what, cpu, wall, "the shipped scenarios' trials take under a second each", "--timeout S");
     }
+  }
+  WallLimit limit(a.timeout);
+  ProgressBar bar("trials", a.quiet);
+  auto progress = [&](int done, int total) {
+    bar.Update(double(done) / total, std::to_string(done) + "/" + std::to_string(total));
   };
-  const BatchResult b = RunBatch(l.cfg, a.trials, a.jobs, l.dir, progress, env);
+  const BatchResult b = RunBatch(l.cfg, a.trials, a.jobs, l.dir, progress, env, limit.flag());
+  bar.Done();
   if (!WriteStaged("batch", out, [&](const std::string& dir) {
         WriteText((fs::path(dir) / "config.resolved.yaml").string(), ToYaml(l.cfg));
         WriteText((fs::path(dir) / "seed.txt").string(), std::to_string(l.cfg.seed) + "\n");

@@ -150,7 +150,8 @@ BatchRow ToBatchRow(const PursuitResult& r) {
 }
 
 BatchResult RunBatch(const PursuitScenario& cfg, int trials, int jobs, const std::string& dir,
-                     const std::function<void(int, int)>& progress, std::shared_ptr<const Envelope> envelope) {
+                     const std::function<void(int, int)>& progress, std::shared_ptr<const Envelope> envelope,
+                     const std::atomic<bool>* cancel) {
   const auto wall0 = std::chrono::steady_clock::now();
   BatchResult b;
   b.trials = trials;
@@ -175,23 +176,30 @@ BatchResult RunBatch(const PursuitScenario& cfg, int trials, int jobs, const std
       o.log = false;
       o.scenario_dir = dir;
       o.trial = i;
-      try {
-        const int trial = row.trial;
-        const std::uint64_t seed = row.seed;
-        PursuitResult r = RunPursuit(c, o);
-        for (const auto& s : r.shot_list) {
-          ++shot_counts[i].second;
-          shot_counts[i].first += s.verdict.kind == ShotVerdict::Kind::kCaptured;
-        }
-        dec[i] = std::move(r.decisions);
-        dpath[i] = std::move(r.decision_paths);
-        row = ToBatchRow(r);
-        row.trial = trial;
-        row.seed = seed;
-      } catch (const std::exception& e) {
-        row.status = "error";
+      o.cancel = cancel;
+      if (cancel && cancel->load()) {
+        row.status = "timeout";
         row.verdict = "none";
-        row.message = e.what();
+        row.message = "not started: the batch was cancelled (its wall limit) before this trial";
+      } else {
+        try {
+          const int trial = row.trial;
+          const std::uint64_t seed = row.seed;
+          PursuitResult r = RunPursuit(c, o);
+          for (const auto& s : r.shot_list) {
+            ++shot_counts[i].second;
+            shot_counts[i].first += s.verdict.kind == ShotVerdict::Kind::kCaptured;
+          }
+          dec[i] = std::move(r.decisions);
+          dpath[i] = std::move(r.decision_paths);
+          row = ToBatchRow(r);
+          row.trial = trial;
+          row.seed = seed;
+        } catch (const std::exception& e) {
+          row.status = "error";
+          row.verdict = "none";
+          row.message = e.what();
+        }
       }
       const int d = ++done;
       if (progress) {

@@ -32,7 +32,14 @@ PursuitResult RunPursuit(const PursuitScenario& cfg, const RunOptions& opt) {
     dlog = std::make_unique<DecisionStateLogger>(opt.trial);
     sim.AddObserver(dlog.get());
   }
-  sim.Run();
+  if (opt.progress) {
+    // In 200 slices of `duration` (at least a control step each), reporting after each.
+    const double slice = std::max(cfg.duration / 200, 1.0 / cfg.rates.control_hz);
+    for (int k = 1; sim.RunUntil(k * slice); ++k) opt.progress(std::min(1.0, sim.time() / cfg.duration));
+    opt.progress(1.0);
+  } else {
+    sim.Run();
+  }
   PursuitResult res = sim.Finish();
   if (log) log->MoveInto(res);
   if (dlog) {

@@ -7,6 +7,9 @@ Run by ctest (test/cli/CMakeLists.txt), one ctest per group of functions test_<g
     cli.pursuit_default  `netcatch run` with no scenario (what `bootstrap.sh run` runs): outputs and verdicts
     cli.envelope         `netcatch envelope build|validate`: exit codes, --out, summary.json, draws.csv, picture
     cli.bench            `netcatch bench net|shoot|pursuit --quick`: exit 0, figures printed and in --json
+    cli.guards           size and time guards of `run` / `batch`: the estimate (trials x duration) and
+                         the "a large batch" warning only far above the usual, progress lines without a
+                         terminal, --timeout ending a run / a batch with status timeout, outputs written
     cli.faults           outputs that cannot be written (a read-only or full file system: a small
                          tmpfs mounted in a private mount namespace; a file in the way) and a net
                          shot that cannot be flown: exit 2 naming --out / --json / fire.net_scenario
@@ -388,3 +391,55 @@ def test_faults_envelope_shot_that_cannot_fly(tmp_path, cmd):
     assert r.returncode == 2, explain(r)
     assert "fire.net_scenario" in r.stderr and "CV_TOO_MUCH_WORK" in r.stderr, explain(r)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["net.yaml"]
+
+
+# ----------------------------------------------------------------------------------------------
+# cli.guards
+def test_guards_small_batch_estimates_without_warning(tmp_path):
+    r = nc("batch", "--trials", 2, *sets("duration=2"), "--out", tmp_path / "b", cwd=tmp_path)
+    assert r.returncode == 0, explain(r)
+    assert "estimate: about" in r.stdout, explain(r)
+    assert "a large" not in r.stderr, "the guard warned about a 2-trial batch"
+
+
+def test_guards_large_batch_warns_shows_progress_and_stops_at_its_timeout(tmp_path):
+    # 20,000 trials x 40 s: ~800,000 simulated seconds, far above the usual; --timeout 12 ends it.
+    out = tmp_path / "b"
+    r = nc("batch", "--trials", 20000, "--timeout", 12, "--out", out, cwd=tmp_path)
+    assert r.returncode == 3, explain(r)
+    assert "netcatch batch: a large batch: 20000 trials x 40 s simulated: about" in r.stderr, explain(r)
+    assert "--timeout S limits the wall time" in r.stderr, explain(r)
+    # Without a terminal: a progress line once the batch has run 10 s (cli_util.h ProgressBar).
+    assert "  trials: " in r.stderr and "s to go" in r.stderr, explain(r)
+    s = json.loads((out / "summary.json").read_text())
+    rows = s["per_trial"]
+    assert len(rows) == 20000 == s["trials"]
+    done = [x for x in rows if x["status"] == "complete"]
+    skipped = [x for x in rows if x["status"] == "timeout" and x["message"].startswith("not started")]
+    assert done and skipped, "the batch neither ran some trials nor stopped before the rest"
+    assert s["valid_trials"] == len(done) and s["failed_trials"] == 20000 - len(done)
+    assert s["failed_by_status"]["timeout"] == 20000 - len(done)
+    assert all(x["status"] in ("complete", "timeout") for x in rows)
+
+
+def test_guards_run_timeout_ends_the_run_with_outputs(tmp_path):
+    # 200,000 s of flight (~200 s at the loop's ~1,000x real time on one core) cut at 3 s; no CSV
+    # or NPZ logs (3 s of the loop is ~3,000 s of logs, a few hundred MB of text).
+    out = tmp_path / "run"
+    r = nc("run", *sets("duration=200000", "output.csv=false", "output.npz=false"), "--timeout", 3, "--no-plots",
+           "--out", out, cwd=tmp_path)
+    assert r.returncode == 3, explain(r)
+    assert "a large run: 200000 s simulated" in r.stderr, explain(r)
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"]["status"] == "timeout", s["status"]
+    assert "--timeout 3 s" in s["status"]["message"], s["status"]
+    assert 0 < s["status"]["t_reached"] < 200000
+    assert (out / "pursuers.csv").is_file(), "the partial logs are kept"
+
+
+@pytest.mark.parametrize("cmd", ["run", "batch"])
+def test_guards_negative_timeout_rejected(tmp_path, cmd):
+    r = nc(cmd, "--timeout", -1, "--out", tmp_path / "o", cwd=tmp_path)
+    assert r.returncode == 2, explain(r)
+    assert "--timeout" in r.stderr, explain(r)
+    assert list(tmp_path.iterdir()) == []

@@ -88,7 +88,10 @@ struct RunOptions {
   std::shared_ptr<const Envelope> envelope;  // built from cfg.fire when null
   bool log = true;                           // fill the tables (batches switch it off)
   std::string scenario_dir = ".";            // for relative waypoint files
-  const std::atomic<bool>* cancel = nullptr; // stops the run (status timeout) when set
+  const std::atomic<bool>* cancel = nullptr; // stops the run (status timeout, message "cancelled") when set
+  /// Called by RunPursuit with the fraction of `duration` simulated, every 1/200 of it (and at the
+  /// end): a progress bar (`netcatch run`). It must not touch the run.
+  std::function<void(double fraction)> progress;
   std::shared_ptr<EstimatorPlugin> estimator_plugin;  // estimation.method: python (estimators.h)
   int trial = 0;                             // the trial index the decision log records
 };
@@ -135,9 +138,11 @@ BatchRow ToBatchRow(const PursuitResult& r);
 void WilsonInterval(int k, int n, double z, double& lo, double& hi);
 /// envelope: the one BuildEnvelope(cfg.fire, cfg.gun) gives, built once by the caller and shared by
 /// several batches (netcatch.sweep keeps one per worker process); null: built here.
+/// cancel (a wall limit, `netcatch batch --timeout`): once set, the running trials end with status
+/// timeout ("cancelled") and the trials not started yet are rows with status timeout ("not started").
 BatchResult RunBatch(const PursuitScenario& cfg, int trials, int jobs, const std::string& scenario_dir,
                      const std::function<void(int done, int total)>& progress = {},
-                     std::shared_ptr<const Envelope> envelope = nullptr);
+                     std::shared_ptr<const Envelope> envelope = nullptr, const std::atomic<bool>* cancel = nullptr);
 nlohmann::json BatchJson(const BatchResult& b);
 
 }  // namespace netcatch::pursuit
