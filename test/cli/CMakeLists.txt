@@ -65,6 +65,8 @@ netcatch_cli_tests(test_calibrate_cli.py calibrate_bad calibrate_good)
 # Issue 13: usage, batch arguments, --jobs 1 vs 2, pursuit_default, the envelope CLI, bench smoke runs,
 # faults (read-only / full file systems, a file in the way, a net shot that cannot fly).
 netcatch_cli_tests(test_robust_cli.py usage batch_args batch_jobs pursuit_default envelope bench faults guards)
+# Issue 13 D7: apps/report.py --quick (the README's measured tables from their commands, smoke sizes).
+netcatch_cli_tests(test_report_cli.py report)
 # Issue 13: outputs written whole or not at all (kills, disk full, re-runs; StagedDir).
 netcatch_cli_tests(test_atomic_cli.py atomic)
 if(TARGET netcatch_render)
