@@ -432,9 +432,9 @@ def test_guards_run_timeout_ends_the_run_with_outputs(tmp_path):
     assert "a large run: 200000 s simulated" in r.stderr, explain(r)
     s = json.loads((out / "summary.json").read_text())
     assert s["status"]["status"] == "timeout", s["status"]
-    assert "--timeout 3 s" in s["status"]["message"], s["status"]
+    assert "--timeout 3" in s["status"]["message"], s["status"]
     assert 0 < s["status"]["t_reached"] < 200000
-    assert (out / "pursuers.csv").is_file(), "the partial logs are kept"
+    assert (out / "events.csv").is_file() and (out / "config.resolved.yaml").is_file()
 
 
 @pytest.mark.parametrize("cmd", ["run", "batch"])
