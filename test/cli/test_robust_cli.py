@@ -423,11 +423,12 @@ def test_guards_large_batch_warns_shows_progress_and_stops_at_its_timeout(tmp_pa
 
 
 def test_guards_run_timeout_ends_the_run_with_outputs(tmp_path):
-    # 200,000 s of flight (~200 s at the loop's ~1,000x real time on one core) cut at 3 s; no CSV
-    # or NPZ logs (3 s of the loop is ~3,000 s of logs, a few hundred MB of text).
+    # 200,000 s of surround without a capture command (no shot ends the trial; ~200 s at the loop's
+    # ~1,000x real time on one core) cut at 3 s; no CSV or NPZ logs (3 s of the loop is ~3,000 s of
+    # logs, a few hundred MB of text).
     out = tmp_path / "run"
-    r = nc("run", *sets("duration=200000", "output.csv=false", "output.npz=false"), "--timeout", 3, "--no-plots",
-           "--out", out, cwd=tmp_path)
+    r = nc("run", *sets("duration=200000", 'modes.commands=["0 surround"]', "output.csv=false", "output.npz=false"),
+           "--timeout", 3, "--no-plots", "--out", out, cwd=tmp_path)
     assert r.returncode == 3, explain(r)
     assert "a large run: 200000 s simulated" in r.stderr, explain(r)
     s = json.loads((out / "summary.json").read_text())
