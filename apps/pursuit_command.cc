@@ -19,6 +19,7 @@
 #include "netcatch/core/output.h"
 #include "netcatch/pursuit/decision_log.h"
 #include "netcatch/pursuit/runner.h"
+#include "netcatch/pursuit/sim.h"
 
 #ifndef NETCATCH_APPS_DIR
 #define NETCATCH_APPS_DIR "apps"
@@ -41,20 +42,38 @@ LoadedScenario Load(const std::string& scenario, const std::vector<std::string>&
 
 bool CheckOut(const std::string& out, const char* cmd) { return CheckOutFolder(cmd, out); }
 
-// Size guard of `run` / `batch` (issue 13): the loop's cost per simulated second, measured on a
-// probe of the scenario itself (its first second, or its whole duration when shorter: no log, no
-// pictures), times the simulated seconds asked for. Full-net scored shots come on top (scorer
-// full_net: ~0.1-2 s each). Returns the one-thread probe's wall seconds per simulated second (~ its CPU).
-double LoopCostPerSimSecond(const PursuitScenario& cfg, const std::shared_ptr<const Envelope>& env,
-                            const std::string& dir) {
+// Size guard of `run` / `batch` (issue 13): a trial's cost is its set-up (the envelope scorer, the
+// full-net scorer's model: ~20-40 ms) plus the loop's cost per simulated second times the simulated
+// seconds, both measured on a probe of the scenario itself (its first second, or its whole duration
+// when shorter: no log, no pictures), timed apart. Set-up and stepping must not be summed and then
+// scaled by the duration: a 1 s probe would make the set-up count once per simulated second (2-35x
+// off). Full-net scored shots come on top (scorer full_net: ~0.1-2 s each).
+struct LoopCost {
+  double setup_seconds = 0;         // wall s to build one trial (one thread, ~ its CPU)
+  double seconds_per_sim_second = 0;  // wall s per simulated second of the loop
+  double Trial(double duration) const { return setup_seconds + duration * seconds_per_sim_second; }
+};
+
+LoopCost MeasureLoopCost(const PursuitScenario& cfg, const std::shared_ptr<const Envelope>& env,
+                         const std::string& dir) {
   PursuitScenario probe = cfg;
   probe.duration = std::min(cfg.duration, 1.0);
   RunOptions o;
   o.log = false;
   o.scenario_dir = dir;
   o.envelope = env;
-  const PursuitResult r = RunPursuit(probe, o);
-  return r.sim_seconds > 0 ? r.wall_seconds / r.sim_seconds : 0.0;
+  using Clock = std::chrono::steady_clock;
+  { PursuitSim first(probe, o); }  // the first trial's one-time costs (mesh, caches), not every trial's
+  const auto t0 = Clock::now();
+  PursuitSim sim(probe, o);
+  const auto t1 = Clock::now();
+  sim.Run();
+  const auto t2 = Clock::now();
+  LoopCost c;
+  c.setup_seconds = std::chrono::duration<double>(t1 - t0).count();
+  const double sim_s = sim.Finish().sim_seconds;
+  if (sim_s > 0) c.seconds_per_sim_second = std::chrono::duration<double>(t2 - t1).count() / sim_s;
+  return c;
 }
 
 // What `usual` means for the loop's guard: the shipped scenarios' runs (pursuit_default 40 s,
@@ -107,7 +126,7 @@ int RunPursuitCommand(const RunCommandArgs& a) {
   try {
     // Size guard: a run far longer than the shipped scenarios' says what it will cost first.
     if (!a.quiet && l.cfg.duration > 120) {
-      const double cpu = l.cfg.duration * LoopCostPerSimSecond(l.cfg, env, l.dir);
+      const double cpu = MeasureLoopCost(l.cfg, env, l.dir).Trial(l.cfg.duration);
       if (cpu > kLargeLoopSeconds) {
         char what[96];
         std::snprintf(what, sizeof what, "run: %.6g s simulated", l.cfg.duration);
@@ -162,14 +181,14 @@ int RunPursuitCommand(const RunCommandArgs& a) {
 int RunBatchCommand(const BatchCommandArgs& a) {
   LoadedScenario l;
   std::shared_ptr<const Envelope> env;
-  double cost_per_s = 0;  // s of CPU per simulated second (the size guard)
+  LoopCost cost;  // one trial's set-up and loop cost (the size guard)
   try {
     l = Load(a.scenario, a.overrides, a.seed);
     // Build-time errors (missing waypoint file, unavailable scorer) are input errors too: a probe
     // trial (the scenario's first second) runs before any output exists; it also measures the
     // loop's cost for the estimate. The batch shares this envelope.
     env = std::make_shared<const Envelope>(BuildEnvelope(l.cfg.fire, l.cfg.gun));
-    cost_per_s = LoopCostPerSimSecond(l.cfg, env, l.dir);
+    cost = MeasureLoopCost(l.cfg, env, l.dir);
   } catch (const ConfigError& e) {
     std::cerr << "netcatch batch: config error: " << e.what() << "\n";
     return 2;
@@ -181,7 +200,7 @@ int RunBatchCommand(const BatchCommandArgs& a) {
     std::cout << "netcatch batch: " << l.path << ", " << a.trials << " trials on " << a.jobs << " threads, seeds "
               << l.cfg.seed << ".." << l.cfg.seed + a.trials - 1 << "\n";
     // Size guard (trials x duration): the estimate from a probe of the scenario's first second.
-    const double cpu = double(a.trials) * l.cfg.duration * cost_per_s;
+    const double cpu = double(a.trials) * cost.Trial(l.cfg.duration);
     const int threads = std::max(1, std::min({a.jobs, a.trials, int(std::max(1u, std::thread::hardware_concurrency()))}));
     std::printf("  estimate: about %.3g s of CPU, %.3g s wall on %d threads (the loop alone; %s)\n", cpu,
                 cpu / threads, threads,
