@@ -107,6 +107,17 @@ def _out_file(out) -> Optional[pathlib.Path]:
     return p
 
 
+def _on_engine(client, n_workers, timeout, start_method, config, overrides, count, chunk, task, what, progress,
+               unit) -> list:
+    """Runs task(cfg, overrides, first, count) over spans of range(count) on the engine of `client`;
+    returns the tasks' results concatenated in order (the build's nodes, the validation's shots)."""
+    engine = _engine(client, n_workers or (os.cpu_count() or 1), timeout, start_method)
+    cfg = _scenario_for_workers(config)
+    spans = _spans(count, chunk, engine.n_workers)
+    parts = _run(engine, [(task, (cfg, overrides, f, c)) for f, c in spans], spans, what, progress, unit)
+    return [x for part in parts for x in part]
+
+
 def envelope_build(config=None, overrides=None, out=None, *, client="cxx", chunk: Optional[int] = None,
                    n_workers: Optional[int] = None, timeout: float = 10.0, progress: Optional[bool] = None,
                    start_method: Optional[str] = None):
@@ -122,12 +133,9 @@ def envelope_build(config=None, overrides=None, out=None, *, client="cxx", chunk
     if isinstance(client, str) and client == "cxx":
         table = plan.build()
     else:
-        engine = _engine(client, n_workers or (os.cpu_count() or 1), timeout, start_method)
-        cfg = _scenario_for_workers(config)
-        spans = _spans(plan.num_nodes, chunk, engine.n_workers)
-        parts = _run(engine, [(build_nodes, (cfg, overrides, f, c)) for f, c in spans], spans, "envelope_build",
-                     progress, "node")
-        table = plan.assemble([node for part in parts for node in part])
+        nodes = _on_engine(client, n_workers, timeout, start_method, config, overrides, plan.num_nodes, chunk,
+                           build_nodes, "envelope_build", progress, "node")
+        table = plan.assemble(nodes)
     if out_path is not None:
         out_path.parent.mkdir(parents=True, exist_ok=True)
         tmp = out_path.with_name(f"{out_path.name}.incomplete-{os.getpid()}")
@@ -156,12 +164,9 @@ def envelope_validate(config=None, overrides=None, out=None, *, client="cxx", ch
         summary = plan.validate()
     else:
         t0 = time.perf_counter()
-        engine = _engine(client, n_workers or (os.cpu_count() or 1), timeout, start_method)
-        cfg = _scenario_for_workers(config)
-        spans = _spans(plan.num_draws, chunk, engine.n_workers)
-        parts = _run(engine, [(shoot_draws, (cfg, overrides, f, c)) for f, c in spans], spans, "envelope_validate",
-                     progress, "draw")
-        summary = plan.finish([o for part in parts for o in part], time.perf_counter() - t0)
+        shots = _on_engine(client, n_workers, timeout, start_method, config, overrides, plan.num_draws, chunk,
+                           shoot_draws, "envelope_validate", progress, "draw")
+        summary = plan.finish(shots, time.perf_counter() - t0)
     if out_path is not None:
         _write_staged(out_path, lambda tmp: plan.write(str(tmp)))
     return summary
