@@ -4,8 +4,12 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -77,6 +81,54 @@ class ProgressBar {
   double last_line_t_ = 0;
 };
 
+/// Size guard (issue 13): a command whose predicted cost is far above its usual says so on stderr
+/// before it starts: "netcatch <cmd>: a large <what>: about <N> s of CPU<wall> (<usual>); progress is
+/// reported as it runs (<limit> limits the wall time)". `wall` is appended as given (e.g. ", 40 s
+/// wall on 2 threads"). Used by `net` (nodes x steps) and `run` / `batch` (trials x duration).
+inline void WarnLargeCost(const char* cmd, const std::string& what, double cpu_seconds, const std::string& wall,
+                          const std::string& usual, const std::string& limit) {
+  std::fprintf(stderr,
+               "netcatch %s: a large %s: about %.0f s of CPU%s (%s); progress is reported as it runs (%s limits "
+               "the wall time)\n",
+               cmd, what.c_str(), cpu_seconds, wall.c_str(), usual.c_str(), limit.c_str());
+}
+
+/// A wall-clock limit (`run` / `batch` --timeout S): `flag()` turns true S seconds after the
+/// construction (never with S <= 0); handed to the run as RunOptions::cancel. The watchdog thread
+/// ends with the object.
+class WallLimit {
+ public:
+  explicit WallLimit(double seconds) : seconds_(seconds) {
+    if (seconds_ > 0)
+      watchdog_ = std::thread([this] {
+        std::unique_lock<std::mutex> lock(mu_);
+        if (!cv_.wait_for(lock, std::chrono::duration<double>(seconds_), [this] { return done_; })) expired_ = true;
+      });
+  }
+  ~WallLimit() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    if (watchdog_.joinable()) watchdog_.join();
+  }
+  WallLimit(const WallLimit&) = delete;
+  WallLimit& operator=(const WallLimit&) = delete;
+  /// The flag the run polls; null without a limit.
+  const std::atomic<bool>* flag() const { return seconds_ > 0 ? &expired_ : nullptr; }
+  bool expired() const { return expired_.load(); }
+  double seconds() const { return seconds_; }
+
+ private:
+  double seconds_;
+  std::atomic<bool> expired_{false};
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::thread watchdog_;
+};
+
 #ifndef NETCATCH_APPS_DIR
 #define NETCATCH_APPS_DIR "apps"
 #endif
@@ -104,6 +156,43 @@ bool WriteStaged(const char* cmd, const std::string& out, F&& write) {
     return true;
   } catch (const std::runtime_error& e) {  // std::filesystem_error is one too
     std::cerr << "netcatch " << cmd << ": config error: --out: '" << out << "' cannot be written: " << e.what()
+              << " (nothing written)\n";
+    return false;
+  }
+}
+
+/// Checks a single-file output (envelope build --out FILE, the benchmarks' --json FILE) before the
+/// work starts: it is not a folder, and its nearest existing ancestor is a folder (the missing ones
+/// are created when it is written). Otherwise prints "netcatch <cmd>: config error: <opt>: ..." and
+/// returns false (exit 2, nothing written).
+inline bool CheckOutFile(const char* cmd, const char* opt, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    std::cerr << "netcatch " << cmd << ": config error: " << opt << ": '" << path
+              << "' is a folder; expected a file name\n";
+    return false;
+  }
+  fs::path up = fs::path(path).parent_path();
+  while (!up.empty() && !fs::exists(up, ec)) up = up.parent_path();
+  if (up.empty() || fs::is_directory(up, ec)) return true;
+  std::cerr << "netcatch " << cmd << ": config error: " << opt << ": '" << path << "': " << up << " is not a folder\n";
+  return false;
+}
+
+/// Writes a single-file output: the missing parent folders, then write(path), which writes through
+/// WriteText / WriteJson (a temporary file beside it, renamed into place: a failure leaves no cut
+/// file under the name). A failure (read-only, no space) prints "netcatch <cmd>: config error: <opt>:
+/// '<path>' cannot be written: <why> (nothing written)" and returns false (exit 2).
+template <class F>
+bool WriteOutFile(const char* cmd, const char* opt, const std::string& path, F&& write) {
+  try {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    write(path);
+    return true;
+  } catch (const std::runtime_error& e) {  // std::filesystem_error is one too
+    std::cerr << "netcatch " << cmd << ": config error: " << opt << ": '" << path << "' cannot be written: " << e.what()
               << " (nothing written)\n";
     return false;
   }

@@ -11,12 +11,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <thread>
+#include <map>
 
 #include "cli_util.h"
 #include "commands.h"
 #include "netcatch/core/output.h"
 #include "netcatch/pursuit/decision_log.h"
 #include "netcatch/pursuit/runner.h"
+#include "netcatch/pursuit/sim.h"
 
 namespace netcatch::apps {
 namespace fs = std::filesystem;
@@ -34,6 +37,44 @@ LoadedScenario Load(const std::string& scenario, const std::vector<std::string>&
 }
 
 bool CheckOut(const std::string& out, const char* cmd) { return CheckOutFolder(cmd, out); }
+
+// Size guard of `run` / `batch` (issue 13): a trial's cost is its set-up (the envelope scorer, the
+// full-net scorer's model: ~20-40 ms) plus the loop's cost per simulated second times the simulated
+// seconds, both measured on a probe of the scenario itself (its first second, or its whole duration
+// when shorter: no log, no pictures), timed apart. Set-up and stepping must not be summed and then
+// scaled by the duration: a 1 s probe would make the set-up count once per simulated second (2-35x
+// off). Full-net scored shots come on top (scorer full_net: ~0.1-2 s each).
+struct LoopCost {
+  double setup_seconds = 0;         // wall s to build one trial (one thread, ~ its CPU)
+  double seconds_per_sim_second = 0;  // wall s per simulated second of the loop
+  double Trial(double duration) const { return setup_seconds + duration * seconds_per_sim_second; }
+};
+
+LoopCost MeasureLoopCost(const PursuitScenario& cfg, const std::shared_ptr<const Envelope>& env,
+                         const std::string& dir) {
+  PursuitScenario probe = cfg;
+  probe.duration = std::min(cfg.duration, 1.0);
+  RunOptions o;
+  o.log = false;
+  o.scenario_dir = dir;
+  o.envelope = env;
+  using Clock = std::chrono::steady_clock;
+  { PursuitSim first(probe, o); }  // the first trial's one-time costs (mesh, caches), not every trial's
+  const auto t0 = Clock::now();
+  PursuitSim sim(probe, o);
+  const auto t1 = Clock::now();
+  sim.Run();
+  const auto t2 = Clock::now();
+  LoopCost c;
+  c.setup_seconds = std::chrono::duration<double>(t1 - t0).count();
+  const double sim_s = sim.Finish().sim_seconds;
+  if (sim_s > 0) c.seconds_per_sim_second = std::chrono::duration<double>(t2 - t1).count() / sim_s;
+  return c;
+}
+
+// What `usual` means for the loop's guard: the shipped scenarios' runs (pursuit_default 40 s,
+// paper_field 60 s) take well under a second each with synthetic bearings.
+constexpr double kLargeLoopSeconds = 60;  // s of wall time predicted: warn above this
 
 }  // namespace
 
@@ -59,15 +100,34 @@ int RunPursuitCommand(const RunCommandArgs& a) {
                 env->net_scenario.c_str(), env->build_seconds, env->model->t_open(), env->model->t_close(), lo, hi);
     std::cout << std::flush;
   }
+  WallLimit limit(a.timeout);
   try {
+    // Size guard: a run far longer than the shipped scenarios' says what it will cost first.
+    if (!a.quiet && l.cfg.duration > 120) {
+      const double cpu = MeasureLoopCost(l.cfg, env, l.dir).Trial(l.cfg.duration);
+      if (cpu > kLargeLoopSeconds) {
+        char what[96];
+        std::snprintf(what, sizeof what, "run: %.6g s simulated", l.cfg.duration);
+        WarnLargeCost("run", what, cpu, "", "the shipped scenarios' runs take under a second", "--timeout S");
+      }
+    }
+    ProgressBar bar("simulating", a.quiet);
     RunOptions o;
     o.envelope = env;
     o.scenario_dir = l.dir;
+    o.cancel = limit.flag();
+    o.progress = [&](double f) {
+      char t[48];
+      std::snprintf(t, sizeof t, "%.6g of %.6g s", f * l.cfg.duration, l.cfg.duration);
+      bar.Update(f, t);
+    };
     r = RunPursuit(l.cfg, o);
   } catch (const ConfigError& e) {
     std::cerr << "netcatch run: config error: " << e.what() << "\n";
     return 2;
   }
+  if (limit.expired() && r.status.code == RunStatus::Code::kTimeout)
+    r.status.message = "--timeout " + FormatValue(a.timeout) + " s: the wall limit was reached";
   PursuitScenario cfg = l.cfg;
   // The pictures are drawn in the temporary folder too: the folder appears with all of its files.
   const bool plots = cfg.output.plots && !a.no_plots;
@@ -99,17 +159,15 @@ int RunPursuitCommand(const RunCommandArgs& a) {
 
 int RunBatchCommand(const BatchCommandArgs& a) {
   LoadedScenario l;
+  std::shared_ptr<const Envelope> env;
+  LoopCost cost;  // one trial's set-up and loop cost (the size guard)
   try {
     l = Load(a.scenario, a.overrides, a.seed);
-    // Build-time errors (missing waypoint file, unavailable scorer) are input errors too: try one
-    // trial's construction before any output exists.
-    PursuitScenario probe = l.cfg;
-    probe.duration = 1.0 / probe.rates.control_hz;
-    RunOptions o;
-    o.log = false;
-    o.scenario_dir = l.dir;
-    o.envelope = std::make_shared<const Envelope>(BuildEnvelope(probe.fire, probe.gun));
-    (void)RunPursuit(probe, o);
+    // Build-time errors (missing waypoint file, unavailable scorer) are input errors too: a probe
+    // trial (the scenario's first second) runs before any output exists; it also measures the
+    // loop's cost for the estimate. The batch shares this envelope.
+    env = std::make_shared<const Envelope>(BuildEnvelope(l.cfg.fire, l.cfg.gun));
+    cost = MeasureLoopCost(l.cfg, env, l.dir);
   } catch (const ConfigError& e) {
     std::cerr << "netcatch batch: config error: " << e.what() << "\n";
     return 2;
@@ -117,18 +175,30 @@ int RunBatchCommand(const BatchCommandArgs& a) {
   const std::string out = a.out.empty() ? (fs::path("out") / (fs::path(l.path).stem().string() + "_batch")).string() : a.out;
   if (!CheckOut(out, "batch")) return 2;
   PrintWarnings("batch", ScenarioWarnings(l.cfg));  // once per batch, not per trial
-  const bool tty = isatty(STDERR_FILENO) && !a.quiet;
-  if (!a.quiet) std::cout << "netcatch batch: " << l.path << ", " << a.trials << " trials on " << a.jobs << " threads, seeds "
-                          << l.cfg.seed << ".." << l.cfg.seed + a.trials - 1 << "\n" << std::flush;
-  auto progress = [&](int done, int total) {
-    if (!a.quiet) {
-      const int w = 40, k = done * w / total;
-      std::fprintf(stderr, "%s  trials [%-40s] %d/%d%s", tty ? "\r" : "", std::string(k, '#').c_str(), done, total,
-                   tty ? "" : "\n");
-      if (tty && done == total) std::fprintf(stderr, "\n");
+  if (!a.quiet) {
+    std::cout << "netcatch batch: " << l.path << ", " << a.trials << " trials on " << a.jobs << " threads, seeds "
+              << l.cfg.seed << ".." << l.cfg.seed + a.trials - 1 << "\n";
+    // Size guard (trials x duration): the estimate from a probe of the scenario's first second.
+    const double cpu = double(a.trials) * cost.Trial(l.cfg.duration);
+    const int threads = std::max(1, std::min({a.jobs, a.trials, int(std::max(1u, std::thread::hardware_concurrency()))}));
+    std::printf("  estimate: about %.3g s of CPU, %.3g s wall on %d threads (the loop alone; %s)\n", cpu,
+                cpu / threads, threads,
+                l.cfg.scorer.kind == "full_net" ? "each full-net scored shot adds ~0.1-2 s" : "envelope scorer");
+    std::cout << std::flush;
+    if (cpu / threads > kLargeLoopSeconds) {
+      char what[96], wall[64];
+      std::snprintf(what, sizeof what, "batch: %d trials x %.6g s simulated", a.trials, l.cfg.duration);
+      std::snprintf(wall, sizeof wall, ", %.0f s wall on %d threads", cpu / threads, threads);
+      WarnLargeCost("batch", what, cpu, wall, "the shipped scenarios' trials take under a second each", "--timeout S");
     }
+  }
+  WallLimit limit(a.timeout);
+  ProgressBar bar("trials", a.quiet);
+  auto progress = [&](int done, int total) {
+    bar.Update(double(done) / total, std::to_string(done) + "/" + std::to_string(total));
   };
-  const BatchResult b = RunBatch(l.cfg, a.trials, a.jobs, l.dir, progress);
+  const BatchResult b = RunBatch(l.cfg, a.trials, a.jobs, l.dir, progress, env, limit.flag());
+  bar.Done();
   if (!WriteStaged("batch", out, [&](const std::string& dir) {
         WriteText((fs::path(dir) / "config.resolved.yaml").string(), ToYaml(l.cfg));
         WriteText((fs::path(dir) / "seed.txt").string(), std::to_string(l.cfg.seed) + "\n");
@@ -151,7 +221,22 @@ int RunBatchCommand(const BatchCommandArgs& a) {
     }
     if (b.mean_time_to_capture >= 0) std::printf("  mean time to capture %.2f s", b.mean_time_to_capture);
     else std::printf("  no capture");
-    std::printf("; mean shots fired %.2f; failed trials %d\n", b.mean_shots, b.failed);
+    std::printf("; mean shots fired %.2f; failed trials %d", b.mean_shots, b.failed);
+    if (b.failed > 0) {
+      // Which statuses, and the first failed trial's message (summary.json's per_trial has each).
+      std::map<std::string, int> by;
+      const BatchRow* first = nullptr;
+      for (const BatchRow& r : b.rows)
+        if (r.status != "complete") {
+          ++by[r.status];
+          if (!first) first = &r;
+        }
+      const char* sep = " (";
+      for (const auto& [name, k] : by) std::printf("%s%s %d", sep, name.c_str(), k), sep = ", ";
+      std::printf("); first: trial %d (seed %llu): %s", first->trial, static_cast<unsigned long long>(first->seed),
+                  first->message.c_str());
+    }
+    std::printf("\n");
     std::printf("  wall %.2f s (envelope %.2f s); outputs: %s/summary.json\n", b.wall_seconds, b.envelope_build_seconds,
                 out.c_str());
   }
@@ -159,6 +244,7 @@ int RunBatchCommand(const BatchCommandArgs& a) {
 }
 
 int RunBenchPursuit(const BenchPursuitArgs& a) {
+  if (!a.json.empty() && !CheckOutFile("bench pursuit", "--json", a.json)) return 2;
   nlohmann::json j;
   try {
     // 1) paper_sim, 30 s, 4 pursuers, no shot (no capture mode), logging on: real-time factor on one core.
@@ -192,7 +278,9 @@ int RunBenchPursuit(const BenchPursuitArgs& a) {
     std::cerr << "netcatch bench pursuit: config error: " << e.what() << "\n";
     return 2;
   }
-  if (!a.json.empty()) WriteJson(a.json, j);
+  if (!a.json.empty() &&
+      !WriteOutFile("bench pursuit", "--json", a.json, [&](const std::string& path) { WriteJson(path, j); }))
+    return 2;
   return 0;
 }
 

@@ -57,6 +57,7 @@ nlohmann::json SummaryJson(const PursuitResult& r) {
                      {"t_contact", NumberOrNull(s.verdict.t_contact >= 0 ? s.verdict.t_contact : NAN)},
                      {"scorer", s.verdict.scorer},
                      {"detail", s.verdict.detail},
+                     {"shot_status", ToJson(s.verdict.status)},
                      {"estimate_in_shooter_frame", {s.p_S_estimate.x(), s.p_S_estimate.y(), s.p_S_estimate.z()}},
                      {"truth_in_shooter_frame", {s.p_S_true.x(), s.p_S_true.y(), s.p_S_true.z()}}});
   j["shots"] = shots;
@@ -137,7 +138,8 @@ BatchRow ToBatchRow(const PursuitResult& r) {
 }
 
 BatchResult RunBatch(const PursuitScenario& cfg, int trials, int jobs, const std::string& dir,
-                     const std::function<void(int, int)>& progress, std::shared_ptr<const Envelope> envelope) {
+                     const std::function<void(int, int)>& progress, std::shared_ptr<const Envelope> envelope,
+                     const std::atomic<bool>* cancel) {
   const auto wall0 = std::chrono::steady_clock::now();
   BatchResult b;
   b.trials = trials;
@@ -162,23 +164,30 @@ BatchResult RunBatch(const PursuitScenario& cfg, int trials, int jobs, const std
       o.log = false;
       o.scenario_dir = dir;
       o.trial = i;
-      try {
-        const int trial = row.trial;
-        const std::uint64_t seed = row.seed;
-        PursuitResult r = RunPursuit(c, o);
-        for (const auto& s : r.shot_list) {
-          ++shot_counts[i].second;
-          shot_counts[i].first += s.verdict.kind == ShotVerdict::Kind::kCaptured;
-        }
-        dec[i] = std::move(r.decisions);
-        dpath[i] = std::move(r.decision_paths);
-        row = ToBatchRow(r);
-        row.trial = trial;
-        row.seed = seed;
-      } catch (const std::exception& e) {
-        row.status = "error";
+      o.cancel = cancel;
+      if (cancel && cancel->load()) {
+        row.status = "timeout";
         row.verdict = "none";
-        row.message = e.what();
+        row.message = "not started: the batch was cancelled (its wall limit) before this trial";
+      } else {
+        try {
+          const int trial = row.trial;
+          const std::uint64_t seed = row.seed;
+          PursuitResult r = RunPursuit(c, o);
+          for (const auto& s : r.shot_list) {
+            ++shot_counts[i].second;
+            shot_counts[i].first += s.verdict.kind == ShotVerdict::Kind::kCaptured;
+          }
+          dec[i] = std::move(r.decisions);
+          dpath[i] = std::move(r.decision_paths);
+          row = ToBatchRow(r);
+          row.trial = trial;
+          row.seed = seed;
+        } catch (const std::exception& e) {
+          row.status = "error";
+          row.verdict = "none";
+          row.message = e.what();
+        }
       }
       const int d = ++done;
       if (progress) {
@@ -239,6 +248,13 @@ nlohmann::json BatchJson(const BatchResult& b) {
   j["ci_high"] = b.ci_high;
   j["ci_method"] = "Wilson score, 95 %, over the trials that completed";
   j["failed_trials"] = b.failed;
+  {
+    // The failed trials by status (per_trial names each one's and its message).
+    nlohmann::json by = nlohmann::json::object();
+    for (const auto& r : b.rows)
+      if (r.status != "complete") by[r.status] = by.value(r.status, 0) + 1;
+    j["failed_by_status"] = by;
+  }
   j["valid_trials"] = b.valid;
   j["scorer"] = b.scorer;
   j["scorer_note"] = b.scorer == "envelope" ? "captures are the envelope model's opinion, not the full net + contact physics"
