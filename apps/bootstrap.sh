@@ -3,9 +3,11 @@
 #
 #   bash apps/bootstrap.sh run    install what is missing, build, run one closed-loop capture trial (pursuit_default)
 #   bash apps/bootstrap.sh test   install what is missing, build, run the whole ctest suite but the
-#                                 unit label, the long validation sweeps (label long), then build a
-#                                 sanitizer tree (ASan + UBSan) and run the unit tests there (each
-#                                 unit test runs once, under the sanitizers)
+#                                 unit label, then build a sanitizer tree (ASan + UBSan) and run the
+#                                 unit tests there (each unit test runs once, under the sanitizers;
+#                                 the long physics checks of the unit executables are label
+#                                 validation and run in the release tree), then the long validation
+#                                 sweeps (label long) when they fit CI's budget
 #
 # Phases: Debian packages (the install line of the project notes STACK.md; only the missing ones, apt
 # is skipped entirely when all are present) -> Python packages (PIP_PACKAGES below, for the python3 on
@@ -20,7 +22,8 @@
 #   NETCATCH_JOBS            parallel build/test jobs (default: nproc)
 #   NETCATCH_SKIP_ASAN=1     `test` without the sanitizer tree (the unit tests then run in the release tree)
 #   NETCATCH_RELEASE_UNIT_TESTS=1  build and run the unit tests in the release tree too
-#   NETCATCH_LONG=0          `test` without the long validation sweeps (label long; they run by default)
+#   NETCATCH_LONG=auto|1|0   the long validation sweeps (label long): when the phases before took at most
+#                            NETCATCH_LONG_IF_BEFORE s (default 1260; auto, the default), always, never
 #   NETCATCH_ASAN_LABELS     ctest labels of the sanitizer run (default unit; e.g. 'unit|regression|validation')
 # `test` prints the wall and CPU time of every phase in its summary (the CI budget: <= 30 min on 2 cores).
 # Relative paths are relative to the repository root.
@@ -36,6 +39,13 @@ usage() {
 [[ $# -eq 1 ]] || usage
 MODE="$1"
 [[ "$MODE" == run || "$MODE" == test ]] || usage
+# The long sweeps' switch of `test` (section 4b), checked before any work is done.
+LONG_MODE="${NETCATCH_LONG:-auto}"
+LONG_IF_BEFORE="${NETCATCH_LONG_IF_BEFORE:-1260}"
+[[ "$LONG_MODE" =~ ^(0|1|auto)$ ]] ||
+  { echo "bootstrap: NETCATCH_LONG=$LONG_MODE: expected 0, 1 or auto" >&2; exit 2; }
+[[ "$LONG_IF_BEFORE" =~ ^[0-9]+$ ]] ||
+  { echo "bootstrap: NETCATCH_LONG_IF_BEFORE=$LONG_IF_BEFORE: expected whole seconds" >&2; exit 2; }
 
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$REPO"
@@ -201,36 +211,22 @@ if [[ "$MODE" == run ]]; then
 fi
 
 # ------------------------------------------------------------------------------------------------
-# 4b. test: the whole suite, the long validation sweeps, then the sanitizer tree's unit, CLI and
-# validation tests (ASan + UBSan).
+# 4b. test: the whole suite, then the sanitizer tree's unit tests (ASan + UBSan), then the long
+# validation sweeps when they fit.
 summary_of() {  # the summary line ctest printed into log $1
   grep -E '[0-9]+% tests passed' "$1" | tail -n 1 || echo "(no ctest summary line: see the log above)"
 }
 LOG_DIR="$(mktemp -d "${TMPDIR:-/tmp}/netcatch-bootstrap.XXXXXX")"
 trap 'rm -rf "$LOG_DIR" "$TIMES_FILE"' EXIT
 
-# Not here: label long (next phase), the by-hand labels packaging (python.pip_install: `pip install .`
+# Not here: label long (last phase), the by-hand labels packaging (python.pip_install: `pip install .`
 # compiles the project again) and bench (python.bench_sweep: 1,000-trial timing runs), and the unit
 # tests unless the release tree builds them (they run in the sanitizer tree below).
-phase "ctest: the whole suite in $BUILD_DIR (-j$JOBS), except the labels long (next), packaging and bench (by hand)"
+phase "ctest: the whole suite in $BUILD_DIR (-j$JOBS), except the labels long (last), packaging and bench (by hand)"
 main_rc=0
 ctest --test-dir "$BUILD_DIR" -LE '^(long|packaging|bench)$' --output-on-failure --no-tests=error -j"$JOBS" --timeout 900 2>&1 |
   tee "$LOG_DIR/main.log" || main_rc=$?
 phase_done
-
-# The long validation sweeps (label long: the full 2,000-target envelope validation) run on every
-# `test` (NETCATCH_LONG=0 skips them), before the sanitizer tree so that a slow machine cannot
-# crowd them out.
-long_rc=0
-long_summary="skipped (NETCATCH_LONG=0)"
-if [[ "${NETCATCH_LONG:-1}" != 0 ]]; then
-  phase "ctest -L long in $BUILD_DIR (the full validation draws)"
-  ctest --test-dir "$BUILD_DIR" -L long --output-on-failure --no-tests=ignore -j"$JOBS" --timeout 1800 2>&1 |
-    tee "$LOG_DIR/long.log" || long_rc=$?
-  long_summary="$(summary_of "$LOG_DIR/long.log")"
-  phase_done
-  [[ $long_rc -ne 0 ]] && main_rc=$long_rc
-fi
 
 # The sanitizer tree: ASan + UBSan at -O1 -g1 (line tables are enough for ASan's reports, and the
 # tree compiles faster than at -O2 -g), no Python module, no benchmarks. Its tests: label `unit` by
@@ -256,8 +252,11 @@ if [[ "${NETCATCH_SKIP_ASAN:-0}" != 1 ]]; then
     # Labels of GoogleTest executables only (unit, validation): build just those (target
     # netcatch_gtests: no CLI, which is a fifth of the tree's compile time); any other label needs
     # the whole tree.
+    # Label unit alone: target netcatch_unit_gtests (not the validation-only executables either).
     ASAN_TARGET=()
-    if [[ "$ASAN_LABELS" =~ ^(unit|validation)(\|(unit|validation))*$ ]]; then
+    if [[ "$ASAN_LABELS" == unit ]]; then
+      ASAN_TARGET=(--target netcatch_unit_gtests)
+    elif [[ "$ASAN_LABELS" =~ ^(unit|validation)(\|(unit|validation))*$ ]]; then
       ASAN_TARGET=(--target netcatch_gtests)
     fi
     phase "build $ASAN_DIR (-j$JOBS${ASAN_TARGET[*]:+, ${ASAN_TARGET[*]}})"
@@ -279,6 +278,33 @@ if [[ "${NETCATCH_SKIP_ASAN:-0}" != 1 ]]; then
   else
     asan_summary="not run: configuring or building $ASAN_DIR failed (exit $asan_rc, see above)"
   fi
+fi
+
+# The long validation sweeps (label long: the 1,000-target boundary draw of the envelope's skill,
+# ~400 s of CPU) run last, and by default only when they fit CI's budget: NETCATCH_LONG=auto (the
+# default) runs them when the phases before took at most NETCATCH_LONG_IF_BEFORE seconds of wall time
+# (default 1260 = 21 min: they then end by ~25 min on 2 cores), NETCATCH_LONG=1 always, =0 never.
+# They judge the envelope on more draws; every check that guards correctness runs above, always.
+long_rc=0
+long_summary="skipped (NETCATCH_LONG=0)"
+run_long=0
+if [[ "$LONG_MODE" == 1 ]]; then
+  run_long=1
+elif [[ "$LONG_MODE" == auto ]]; then
+  if (( SECONDS - T0 <= LONG_IF_BEFORE )); then
+    run_long=1
+  else
+    long_summary="skipped: the phases before took $((SECONDS - T0)) s > NETCATCH_LONG_IF_BEFORE=$LONG_IF_BEFORE s (CI's budget); run them with NETCATCH_LONG=1, or: ctest --test-dir $BUILD_DIR -L long"
+    echo "==> [bootstrap test] ctest -L long: $long_summary"
+  fi
+fi
+if [[ $run_long == 1 ]]; then
+  phase "ctest -L long in $BUILD_DIR (the full validation draws)"
+  ctest --test-dir "$BUILD_DIR" -L long --output-on-failure --no-tests=ignore -j"$JOBS" --timeout 1800 2>&1 |
+    tee "$LOG_DIR/long.log" || long_rc=$?
+  long_summary="$(summary_of "$LOG_DIR/long.log")"
+  phase_done
+  [[ $long_rc -ne 0 ]] && main_rc=$long_rc
 fi
 
 cpu_now

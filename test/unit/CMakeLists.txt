@@ -7,35 +7,62 @@
 # python labels, which run on the release tree, do not depend on them.
 option(NETCATCH_UNIT_TESTS "Build and register the label-unit GoogleTest executables" ON)
 include(GoogleTest)
-# netcatch_gtest(name label sources... [WHOLE] [ENVIRONMENT env...])
+# netcatch_gtest(name label sources... [WHOLE] [ENVIRONMENT env...] [VALIDATION gtest-filter])
 # Each GoogleTest is its own ctest (a process of its own), except with WHOLE: one ctest runs the
 # whole executable, for suites whose tests share an expensive SetUpTestSuite (a net simulated once
 # instead of once per test: a minute of the sanitizer run for envelope_test).
+# VALIDATION: the tests of a `unit` executable that match the GoogleTest filter (A.x:B.y) are
+# registered with label `validation` instead: they run in the release tree (which then builds the
+# executable), not in the sanitizer tree. For the long physics checks (full-net shots through an
+# impact, scheme against scheme): at ASan + UBSan -O1 they run ~20x slower than in release (a
+# centred capture 125 s CPU against 6.4 s) while the sanitizers see the same code on the short
+# shots left in `unit` (Shoot.FreeTargetConservesMomentum, Contact.*, Allocation.*).
+set(_netcatch_unit_gtest_targets "")
 function(netcatch_gtest name label)
-  cmake_parse_arguments(PARSE_ARGV 2 G "WHOLE" "" "ENVIRONMENT")
-  set(_off FALSE)
-  if(label STREQUAL "unit" AND NOT NETCATCH_UNIT_TESTS)
-    set(_off TRUE)
+  cmake_parse_arguments(PARSE_ARGV 2 G "WHOLE" "VALIDATION" "ENVIRONMENT")
+  set(_units ${NETCATCH_UNIT_TESTS})
+  if(NOT label STREQUAL "unit")
+    set(_units TRUE)
   endif()
-  if(_off)
+  set(_validation FALSE)
+  if(G_VALIDATION AND label STREQUAL "unit")
+    set(_validation TRUE)
+  endif()
+  if(NOT _units AND NOT _validation)
     add_executable(${name} EXCLUDE_FROM_ALL ${G_UNPARSED_ARGUMENTS})
   else()
     add_executable(${name} ${G_UNPARSED_ARGUMENTS})
   endif()
   target_link_libraries(${name} PRIVATE netcatch_net GTest::gtest_main netcatch_warnings)
-  if(_off)
-  elseif(G_WHOLE)
-    add_test(NAME ${name} COMMAND ${name})
-    set_tests_properties(${name} PROPERTIES LABELS ${label})
-    if(G_ENVIRONMENT)
-      set_tests_properties(${name} PROPERTIES ENVIRONMENT "${G_ENVIRONMENT}")
+  # In the sanitizer tree the test programs themselves compile at -O0 (the libraries they call keep
+  # the tree's -O1): the test files are ~70 % of that tree's compile time and -O0 compiles them in
+  # ~60 % of the time (pursuit_loop_test.cc: 30 s against 51 s CPU), while their run time is the
+  # libraries'. Still instrumented: ASan and UBSan see the test code too.
+  if(NETCATCH_SANITIZE)
+    target_compile_options(${name} PRIVATE -O0)
+  endif()
+  if(label STREQUAL "unit")
+    set(_netcatch_unit_gtest_targets ${_netcatch_unit_gtest_targets} ${name} PARENT_SCOPE)
+  endif()
+  set(_env "")
+  if(G_ENVIRONMENT)
+    set(_env ENVIRONMENT "${G_ENVIRONMENT}")
+  endif()
+  if(G_WHOLE)
+    if(_units)
+      add_test(NAME ${name} COMMAND ${name})
+      set_tests_properties(${name} PROPERTIES LABELS ${label})
+      if(G_ENVIRONMENT)
+        set_tests_properties(${name} PROPERTIES ENVIRONMENT "${G_ENVIRONMENT}")
+      endif()
     endif()
-  else()
-    if(G_ENVIRONMENT)
-      gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT "${G_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
-    else()
-      gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  elseif(_validation)
+    gtest_discover_tests(${name} TEST_FILTER "${G_VALIDATION}" PROPERTIES LABELS validation ${_env} DISCOVERY_TIMEOUT 60)
+    if(_units)
+      gtest_discover_tests(${name} TEST_FILTER "-${G_VALIDATION}" PROPERTIES LABELS ${label} ${_env} DISCOVERY_TIMEOUT 60)
     endif()
+  elseif(_units)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${_env} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
 
@@ -64,7 +91,9 @@ target_link_libraries(mesh_sdf_test PRIVATE fcl)
 target_compile_definitions(mesh_test PRIVATE NETCATCH_MAKE_MESHES_EXE="$<TARGET_FILE:netcatch_make_meshes>")
 add_dependencies(mesh_test netcatch_make_meshes)
 netcatch_gtest(envelope_test unit envelope_test.cc WHOLE)
-netcatch_gtest(shoot_test unit shoot_test.cc)
+# The full-net shots through an impact: release tree (label validation), see VALIDATION above.
+netcatch_gtest(shoot_test unit shoot_test.cc VALIDATION
+  "Shoot.CentredHitIsCaptured:Shoot.EdgeOrCornerThreadHitIsNotCaptured:Shoot.SdfNarrowPhaseAgreesWithExact:Shoot.TabulatedPathReplacesTheParabola:Shoot.MultirateMatchesRk4ThroughAnImpact:Shoot.MultirateVerdictsMatchSubsteps:Shoot.MissStopsEarlyWithTheSameVerdict:Shoot.CouplingConverges")
 netcatch_gtest(shoot_validation_test validation shoot_validation_test.cc)
 # The pursuit loop (issue 4): vehicles, control, formation, safety, modes, scenario checks.
 netcatch_gtest(pursuit_loop_test unit pursuit_loop_test.cc)
@@ -76,7 +105,8 @@ netcatch_gtest(decision_log_test unit decision_log_test.cc)
 target_link_libraries(decision_log_test PRIVATE netcatch_pursuit)
 netcatch_gtest(pursuit_estimation_test unit pursuit_estimation_test.cc)
 target_link_libraries(pursuit_estimation_test PRIVATE netcatch_pursuit)
-netcatch_gtest(envelope_table_test unit envelope_table_test.cc)
+netcatch_gtest(envelope_table_test unit envelope_table_test.cc VALIDATION
+  "EnvelopeTable.BuildsAreByteReproducibleAndShippedTableIsCurrent")
 netcatch_gtest(envelope_validation_test validation envelope_validation_test.cc)
 # The skill check on a larger boundary draw (1,000 targets, seed 3, ~5 minutes of CPU): not in CI's default run.
 add_test(NAME envelope_validation_full COMMAND envelope_validation_test --gtest_filter=*TofHasSkill*)
@@ -99,7 +129,7 @@ if(TARGET netcatch_render)
   target_link_libraries(config_fuzz_test PRIVATE netcatch_pursuit netcatch_render)
 endif()
 # scorer: full_net (pursuit/full_net_scorer.h): the full net + contact verdict of a fired shot.
-netcatch_gtest(full_net_scorer_test unit full_net_scorer_test.cc)
+netcatch_gtest(full_net_scorer_test unit full_net_scorer_test.cc VALIDATION "FullNetScorer.CentredHitIsCaptured")
 target_link_libraries(full_net_scorer_test PRIVATE netcatch_pursuit)
 # sensing.model: vision (vision_bridge/): the vision bearing sensor of the pursuit loop.
 if(TARGET netcatch_vision_bridge)
@@ -113,3 +143,6 @@ endif()
 # sanitizer tree of `bootstrap.sh test` builds only this when its labels need no CLI.
 get_property(_netcatch_gtest_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
 add_custom_target(netcatch_gtests DEPENDS ${_netcatch_gtest_targets})
+# `netcatch_unit_gtests`: only the executables with label-unit tests (what the sanitizer tree runs by
+# default), not the validation-only ones (integrators, shoot / envelope / calibrate validation).
+add_custom_target(netcatch_unit_gtests DEPENDS ${_netcatch_unit_gtest_targets})
