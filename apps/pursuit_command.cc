@@ -181,8 +181,11 @@ int RunBatchCommand(const BatchCommandArgs& a) {
     // Size guard (trials x duration): the estimate from a probe of the scenario's first second.
     const double cpu = double(a.trials) * cost.Trial(l.cfg.duration);
     const int threads = std::max(1, std::min({a.jobs, a.trials, int(std::max(1u, std::thread::hardware_concurrency()))}));
-    std::printf("  estimate: about %.3g s of CPU, %.3g s wall on %d threads (the loop alone; %s)\n", cpu,
-                cpu / threads, threads,
+    // An upper bound: every trial is costed for its whole duration, while most end at their first
+    // verdict (paper_field, envelope scorer: estimated 102 s of CPU for 100 trials that took 1.9 s).
+    std::printf("  estimate: about %.3g s of CPU at most, %.3g s wall on %d threads (the loop alone, every trial "
+                "running its whole %.6g s: a trial ending at its verdict costs less; %s)\n",
+                cpu, cpu / threads, threads, l.cfg.duration,
                 l.cfg.scorer.kind == "full_net" ? "each full-net scored shot adds ~0.1-2 s" : "envelope scorer");
     std::cout << std::flush;
     if (cpu / threads > kLargeLoopSeconds) {
