@@ -89,3 +89,5 @@ add_test(NAME fuzz.cli
 set_tests_properties(fuzz.cli PROPERTIES LABELS fuzz TIMEOUT 3600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 # Issue 14: `netcatch shoot --aim` and the capture maps of `netcatch shoot map`.
 netcatch_cli_tests(test_map_cli.py aim map_bad map_good warnings replay)
+# Issue 14: OUTPUTS.md documents every column / key the commands write (test_outputs_doc.py).
+netcatch_cli_tests(test_outputs_doc.py outputs_doc)
