@@ -8,6 +8,7 @@
 #   python.sim        netcatch.PursuitSim: stepping, state, commands, a pure-Python PLKF plugged in
 #                     (test_sim.py; prints the callback cost)
 #   python.shoot_map  netcatch.shoot_map (issue 14): a DataFrame equal to `netcatch shoot map`'s map.csv; bad grids
+#                     (ConfigError naming the argument); apps/study_flips.py (D3) reproducing a small CLI map
 #   python.package    the pure-Python modules (test_package.py: load_run / load_batch / load_shot
 #                     tables against the files the CLI wrote, netcatch.plots); needs pandas and
 #                     matplotlib (apps/bootstrap.sh installs them)

@@ -1,5 +1,6 @@
 """netcatch.shoot_map (issue 14, D1): the capture map as a DataFrame, the same numbers as the CLI's
-map.csv (same code, net/shoot_map.h), bad grids raising ConfigError naming the argument."""
+map.csv (same code, net/shoot_map.h), bad grids raising ConfigError naming the argument; the flip study
+(apps/study_flips.py, D3) reproducing a CLI map's verdicts and counting its flips from its own rows."""
 import os
 import subprocess
 
@@ -72,3 +73,37 @@ def test_suspicious_launch_warns_once_and_runs():
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the default launch warns about nothing
         netcatch.net_shot(duration=0.02)
+
+
+def test_flip_study_reproduces_the_map_and_counts_its_flips(tmp_path):
+    # apps/study_flips.py (D3) on a two-point CLI map (5 m: the aim point, captured, and 0.75 m off, grazed):
+    # its base shots (Python netcatch.shoot at map.csv's launch positions) must give map.csv's verdicts,
+    # and flips.json must count exactly the twins whose captured-or-not differs from the base in twins.csv.
+    import csv
+    import json
+    import sys
+    from pathlib import Path
+    cli = os.environ.get("NETCATCH_CLI")
+    if not cli:
+        pytest.skip("NETCATCH_CLI not set (the netcatch program)")
+    m = tmp_path / "map"
+    r = subprocess.run([cli, "shoot", "map", "--range", "5", "--offset", "0:0.75:2", "--jobs", "1", "--no-plots",
+                        "--quiet", "--out", str(m)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    study = Path(__file__).resolve().parents[2] / "apps" / "study_flips.py"
+    out = tmp_path / "study"
+    r = subprocess.run([sys.executable, str(study), str(m), "--out", str(out), "--jobs", "1"], capture_output=True,
+                       text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    mapped = {float(row["offset_m"]): row["outcome"] for row in csv.DictReader(open(m / "map.csv"))}
+    assert set(mapped.values()) == {"captured", "grazed"}, mapped  # the two verdicts this test relies on
+    rows = list(csv.DictReader(open(out / "twins.csv")))
+    assert len(rows) == 2 * 7
+    base = {float(x["offset_m"]): x["outcome"] for x in rows if x["twin"] == "base"}
+    assert base == mapped
+    summary = json.loads((out / "flips.json").read_text())
+    for p in summary["by_point"]:
+        mine = [x for x in rows if float(x["offset_m"]) == p["offset_m"] and x["twin"] != "base"]
+        differ = {x["twin"] for x in mine if (x["outcome"] == "captured") != (p["base_outcome"] == "captured")}
+        assert set(p["flips"]) == differ
+        assert p["twins_captured"] == sum(x["outcome"] == "captured" for x in mine)
