@@ -77,6 +77,9 @@ target_link_libraries(decision_log_test PRIVATE netcatch_pursuit)
 netcatch_gtest(pursuit_estimation_test unit pursuit_estimation_test.cc)
 target_link_libraries(pursuit_estimation_test PRIVATE netcatch_pursuit)
 netcatch_gtest(envelope_table_test unit envelope_table_test.cc)
+# Issue 12: the build and validation in the pieces the Dask engine runs (BuildNode / Assemble,
+# PrepareValidation / ShootValidationDraw / ScoreValidation), in the sanitizer tree.
+netcatch_gtest(envelope_pieces_test unit envelope_pieces_test.cc)
 netcatch_gtest(envelope_validation_test validation envelope_validation_test.cc)
 # The skill check on a larger boundary draw (1,000 targets, seed 3, ~5 minutes of CPU): not in CI's default run.
 add_test(NAME envelope_validation_full COMMAND envelope_validation_test --gtest_filter=*TofHasSkill*)
