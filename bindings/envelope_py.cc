@@ -223,17 +223,27 @@ void BindEnvelope(py::module_& m) {
            },
            py::arg("first"), py::arg("count"), "Shoots draws first .. first+count-1: their outcomes.")
       .def("finish",
-           [](ValidationPlan& v, const py::sequence& outcomes, double wall_seconds) {
+           [](ValidationPlan& v, const py::sequence& outcomes, double wall_seconds, const std::string& engine_json) {
              if (outcomes.size() != v.res.draws.size())
                throw py::value_error(std::to_string(outcomes.size()) + " outcomes given for " +
                                      std::to_string(v.res.draws.size()) + " draws");
+             nlohmann::json engine;  // null: no "engine" in summary.json
+             if (!engine_json.empty()) {
+               engine = nlohmann::json::parse(engine_json, nullptr, /*allow_exceptions=*/false);
+               if (!engine.is_object()) throw py::value_error("engine_json: expected a JSON object");
+             }
              for (std::size_t i = 0; i < v.res.draws.size(); ++i) SetOutcome(outcomes[i], v.res.draws[i]);
              ScoreValidation(v.cfg, v.table, v.res);
              v.res.wall_seconds = wall_seconds;
+             v.res.engine = engine;
              v.scored = true;
              return JsonToPython(v.res.Summary());
            },
-           py::arg("outcomes"), py::arg("wall_seconds"), "Scores every draw's outcome: summary.json's dict.")
+           py::arg("outcomes"), py::arg("wall_seconds"), py::arg("engine_json") = "",
+           "Scores every draw's outcome: summary.json's dict. engine_json (a JSON object): where the "
+           "shots ran, summary.json's \"engine\" (none when empty).")
+      .def_property_readonly("jobs", [](const ValidationPlan& v) { return v.cfg.validation.jobs; },
+                             "validation.jobs of the resolved config (threads of validate(), the CLI's path).")
       .def("validate",
            [](ValidationPlan& v) {
              {

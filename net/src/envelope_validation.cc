@@ -112,6 +112,7 @@ nlohmann::json ValidationResult::Summary() const {
   }
   j["truth"] = {{"captured", truth_captured}, {"grazed", truth_grazed}, {"missed", truth_missed}, {"failed", failed}};
   j["wall_seconds"] = wall_seconds;
+  if (!engine.is_null()) j["engine"] = engine;
   nlohmann::json v;
   for (const auto& s : variants) v[s.name] = s.ToJson();
   j["variants"] = v;

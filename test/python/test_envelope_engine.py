@@ -12,6 +12,7 @@ import os
 import socket
 import subprocess
 import time
+import warnings
 
 import pytest
 
@@ -78,15 +79,30 @@ def test_the_draws_are_the_same_on_every_engine(tmp_path, client):
         r = subprocess.run([CLI, "envelope", "validate", *sets(VALIDATE), "--out", str(outs["cli"]), "--quiet"],
                            capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "Agg"})
         assert r.returncode == 0, r.stderr
-    summaries = {}
+    summaries, engines = {}, {}
     for name, kw in {"cxx": {}, "serial": dict(client="serial", chunk=3), "one": dict(client=None, n_workers=1),
                      "two": dict(client=client, chunk=1)}.items():
         outs[name] = tmp_path / name
-        summaries[name] = netcatch.envelope_validate(overrides=VALIDATE, out=outs[name], progress=False, **kw)
+        if name == "cxx":
+            summaries[name] = netcatch.envelope_validate(overrides=VALIDATE, out=outs[name], progress=False, **kw)
+            continue
+        # VALIDATE sets validation.jobs: not used on the engine, which says so.
+        with pytest.warns(UserWarning, match=r"validation.jobs = 2 is not used by netcatch.envelope_validate"):
+            summaries[name] = netcatch.envelope_validate(overrides=VALIDATE, out=outs[name], progress=False, **kw)
+        engines[name] = json.loads((outs[name] / "summary.json").read_text())["engine"]
+        assert summaries[name]["engine"] == engines[name], name
+    # Where the shots ran (summary.json's "engine", run metadata as wall_seconds; not on the C++ path).
+    assert engines["serial"] == {"name": "serial", "workers": 1, "tasks": 2, "validation_jobs": {
+        "value": 2, "used": False, "why": "the truth shots ran as the engine's tasks, one thread per worker"}}
+    assert engines["one"]["name"].startswith("LocalCluster(1") and engines["one"]["workers"] == 1
+    assert engines["two"]["workers"] == 2 and engines["two"]["tasks"] == DRAWS
+    assert all(e["validation_jobs"]["used"] is False for e in engines.values())
+    assert "engine" not in summaries["cxx"] and "engine" not in json.loads((outs["cxx"] / "summary.json").read_text())
 
     def summary(d):
         s = json.loads((d / "summary.json").read_text())
         s.pop("wall_seconds")
+        s.pop("engine", None)
         return s
 
     ref_draws = (outs["cxx"] / "draws.csv").read_bytes()
@@ -99,6 +115,7 @@ def test_the_draws_are_the_same_on_every_engine(tmp_path, client):
     for name, s in summaries.items():
         s = dict(s)
         s.pop("wall_seconds")
+        s.pop("engine", None)
         assert s == ref, name
     lines = ref_draws.decode().splitlines()
     col = lines[0].split(",").index("truth")
@@ -106,6 +123,22 @@ def test_the_draws_are_the_same_on_every_engine(tmp_path, client):
     assert len(truth) == DRAWS
     assert len(set(truth)) > 1, f"the truth is constant ({truth}): choose draws with captures and misses"
     assert ref["truth_floor"]["n"] == DRAWS
+
+
+def test_validation_jobs_is_warned_about_only_when_the_caller_set_it(tmp_path):
+    # One box draw (a miss: cheap); the shipped envelope_validate.yaml sets validation.jobs: 2, which is
+    # no request of the caller's: no warning, but summary.json still says the value was not used.
+    one = {"validation.draws": 1, "validation.twin": False, "validation.bootstrap": 50}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s = netcatch.envelope_validate(overrides=one, client="serial", progress=False)
+    assert s["engine"]["validation_jobs"] == {"value": 2, "used": False, "why": "the truth shots ran as the "
+                                              "engine's tasks, one thread per worker"}
+    as_dict = {"validation": {"jobs": 1, "draws": 1, "twin": False, "bootstrap": 50}}  # a config dict
+    for cfg, ov in ((as_dict, None), (None, {**one, "validation.jobs": 1})):
+        with pytest.warns(UserWarning, match=r"validation.jobs = 1 is not used .*client='serial'"):
+            s = netcatch.envelope_validate(cfg, ov, client="serial", progress=False)
+        assert s["engine"]["validation_jobs"]["value"] == 1
 
 
 def test_a_failed_node_raises_and_writes_nothing(tmp_path, client):

@@ -191,8 +191,12 @@ class ValidationPlan:
     def shoot(self: ValidationPlan, first: typing.SupportsInt | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex) -> list:
         """Shoots draws first .. first+count-1: their outcomes."""
 
-    def finish(self: ValidationPlan, outcomes: collections.abc.Sequence, wall_seconds: typing.SupportsFloat | typing.SupportsIndex) -> object:
-        """Scores every draw's outcome: summary.json's dict."""
+    def finish(self: ValidationPlan, outcomes: collections.abc.Sequence, wall_seconds: typing.SupportsFloat | typing.SupportsIndex, engine_json: str = ...) -> object:
+        """Scores every draw's outcome: summary.json's dict. engine_json (a JSON object): where the shots ran, summary.json's "engine" (none when empty)."""
+
+    @property
+    def jobs(self) -> int:
+        """validation.jobs of the resolved config (threads of validate(), the CLI's path)."""
 
     def validate(self: ValidationPlan) -> object:
         """ValidateEnvelope in this process (validation.jobs threads, the CLI's way): summary.json's dict."""

@@ -17,7 +17,10 @@ be mostly Dask's overhead). Every process prepares the same draws from
 the same seed (validation.seed), so a draw's truth shots do not depend on where they ran; the
 results are assembled and scored here by the same C++ code as the CLI's (EnvelopeTable::Assemble,
 ScoreValidation). Hence the same table bytes and the same draws.csv rows on any engine; only
-summary.json's wall_seconds differs.
+summary.json's wall_seconds differs, and on the engine summary.json has an "engine" entry: its name,
+workers, tasks, and validation.jobs with used: false (the engine's tasks, one thread per worker, are
+the parallelism; validation.jobs is the C++ path's threads). Setting validation.jobs (overrides or a
+config dict) for the engine warns that it is not used.
 
 Output: envelope_build(out=FILE) writes the table to FILE.incomplete-<pid> and renames it;
 envelope_validate(out=DIR) writes the CLI's files (config.resolved.yaml, summary.json, draws.csv,
@@ -39,6 +42,7 @@ import os
 import pathlib
 import sys
 import time
+import warnings
 from typing import Any, Dict, Optional
 
 from . import _core
@@ -108,14 +112,27 @@ def _out_file(out) -> Optional[pathlib.Path]:
 
 
 def _on_engine(client, n_workers, timeout, start_method, config, overrides, count, chunk, task, what, progress,
-               unit) -> list:
+               unit):
     """Runs task(cfg, overrides, first, count) over spans of range(count) on the engine of `client`;
-    returns the tasks' results concatenated in order (the build's nodes, the validation's shots)."""
+    returns the tasks' results concatenated in order (the build's nodes, the validation's shots) and
+    where they ran ({"name", "workers", "tasks"})."""
     engine = _engine(client, n_workers or (os.cpu_count() or 1), timeout, start_method)
     cfg = _scenario_for_workers(config)
     spans = _spans(count, chunk, engine.n_workers)
+    where = {"name": engine.name, "workers": engine.n_workers, "tasks": len(spans)}
     parts = _run(engine, [(task, (cfg, overrides, f, c)) for f, c in spans], spans, what, progress, unit)
-    return [x for part in parts for x in part]
+    return [x for part in parts for x in part], where
+
+
+def _sets_validation_jobs(config, overrides) -> bool:
+    """True when the caller set validation.jobs (an override, or a config dict holding it); the shipped
+    scenarios/envelope_validate.yaml sets it too, which is no request of the caller's."""
+    if isinstance(overrides, dict) and "validation.jobs" in overrides:
+        return True
+    if isinstance(config, dict):
+        v = config.get("validation")
+        return "validation.jobs" in config or (isinstance(v, dict) and "jobs" in v)
+    return False
 
 
 def envelope_build(config=None, overrides=None, out=None, *, client="cxx", chunk: Optional[int] = None,
@@ -133,8 +150,8 @@ def envelope_build(config=None, overrides=None, out=None, *, client="cxx", chunk
     if isinstance(client, str) and client == "cxx":
         table = plan.build()
     else:
-        nodes = _on_engine(client, n_workers, timeout, start_method, config, overrides, plan.num_nodes, chunk,
-                           build_nodes, "envelope_build", progress, "node")
+        nodes, _ = _on_engine(client, n_workers, timeout, start_method, config, overrides, plan.num_nodes, chunk,
+                              build_nodes, "envelope_build", progress, "node")
         table = plan.assemble(nodes)
     if out_path is not None:
         out_path.parent.mkdir(parents=True, exist_ok=True)
@@ -163,10 +180,18 @@ def envelope_validate(config=None, overrides=None, out=None, *, client="cxx", ch
     if isinstance(client, str) and client == "cxx":
         summary = plan.validate()
     else:
+        # The engine's tasks (one thread each) are the parallelism; validation.jobs is the threads of
+        # the C++ path only. summary.json's "engine" says so; a caller who set it is told (once).
+        if _sets_validation_jobs(config, overrides):
+            warnings.warn(f"validation.jobs = {plan.jobs} is not used by netcatch.envelope_validate on the Dask "
+                          f"engine (client={client!r}): its workers are the parallelism (n_workers, or the "
+                          f"cluster's); client='cxx' runs validation.jobs threads", UserWarning, stacklevel=2)
         t0 = time.perf_counter()
-        shots = _on_engine(client, n_workers, timeout, start_method, config, overrides, plan.num_draws, chunk,
-                           shoot_draws, "envelope_validate", progress, "draw")
-        summary = plan.finish(shots, time.perf_counter() - t0)
+        shots, where = _on_engine(client, n_workers, timeout, start_method, config, overrides, plan.num_draws,
+                                  chunk, shoot_draws, "envelope_validate", progress, "draw")
+        where["validation_jobs"] = {"value": plan.jobs, "used": False,
+                                    "why": "the truth shots ran as the engine's tasks, one thread per worker"}
+        summary = plan.finish(shots, time.perf_counter() - t0, json.dumps(where))
     if out_path is not None:
         _write_staged(out_path, lambda tmp: plan.write(str(tmp)))
     return summary

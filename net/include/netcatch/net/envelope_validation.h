@@ -273,6 +273,10 @@ struct ValidationResult {
   std::string table_hash;             // the validated table's (summary.json: a replay checks it)
   nlohmann::json distribution;        // ValidationParams::DistributionJson() of the run
   SkillRequirement requirement;       // validation.skill_recall_lo / skill_mcc_lo
+  // Where the truth shots ran when not in ValidateEnvelope's validation.jobs threads (netcatch.
+  // envelope_validate on Dask: engine, workers, tasks, and that validation.jobs was not used);
+  // null: summary.json has no "engine" (the CLI's path). Run metadata, as wall_seconds.
+  nlohmann::json engine;
   nlohmann::json Summary() const;     // what summary.json holds
 };
 
