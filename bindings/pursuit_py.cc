@@ -122,6 +122,13 @@ py::dict ResolveScenario(const py::object& scenario, const py::object& overrides
   return d;
 }
 
+py::list ScenarioWarningsPy(const py::object& scenario, const py::object& overrides) {
+  py::list out;
+  for (const std::string& w : ScenarioWarnings(Resolve(scenario, overrides, py::none(), py::kwargs()).cfg))
+    out.append(py::str(w));
+  return out;
+}
+
 py::dict Batch(const py::object& scenario, const py::object& overrides, int trials, int jobs, const py::object& seed,
                const py::object& envelope, const py::kwargs& kw) {
   if (trials < 1) throw ConfigError("trials", std::to_string(trials), "must be an integer >= 1");
@@ -411,6 +418,9 @@ trial with status estimator_error naming it. The GIL is released while C++ runs.
                              "the fire and gun sections it was built from (YAML)");
   m.def("pursuit_envelope", &BuildPyEnvelope, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         "Builds the envelope batch() would build for this scenario (GIL released); pass it as batch(envelope=).");
+  m.def("scenario_warnings", &ScenarioWarningsPy, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
+        "The warnings run()/batch() raise (UserWarning) for this scenario, as strings, not raised: netcatch.sweep\n"
+        "warns them once in the client, its tasks not again. Raises ConfigError like run().");
   m.def("resolve_scenario", &ResolveScenario, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("seed") = py::none(),
         "The pursuit scenario run()/batch() would run with the same arguments, read and checked but not run, as\n"

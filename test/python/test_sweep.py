@@ -9,6 +9,8 @@ runs or is written.
 """
 import math
 import socket
+import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -258,3 +260,32 @@ def test_a_python_estimator_that_fails_ends_its_trials_and_the_sweep_goes_on():
     with pytest.raises(netcatch.ConfigError) as e:
         netcatch.sweep(SCEN, estimator="plkf", client="serial", **kw)
     assert e.value.key == "estimator"
+
+
+def test_the_scenario_warning_is_raised_once_in_the_client_not_by_every_task(capfd):
+    # paper_field's fire.test = static warns (pursuit/scenario.h ScenarioWarnings) on every C++
+    # batch call; sweep() warns once for the sweep, naming the grid points it holds at, and its tasks
+    # (2 of one trial each at that point here) stay quiet, serially and on a forked worker.
+    grid = {"fire.test": ["static", "time_of_flight"], "target.speed": [3.0]}
+    kw = dict(grid=grid, trials=2, seed=SEED, overrides={**BASE, "duration": 3.0}, progress=False, chunk=1)
+    with pytest.warns(UserWarning) as rec:
+        r = netcatch.sweep(SCEN, client="serial", **kw)
+    assert r.timing["tasks"] == 4 and list(r.trials["status"]) == ["complete"] * 4
+    msgs = [w for w in rec if "fire.test = static" in str(w.message)]
+    assert len(msgs) == 1, [str(w.message) for w in msgs]
+    assert str(msgs[0].message).startswith("netcatch.sweep: fire.test = static")
+    assert "(at grid points [0] of 2)" in str(msgs[0].message)
+    assert msgs[0].filename == __file__, "attributed to the caller's line"
+    # On a worker (forked: it inherits these settings, every warning printed to stderr, not pytest's
+    # record; its stderr is captured here): the client's one line, no worker's.
+    def to_stderr(message, category, filename, lineno, file=None, line=None):
+        sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))
+
+    capfd.readouterr()
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")
+        warnings.showwarning = to_stderr
+        r = netcatch.sweep(SCEN, client=None, n_workers=1, **kw)
+    assert r.timing["processes"] == 1 and list(r.trials["status"]) == ["complete"] * 4
+    lines = [ln for ln in capfd.readouterr().err.splitlines() if "fire.test = static" in ln]
+    assert len(lines) == 1 and "UserWarning: netcatch.sweep: fire.test = static" in lines[0], lines

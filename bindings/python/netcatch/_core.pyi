@@ -261,6 +261,11 @@ def run(scenario: object = ..., overrides: object = ..., seed: object = ..., **k
     """One closed-loop pursuit trial (the code of `netcatch run`)."""
 
 
+def scenario_warnings(scenario: object = ..., overrides: object = ...) -> list:
+    """The warnings run()/batch() raise (UserWarning) for this scenario, as strings, not raised: netcatch.sweep
+    warns them once in the client, its tasks not again. Raises ConfigError like run()."""
+
+
 def shoot(config: object = ..., overrides: object = ..., **kwargs) -> dict:
     """Run one net shot at a rigid target: the full net launched as net_shot does, FCL penalty contact
     with the target mesh, the target's kinematic path or free rigid-body motion, and the capture

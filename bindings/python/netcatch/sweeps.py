@@ -47,6 +47,10 @@ anything runs or is written: an unknown grid key or a bad value (every grid poin
 first), an empty grid or an empty value list, trials < 1, chunk < 1, n_workers < 1, an `out` that is
 a file or a non-empty folder that is not a sweep's.
 
+Warnings of the scenario (pursuit/scenario.h ScenarioWarnings, e.g. fire.test = static) are raised
+once per sweep in this process, naming the grid points they hold at when not all; the tasks do not
+repeat them in the workers' logs.
+
 Progress: with progress=None a tqdm bar is drawn when stderr is a terminal (progress=True always,
 False never), and the Dask dashboard link is printed when the cluster has one (bokeh installed).
 """
@@ -61,6 +65,7 @@ import shutil
 import sys
 import tempfile
 import time
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional
 
@@ -131,7 +136,7 @@ def run_chunk(scenario, overrides: dict, seed: int, first: int, count: int) -> d
             env = _core.pursuit_envelope(scenario, overrides)
             _ENVELOPES[key] = env
             build = env.build_seconds
-        b = _core.batch(scenario, overrides, trials=count, jobs=1, seed=seed + first, envelope=env)
+        b = _quiet(_core.batch, scenario, overrides, trials=count, jobs=1, seed=seed + first, envelope=env)
         rows = []
         for r in b["per_trial"]:
             r = dict(r)
@@ -170,13 +175,34 @@ def run_chunk_python(scenario, overrides: dict, seed: int, first: int, count: in
     for i in range(count):
         trial, s = first + i, seed + first + i
         try:
-            sim = _core.PursuitSim(scenario, seed=s, overrides=overrides, estimator=estimator,
-                                   estimator_uses_comms=uses_comms)
+            sim = _quiet(_core.PursuitSim, scenario, seed=s, overrides=overrides, estimator=estimator,
+                         estimator_uses_comms=uses_comms)
             rows.append(_summary_row(trial, s, sim.run()))
         except Exception as e:  # noqa: BLE001 - a trial that cannot be built is a row (as in the C++ batch)
             rows.append({**_failed_row(trial, s, f"{type(e).__name__}: {e}"), "status": "error"})
     return {"rows": rows, "compute_seconds": time.perf_counter() - t0, "cpu_seconds": time.process_time() - c0,
             "envelope_build_seconds": 0.0, "pid": os.getpid()}
+
+
+def _warn_once(scen, base: dict, keys: list, points: list) -> None:
+    """The scenario's warnings (fire.test = static, ...) once per sweep, here in the client, naming the
+    grid points they hold at when not all; the tasks do not repeat them (_quiet)."""
+    where: Dict[str, list] = {}
+    for pi, vals in enumerate(points):
+        for w in _core.scenario_warnings(scen, {**base, **dict(zip(keys, vals))}):
+            where.setdefault(w, []).append(pi)
+    for w, pts in where.items():
+        at = "" if len(pts) == len(points) else f" (at grid points {pts} of {len(points)})"
+        warnings.warn(f"netcatch.sweep: {w}{at}", UserWarning, stacklevel=3)
+
+
+def _quiet(call, *args, **kwargs):
+    """call(...) without the scenario warnings the C++ run raises on every call (UserWarning; the only
+    warnings of batch() / PursuitSim): sweep() warned them once (_warn_once). A worker runs one task at
+    a time (threads_per_worker=1), so catch_warnings' process-wide state is not shared with another task."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        return call(*args, **kwargs)
 
 
 def _failed_row(trial: int, seed: int, message: str) -> dict:
@@ -463,6 +489,7 @@ def sweep(scenario=None, grid=None, trials: int = 1, seed: Optional[int] = None,
     # anything runs, with the ConfigError of the CLI.
     for vals in points:
         _core.resolve_scenario(scen, {**base, **dict(zip(keys, vals))})
+    _warn_once(scen, base, keys, points)
     resolved = _core.resolve_scenario(scen, base, seed)
     seed0 = int(resolved["seed"])
     out_path = _check_out(out)
