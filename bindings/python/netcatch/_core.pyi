@@ -191,8 +191,12 @@ class ValidationPlan:
     def shoot(self: ValidationPlan, first: typing.SupportsInt | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex) -> list:
         """Shoots draws first .. first+count-1: their outcomes."""
 
-    def finish(self: ValidationPlan, outcomes: collections.abc.Sequence, wall_seconds: typing.SupportsFloat | typing.SupportsIndex) -> object:
-        """Scores every draw's outcome: summary.json's dict."""
+    def finish(self: ValidationPlan, outcomes: collections.abc.Sequence, wall_seconds: typing.SupportsFloat | typing.SupportsIndex, engine_json: str = ...) -> object:
+        """Scores every draw's outcome: summary.json's dict. engine_json (a JSON object): where the shots ran, summary.json's "engine" (none when empty)."""
+
+    @property
+    def jobs(self) -> int:
+        """validation.jobs of the resolved config (threads of validate(), the CLI's path)."""
 
     def validate(self: ValidationPlan) -> object:
         """ValidateEnvelope in this process (validation.jobs threads, the CLI's way): summary.json's dict."""
@@ -255,6 +259,11 @@ def resolve_scenario(scenario: object = ..., overrides: object = ..., seed: obje
 
 def run(scenario: object = ..., overrides: object = ..., seed: object = ..., **kwargs) -> dict:
     """One closed-loop pursuit trial (the code of `netcatch run`)."""
+
+
+def scenario_warnings(scenario: object = ..., overrides: object = ...) -> list:
+    """The warnings run()/batch() raise (UserWarning) for this scenario, as strings, not raised: netcatch.sweep
+    warns them once in the client, its tasks not again. Raises ConfigError like run()."""
 
 
 def shoot(config: object = ..., overrides: object = ..., **kwargs) -> dict:
