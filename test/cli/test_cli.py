@@ -26,6 +26,8 @@ from pathlib import Path
 
 import pytest
 
+from cli_common import netcatch_bin
+
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 DEFAULT_SCENARIO = REPO / "data" / "scenarios" / "net_default.yaml"
@@ -38,15 +40,6 @@ SOLVER_STAT_KEYS = ("steps", "rhs_evals", "jac_evals", "lin_setups", "nonlin_ite
 NS = 19
 NUM_NODES = NS * NS + 4  # 365
 NUM_THREADS = 2 * NS * (NS - 1) + 4  # 688
-
-
-def netcatch_bin():
-    b = os.environ.get("NETCATCH_BIN")
-    if not b:
-        pytest.fail("NETCATCH_BIN is not set (path of the built netcatch program, e.g. build/apps/netcatch)")
-    if not Path(b).is_file():
-        pytest.fail(f"NETCATCH_BIN={b} does not exist: build the 'netcatch' target first")
-    return b
 
 
 def run_net(*args, timeout=600):

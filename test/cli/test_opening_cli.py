@@ -17,12 +17,13 @@ By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_openin
 import csv
 import json
 import math
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+
+from cli_common import netcatch_bin
 
 REPO = Path(__file__).resolve().parents[2]
 NS = 19
@@ -33,13 +34,6 @@ SUMMARY_KEYS = ["nominal_area_m2", "pocket_depth_m", "max_mouth_fraction", "max_
                 "t_at_max_pocket_s", "mouth_fraction_at_axial_distance", "window_4_8m_min_fraction",
                 "open_60pct_from_m", "open_60pct_to_m"]
 OLD_NET_KEYS = ["status", "solver", "wall_seconds", "seed", "num_nodes", "num_threads", "total_mass_kg", "outputs"]
-
-
-def netcatch_bin():
-    b = os.environ.get("NETCATCH_BIN")
-    if not b or not Path(b).is_file():
-        pytest.fail("NETCATCH_BIN must name the built netcatch program (e.g. build/apps/netcatch)")
-    return b
 
 
 def run(cmd, *args, timeout=300):

@@ -11,22 +11,16 @@ By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_pursui
 import csv
 import json
 import math
-import os
 import subprocess
 from pathlib import Path
 
 import pytest
 
+from cli_common import netcatch_bin
+
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 LOGS = ("pursuers.csv", "target.csv", "estimates.csv", "inputs.csv", "messages.csv", "events.csv", "log.npz")
-
-
-def netcatch_bin():
-    b = os.environ.get("NETCATCH_BIN")
-    if not b or not Path(b).is_file():
-        pytest.fail("NETCATCH_BIN must name the built netcatch program (e.g. build/apps/netcatch)")
-    return b
 
 
 def run(cmd, *args, timeout=600):

@@ -16,16 +16,11 @@ from pathlib import Path
 
 import pytest
 
+from cli_common import netcatch_bin
+
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 REPORT = REPO / "apps" / "report.py"
-
-
-def netcatch_bin():
-    b = os.environ.get("NETCATCH_BIN")
-    if not b or not Path(b).is_file():
-        pytest.fail("NETCATCH_BIN must name the built netcatch program (e.g. build/apps/netcatch)")
-    return b
 
 
 def report(*args, cwd=None):

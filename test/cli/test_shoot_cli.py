@@ -13,24 +13,18 @@ By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_shoot_
 
 import csv
 import json
-import os
 import subprocess
 from pathlib import Path
 
 import pytest
+
+from cli_common import netcatch_bin
 
 FILES = ("config.resolved.yaml", "corners.csv", "nodes.npz", "stats.json", "target.csv", "contacts.csv",
          "verdict.json")
 TARGET_COLS = ["t", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"]
 CONTACT_COLS = ["t", "num_contacts", "max_penetration", "fx", "fy", "fz", "tx", "ty", "tz"]
 HIT = ["--set", "target.position=[8.0, 0.05, -0.75]"]  # the default stops at the verdict
-
-
-def netcatch_bin():
-    b = os.environ.get("NETCATCH_BIN")
-    if not b or not Path(b).is_file():
-        pytest.fail("NETCATCH_BIN must name the built netcatch program (e.g. build/apps/netcatch)")
-    return b
 
 
 def shoot(*args, timeout=300):

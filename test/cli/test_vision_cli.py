@@ -8,12 +8,13 @@ By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_vision
 """
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+
+from cli_common import netcatch_bin
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
@@ -21,13 +22,6 @@ SMALL = ["scenes.sequences=2", "scenes.frames=4", "camera.width=320", "camera.he
          "camera.hfov_deg=40", "eval.example_frames=2"]
 SUMMARY_KEYS = ("recall", "precision", "bearing_error_median_rad", "bearing_error_p95_rad", "render_fps",
                 "detect_fps", "per_size")
-
-
-def netcatch_bin():
-    b = os.environ.get("NETCATCH_BIN")
-    if not b or not Path(b).is_file():
-        pytest.fail(f"NETCATCH_BIN={b!r} is not the built netcatch program")
-    return b
 
 
 def run(*args, timeout=600):

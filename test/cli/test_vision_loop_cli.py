@@ -12,20 +12,13 @@ import bisect
 import csv
 import json
 import math
-import os
 import subprocess
-from pathlib import Path
 
 import pytest
 
+from cli_common import netcatch_bin
+
 VISION = ["--set", "sensing.model=vision"]
-
-
-def netcatch_bin():
-    b = os.environ.get("NETCATCH_BIN")
-    if not b or not Path(b).is_file():
-        pytest.fail(f"NETCATCH_BIN={b!r} is not the built netcatch program")
-    return b
 
 
 def run(*args, timeout=600):
