@@ -1,12 +1,14 @@
 """OUTPUTS.md against the files the CLI writes (issue 14, "zero undocumented coded columns"; label `regression`).
 
 Run by ctest (test/cli/CMakeLists.txt):
-    cli.outputs_doc   runs net, shoot, run (decision states on, long enough to fire), batch, shoot map,
+    cli.outputs_doc   runs net, net calibrate (30 shots), shoot, run (decision states on, long enough to fire),
+                      batch, shoot map,
                       envelope validate and vision eval (when built) at small sizes, then parses OUTPUTS.md
                       (one `### `netcatch CMD`...: `FILE`` section per file, a table whose first cell names
                       the columns) and the written files (CSV headers, JSON top-level keys and the keys of
                       the rows of JSON lists of objects, npz array names) and fails when
-                      - a written file has no section (config.resolved.yaml, seed.txt and pictures aside),
+                      - a written file has no section (config.resolved.yaml, calibrated.yaml, seed.txt and
+                        pictures aside),
                       - a written column or key is not in its file's table,
                       - a documented name is written by none of the section's commands (stale docs), unless
                         its meaning starts with "only with".
@@ -26,12 +28,13 @@ import pytest
 from cli_common import REPO, nc
 
 DOC = REPO / "OUTPUTS.md"
-NOT_DOCUMENTED_HERE = {"config.resolved.yaml", "seed.txt"}
+NOT_DOCUMENTED_HERE = {"config.resolved.yaml", "seed.txt", "calibrated.yaml"}  # configs: every key of a run
 
 # The commands the test runs: (section command, argv after `netcatch`, output folder name). Small sizes;
 # the run is long enough for pursuit_default to fire (summary.json shots[] rows).
 COMMANDS = [
     ("net", ["net", "--quiet", "--set", "duration=0.3"], "net"),
+    ("net calibrate", ["net", "calibrate", "MEASURED", "--quiet"], "calibrate"),
     ("shoot", ["shoot", "--quiet", "--no-plots"], "shoot"),
     ("run", ["run", "--quiet", "--no-plots", "--set", "duration=20", "--set", "output.decision_states=true"], "run"),
     ("batch", ["batch", "--quiet", "--trials", "2", "--jobs", "1", "--set", "duration=2"], "batch"),
@@ -179,8 +182,16 @@ def outputs(tmp_path_factory):
     for cmd, argv, name in COMMANDS:
         if cmd.startswith("vision") and not vision_built:
             continue
+        if "MEASURED" in argv:
+            # The shipped example measurement with a small shot budget (the fit stops early: same keys).
+            meas = base / "measured.yaml"
+            meas.write_text((REPO / "data/calibration/measured_example.yaml").read_text()
+                            .replace("max_shots: 400", "max_shots: 30"))
+            argv = [str(meas) if a == "MEASURED" else a for a in argv]
         r = nc(*argv, "--out", base / name)
-        assert r.returncode == 0, f"netcatch {' '.join(argv)}: exit {r.returncode}\n{r.stderr}"
+        # calibrate exits 3 when its shot budget ends the fit (outputs written, converged false).
+        ok = (0, 3) if cmd == "net calibrate" else (0,)
+        assert r.returncode in ok, f"netcatch {' '.join(argv)}: exit {r.returncode}\n{r.stderr}"
         out[cmd] = base / name
     return out
 
