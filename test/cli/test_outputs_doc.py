@@ -2,8 +2,8 @@
 
 Run by ctest (test/cli/CMakeLists.txt):
     cli.outputs_doc   runs net, net calibrate (30 shots), shoot, run (decision states on, long enough to fire),
-                      batch, shoot map,
-                      envelope validate and vision eval (when built) at small sizes, then parses OUTPUTS.md
+                      batch, shoot map, envelope build, envelope validate and vision eval (when built) at small
+                      sizes, then parses OUTPUTS.md
                       (one `### `netcatch CMD`...: `FILE`` section per file, a table whose first cell names
                       the columns) and the written files (CSV headers, JSON top-level keys and the keys of
                       the rows of JSON lists of objects, npz array names) and fails when
@@ -41,6 +41,8 @@ COMMANDS = [
     ("shoot map", ["shoot", "map", "--quiet", "--no-plots", "--range", "4:4:1", "--offset", "0:0.3:2",
                    "--perturb", "1"], "map"),
     ("envelope validate", ["envelope", "validate", "--quiet", "--set", "validation.draws=6"], "validate"),
+    # A single file: --out FILE (its section names it TABLE.json).
+    ("envelope build", ["envelope", "build", "--quiet"], "build/TABLE.json"),
     ("vision eval", ["vision", "eval", "--quiet", "--set", "scenes.sequences=1", "--set", "scenes.frames=2",
                      "--set", "eval.example_frames=0"], "vision"),
 ]
@@ -188,11 +190,13 @@ def outputs(tmp_path_factory):
             meas.write_text((REPO / "data/calibration/measured_example.yaml").read_text()
                             .replace("max_shots: 400", "max_shots: 30"))
             argv = [str(meas) if a == "MEASURED" else a for a in argv]
+        if name.endswith(".json"):
+            (base / name).parent.mkdir()
         r = nc(*argv, "--out", base / name)
         # calibrate exits 3 when its shot budget ends the fit (outputs written, converged false).
         ok = (0, 3) if cmd == "net calibrate" else (0,)
         assert r.returncode in ok, f"netcatch {' '.join(argv)}: exit {r.returncode}\n{r.stderr}"
-        out[cmd] = base / name
+        out[cmd] = (base / name).parent if name.endswith(".json") else base / name
     return out
 
 
