@@ -8,10 +8,11 @@ OUT/capture_speed_noise.png (heat map with Wilson 95 % intervals), and prints th
     PYTHONPATH=build/bindings python3 apps/study_speed_noise.py --small --out DIR                # CI size
     ... --client tcp://scheduler:8786    # on a cluster of your own (workers need netcatch installed)
 
-Full size: target.speed 1..7 m/s (7 values) x sensing.noise_sigma 0.002..0.04 rad (5 values; the
-filter keeps estimation.bearing_sigma = 0.01 rad), 100 trials per point, 60 s trials: 3,500 trials,
-roughly 1,500 s of one core per 1,000 trials with shots (~1.4 s each). --small: 2 x 2 points, 2
-trials of 16 s.
+Full size: target.speed 1..6 m/s (6 values; paper_field's target.max_speed is 6 m/s, so a 7 m/s
+target would fly at 6 m/s: the random motion's speed hold is clipped there) x sensing.noise_sigma
+0.002..0.04 rad (5 values; the filter keeps estimation.bearing_sigma = 0.01 rad), 100 trials per
+point, 60 s trials: 3,000 trials; measured 0.8 s of one core per trial (2026-12-23: 1,750 trials in
+1,415 s of CPU), so ~40 min of one core. --small: 2 x 2 points, 2 trials of 16 s.
 """
 from __future__ import annotations
 
@@ -34,7 +35,7 @@ def main(argv=None) -> int:
     if a.small:
         speeds, noises, trials, overrides = [2.0, 6.0], [0.005, 0.03], 2, {"duration": 16.0}
     else:
-        speeds, noises, trials, overrides = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0], [0.002, 0.005, 0.01, 0.02, 0.04], 100, {}
+        speeds, noises, trials, overrides = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0], [0.002, 0.005, 0.01, 0.02, 0.04], 100, {}
     trials = a.trials or trials
     # The filter keeps the scenario's estimation.bearing_sigma (0.01 rad): the study is how a filter
     # tuned for 0.01 rad copes with less and more bearing noise than it assumes.
