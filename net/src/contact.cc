@@ -34,6 +34,9 @@ using Bv = fcl::OBBRSSd;
 constexpr int kMaxTrianglesPerPrimitive = 256;
 // Samples along a thread for the centroid of its penetration profile (see contact.h).
 constexpr int kThreadSamples = 17;
+// A contact counts as pierced (ContactResult::pierced) when d >= R - this: the exact narrow phase
+// gives phi = 0 (d = R exactly) for a segment cutting a face; 1 nm absorbs round-off.
+constexpr double kPierceTolerance = 1e-9;  // m
 
 double Clamp01(double x) { return x < 0 ? 0 : (x > 1 ? 1 : x); }
 
@@ -839,6 +842,7 @@ ContactResult NetTargetContact::ComputeImpl(const double* r, const double* v, co
     const Vector3d v_net =
         (1 - g.t) * Eigen::Map<const Vector3d>(v + 3 * i0) + g.t * Eigen::Map<const Vector3d>(v + 3 * i1);
     apply(ct, g, v_net);
+    if (g.depth >= R - kPierceTolerance) ++res.pierced;
     for (int x = 0; x < 3; ++x) {
       net_forces[3 * i0 + x] += (1 - g.t) * ct.force_W[x];
       net_forces[3 * i1 + x] += g.t * ct.force_W[x];
@@ -863,6 +867,7 @@ ContactResult NetTargetContact::ComputeImpl(const double* r, const double* v, co
     ct.node_i = i;
     ct.mass = net.mass[i];
     apply(ct, g, Eigen::Map<const Vector3d>(v + 3 * i));
+    if (g.depth >= Ri - kPierceTolerance) ++res.pierced;
     for (int x = 0; x < 3; ++x) net_forces[3 * i + x] += ct.force_W[x];
     contacts_.push_back(ct);
   }

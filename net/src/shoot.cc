@@ -155,6 +155,7 @@ class ContactCoupling {
     std::fill(f_.begin(), f_.end(), 0.0);
     last_ = contact_.Compute(r, v, pose, f_.data());
     max_penetration_ = std::max(max_penetration_, last_.max_penetration);
+    if (last_.pierced > 0) ++pierced_queries_;
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++queries_;
     return last_;
@@ -168,6 +169,7 @@ class ContactCoupling {
     for (int i : active) f_[3 * i] = f_[3 * i + 1] = f_[3 * i + 2] = 0.0;
     last_ = contact_.ComputeSubset(r, v, pose, f_.data(), threads, nodes);
     max_penetration_ = std::max(max_penetration_, last_.max_penetration);
+    if (last_.pierced > 0) ++pierced_queries_;
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++queries_;
     return last_;
@@ -203,6 +205,7 @@ class ContactCoupling {
   long skipped() const { return skipped_; }
   double seconds() const { return seconds_; }
   double max_penetration() const { return max_penetration_; }
+  long pierced_queries() const { return pierced_queries_; }
   const NetTargetContact& contact() const { return contact_; }
 
  private:
@@ -212,7 +215,7 @@ class ContactCoupling {
   ContactResult last_;
   double first_t_ = -1;
   Vector3d axis_ = Vector3d::Zero();
-  long queries_ = 0, skipped_ = 0;
+  long queries_ = 0, skipped_ = 0, pierced_queries_ = 0;
   double seconds_ = 0, max_penetration_ = 0;
 };
 
@@ -813,6 +816,7 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
   out.contact_skipped = cc.skipped();
   out.contact_seconds = cc.seconds();
   out.max_penetration = cc.max_penetration();
+  out.pierced_queries = cc.pierced_queries();
 
   // The verdict, on what was simulated.
   CaptureEvidence ev;
@@ -844,7 +848,8 @@ void WriteShot(const std::string& dir, const ShootConfig& cfg, const std::string
                       {"near_substeps", r.near_substeps},
                       {"seconds", r.contact_seconds},
                       {"narrow_phase", cfg.contact.narrow_phase},
-                      {"max_penetration", r.max_penetration}};
+                      {"max_penetration", r.max_penetration},
+                      {"pierced_queries", r.pierced_queries}};
   WriteNetShot(dir, cfg, resolved_yaml, r.net, extra);
   {
     CsvWriter csv((fs::path(dir) / "target.csv").string(),

@@ -6,7 +6,9 @@ Run by ctest (test/cli/CMakeLists.txt), one ctest per group of functions test_<g
                      same config twice => byte-identical outputs except the wall-time fields of
                      stats.json; the resolved config reproduces the run; the shot ends at its
                      verdict unless --full-window, which gives the same verdict; shot.png drawn
-                     (not with --no-plots)
+                     (not with --no-plots); the pierce warning (a thread reaching the target's
+                     surface, contact.h "Limits") is printed exactly when stats.json counts a pierce,
+                     and a stiff contact (contact.frequency 20000) does not pierce
 
 By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_shoot_cli.py -q
 """
@@ -157,6 +159,25 @@ def test_shoot_good_centred_hit_captured(tmp_path):
     assert rows[-1][0] < 0.6, "capture.stop_at_verdict ends the shot at the verdict"
     first = next(r for r in rows if r[1] > 0)
     assert first[0] >= v["first_contact_time"] - 1e-12 and first[3] > 0  # pushed along +x
+
+
+def test_shoot_good_pierce_warning(default_runs, tmp_path):
+    # The default contact (5000 rad/s) lets the centred capture's threads reach the Mavic's surface
+    # (issue 9: README "What it does to captures"): the warning says so, in both runs, exactly when
+    # stats.json counts a pierce; at 20000 rad/s the deepest penetration stays inside the skin.
+    ra, rb, a, _ = default_runs
+    c = json.loads((a / "stats.json").read_text())["contact"]
+    for r in (ra, rb):
+        assert ("reached the target's surface" in r.stderr) == (c["pierced_queries"] > 0), (c, r.stderr)
+    skin = 0.0005 + 0.005  # net.thread_radius + contact.thickness of shoot_default.yaml, m
+    assert c["pierced_queries"] == 0 or c["max_penetration"] >= skin - 1e-9, c  # a pierce is d >= R
+    stiff = tmp_path / "stiff"
+    r = shoot("--set", "contact.frequency=20000", "--out", stiff, "--quiet", "--no-plots")
+    assert r.returncode == 0, r.stderr
+    c = json.loads((stiff / "stats.json").read_text())["contact"]
+    assert c["pierced_queries"] == 0 and 0 < c["max_penetration"] < skin, c
+    assert "reached the target's surface" not in r.stderr
+    assert json.loads((stiff / "verdict.json").read_text())["outcome"] == "captured"
 
 
 def test_shoot_good_full_window_same_verdict(default_runs, tmp_path):

@@ -174,6 +174,42 @@ TEST(Contact, FlatThreadGetsPenaltyForceAndTargetTheOpposite) {
   EXPECT_EQ(SumForces(f3).norm(), 0.0);
 }
 
+// The pierce count (contact.h "Limits"): a capsule whose surface is in the skin but whose axis is
+// outside is an ordinary contact; a thread whose segment reaches the top face (d = R exactly, the
+// closest distance is 0) is pierced, and so is a node sphere whose centre is on the face; a thread
+// wholly deeper than R feels nothing at all (tunnelled), which is why a pierce is worth a warning.
+TEST(Contact, AxisReachingTheSurfaceIsCountedAsPierced) {
+  const NetModel net = OneThreadNet();
+  NetTargetContact threads(net, BoxMesh(kHalf), Params(false));
+  NetTargetContact spheres(net, BoxMesh(kHalf), Params(true));
+  const double R = threads.contact_radius();
+  const std::vector<double> v(6, 0.0);
+  auto compute = [&](NetTargetContact& c, const std::vector<double>& r) {
+    std::vector<double> f(6, 0.0);
+    return c.Compute(r.data(), v.data(), RigidPose{}, f.data());
+  };
+  const double zs = kHalf.z() + 0.1 * R;  // axis 0.1 R above the top: in the skin, outside the mesh
+  const ContactResult skin = compute(threads, {-0.05, 0.01, zs, 0.05, 0.01, zs});
+  EXPECT_EQ(skin.num_contacts, 1);
+  EXPECT_EQ(skin.pierced, 0);
+  EXPECT_LT(skin.max_penetration, R);
+  // One end 0.1 R above the top, the other exactly on it: the segment reaches the face, d = R.
+  const std::vector<double> touch = {-0.05, 0.01, zs, 0.05, 0.01, kHalf.z()};
+  const ContactResult cut = compute(threads, touch);
+  EXPECT_EQ(cut.num_contacts, 1);
+  EXPECT_EQ(cut.pierced, 1);
+  EXPECT_DOUBLE_EQ(cut.max_penetration, R);
+  // With node spheres: the thread and node 1 (centre on the face) are pierced, node 0 is not.
+  const ContactResult both = compute(spheres, touch);
+  EXPECT_EQ(both.num_contacts, 3);
+  EXPECT_EQ(both.pierced, 2);
+  // Wholly inside, deeper than R from every face: no force at all (tunnelling), nothing counted.
+  const double zi = kHalf.z() - 2 * R;
+  const ContactResult deep = compute(threads, {-0.05, 0.01, zi, 0.05, 0.01, zi});
+  EXPECT_EQ(deep.num_contacts, 0);
+  EXPECT_EQ(deep.pierced, 0);
+}
+
 // A thread hanging over the edge of the top face: only its inner part is pressed, so the force
 // goes mostly to the inner node (centroid of the penetration along the thread), still k d in all.
 TEST(Contact, ThreadOverAnEdgeLoadsTheInnerNode) {

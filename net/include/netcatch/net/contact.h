@@ -66,7 +66,12 @@
 // shells of a union overlap (an arm entering the body), an axis inside both may see an inner
 // face and be pushed the wrong way. A primitive whose axis goes deeper than R inside the mesh
 // is within R of no triangle and feels no force (tunnelling): stiffness and thickness must keep
-// penetrations below R (d <= 2R by construction). A thread
+// penetrations below R (d <= 2R by construction). A contact whose axis has reached the surface
+// (d >= R: a thread's segment cuts a face, a node's centre is on or inside it) is counted in
+// ContactResult::pierced: from there on the net can pass through the target. Measured (issue 9,
+// README "What it does to captures"): at frequency 5000 the default net's centred captures reach
+// d = R, and the 250 g air-drag net's pocket slips through a hovering Mavic within 0.11 s; at
+// 20000 neither pierces. A thread
 // touching the mesh in several places gets one contact (at its nearest triangle). When node
 // spheres are on, a knot touching the mesh is pushed by its sphere and by its threads.
 //
@@ -156,6 +161,8 @@ struct ContactResult {
   Eigen::Vector3d torque_W = Eigen::Vector3d::Zero();  // N m, total torque on the target about its CoM, world
   int num_contacts = 0;           // contacting primitives (threads + node spheres)
   double max_penetration = 0;     // m, largest d (0 without contact)
+  int pierced = 0;                // contacts with d >= R_i - 1 nm: the primitive's axis (thread
+                                  // segment, node centre) on or inside the surface (see Limits)
   int broad_phase_candidates = 0; // primitives that passed the broad phase
   int narrow_phase_tests = 0;     // fcl::collide calls made
   int cache_hits = 0;             // candidates served from the triangle-list cache (no FCL call)

@@ -167,6 +167,10 @@ struct ShotResult {
                                // Euler: sum F h; RK4: its stage weights); zero for CVODE methods
   double max_penetration = 0;  // m, largest penetration over every contact query (every substep /
                                // RHS call, CVODE's trial stages included), not just at the outputs
+  long pierced_queries = 0;    // contact queries (same count as max_penetration's) in which some
+                               // primitive's axis reached the target's surface (ContactResult::pierced):
+                               // > 0 means the net may have passed through the target, and the verdict
+                               // can be a contact artefact (raise contact.frequency; contact.h "Limits")
 };
 
 /// How far the nodes of a net in free flight can get from its centre of mass, from a given state
