@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +19,7 @@
 #include "netcatch/pursuit/decision_log.h"
 #include "netcatch/pursuit/runner.h"
 #include "netcatch/pursuit/sim.h"
+#include "netcatch/pursuit/trial_cost.h"
 
 namespace netcatch::apps {
 namespace fs = std::filesystem;
@@ -38,42 +38,8 @@ LoadedScenario Load(const std::string& scenario, const std::vector<std::string>&
 
 bool CheckOut(const std::string& out, const char* cmd) { return CheckOutFolder(cmd, out); }
 
-// Size guard of `run` / `batch` (issue 13): a trial's cost is its set-up (the envelope scorer, the
-// full-net scorer's model: ~20-40 ms) plus the loop's cost per simulated second times the simulated
-// seconds, both measured on a probe of the scenario itself (its first second, or its whole duration
-// when shorter: no log, no pictures), timed apart. Set-up and stepping must not be summed and then
-// scaled by the duration: a 1 s probe would make the set-up count once per simulated second (2-35x
-// off). Full-net scored shots come on top (scorer full_net: ~0.1-2 s each).
-struct LoopCost {
-  double setup_seconds = 0;         // wall s to build one trial (one thread, ~ its CPU)
-  double seconds_per_sim_second = 0;  // wall s per simulated second of the loop
-  double Trial(double duration) const { return setup_seconds + duration * seconds_per_sim_second; }
-};
-
-LoopCost MeasureLoopCost(const PursuitScenario& cfg, const std::shared_ptr<const Envelope>& env,
-                         const std::string& dir) {
-  PursuitScenario probe = cfg;
-  probe.duration = std::min(cfg.duration, 1.0);
-  RunOptions o;
-  o.log = false;
-  o.scenario_dir = dir;
-  o.envelope = env;
-  using Clock = std::chrono::steady_clock;
-  { PursuitSim first(probe, o); }  // the first trial's one-time costs (mesh, caches), not every trial's
-  const auto t0 = Clock::now();
-  PursuitSim sim(probe, o);
-  const auto t1 = Clock::now();
-  sim.Run();
-  const auto t2 = Clock::now();
-  LoopCost c;
-  c.setup_seconds = std::chrono::duration<double>(t1 - t0).count();
-  const double sim_s = sim.Finish().sim_seconds;
-  if (sim_s > 0) c.seconds_per_sim_second = std::chrono::duration<double>(t2 - t1).count() / sim_s;
-  return c;
-}
-
-// What `usual` means for the loop's guard: the shipped scenarios' runs (pursuit_default 40 s,
-// paper_field 60 s) take well under a second each with synthetic bearings.
+// What `usual` means for the guards: the shipped scenarios' trials (pursuit_default 40 s,
+// paper_field 60 s) take ~0.5-1 s of CPU each with synthetic bearings, most of it full-net shots.
 constexpr double kLargeLoopSeconds = 60;  // s of wall time predicted: warn above this
 
 }  // namespace
@@ -104,11 +70,11 @@ int RunPursuitCommand(const RunCommandArgs& a) {
   try {
     // Size guard: a run far longer than the shipped scenarios' says what it will cost first.
     if (!a.quiet && l.cfg.duration > 120) {
-      const double cpu = MeasureLoopCost(l.cfg, env, l.dir).Trial(l.cfg.duration);
+      const double cpu = MeasureTrialCost(l.cfg, env, l.dir).Trial(l.cfg.duration);
       if (cpu > kLargeLoopSeconds) {
         char what[96];
         std::snprintf(what, sizeof what, "run: %.6g s simulated", l.cfg.duration);
-        WarnLargeCost("run", what, cpu, "", "the shipped scenarios' runs take under a second", "--timeout S");
+        WarnLargeCost("run", what, cpu, "", "the shipped scenarios' runs take ~1-2 s", "--timeout S");
       }
     }
     ProgressBar bar("simulating", a.quiet);
@@ -160,14 +126,14 @@ int RunPursuitCommand(const RunCommandArgs& a) {
 int RunBatchCommand(const BatchCommandArgs& a) {
   LoadedScenario l;
   std::shared_ptr<const Envelope> env;
-  LoopCost cost;  // one trial's set-up and loop cost (the size guard)
+  TrialCost cost;  // one trial's set-up, loop and shot costs (the size guard, trial_cost.h)
   try {
     l = Load(a.scenario, a.overrides, a.seed);
     // Build-time errors (missing waypoint file, unavailable scorer) are input errors too: a probe
-    // trial (the scenario's first second) runs before any output exists; it also measures the
-    // loop's cost for the estimate. The batch shares this envelope.
+    // trial (the scenario's first second) runs before any output exists; it also measures a
+    // trial's cost for the estimate (and times one scored shot). The batch shares this envelope.
     env = std::make_shared<const Envelope>(BuildEnvelope(l.cfg.fire, l.cfg.gun));
-    cost = MeasureLoopCost(l.cfg, env, l.dir);
+    cost = MeasureTrialCost(l.cfg, env, l.dir);
   } catch (const ConfigError& e) {
     std::cerr << "netcatch batch: config error: " << e.what() << "\n";
     return 2;
@@ -178,21 +144,24 @@ int RunBatchCommand(const BatchCommandArgs& a) {
   if (!a.quiet) {
     std::cout << "netcatch batch: " << l.path << ", " << a.trials << " trials on " << a.jobs << " threads, seeds "
               << l.cfg.seed << ".." << l.cfg.seed + a.trials - 1 << "\n";
-    // Size guard (trials x duration): the estimate from a probe of the scenario's first second.
-    const double cpu = double(a.trials) * cost.Trial(l.cfg.duration);
-    const int threads = std::max(1, std::min({a.jobs, a.trials, int(std::max(1u, std::thread::hardware_concurrency()))}));
-    // An upper bound: every trial is costed for its whole duration, while most end at their first
-    // verdict (paper_field, envelope scorer: estimated 102 s of CPU for 100 trials that took 1.9 s).
-    std::printf("  estimate: about %.3g s of CPU at most, %.3g s wall on %d threads (the loop alone, every trial "
-                "running its whole %.6g s: a trial ending at its verdict costs less; %s)\n",
-                cpu, cpu / threads, threads, l.cfg.duration,
-                l.cfg.scorer.kind == "full_net" ? "each full-net scored shot adds ~0.1-2 s" : "envelope scorer");
+    // Size guard (trials x duration): the estimate from the probe's measured parts (trial_cost.h).
+    // An upper bound: every trial is costed for its whole duration, every armable net and a centred
+    // capture per shot, while most trials end at their first verdict and a miss ends early
+    // (paper_field, 100 trials: 256 s of CPU estimated, 62 s taken; issue 13's notes).
+    const BatchCost est = EstimateBatch(cost, a.trials, l.cfg.duration, a.jobs,
+                                        int(std::max(1u, std::thread::hardware_concurrency())));
+    std::printf("  estimate: about %.3g s of CPU at most, %.3g s wall on %d threads (every trial running its whole "
+                "%.6g s: %.3g s set-up + %.3g s per simulated second + %d shots x %.3g s (scorer %s); a trial "
+                "ending at its verdict costs less)\n",
+                est.cpu_seconds, est.wall_seconds, est.threads, l.cfg.duration, cost.setup_seconds,
+                cost.seconds_per_sim_second, cost.max_shots, cost.seconds_per_shot, l.cfg.scorer.kind.c_str());
     std::cout << std::flush;
-    if (cpu / threads > kLargeLoopSeconds) {
+    if (est.wall_seconds > kLargeLoopSeconds) {
       char what[96], wall[64];
       std::snprintf(what, sizeof what, "batch: %d trials x %.6g s simulated", a.trials, l.cfg.duration);
-      std::snprintf(wall, sizeof wall, ", %.0f s wall on %d threads", cpu / threads, threads);
-      WarnLargeCost("batch", what, cpu, wall, "the shipped scenarios' trials take under a second each", "--timeout S");
+      std::snprintf(wall, sizeof wall, ", %.0f s wall on %d threads", est.wall_seconds, est.threads);
+      WarnLargeCost("batch", what, est.cpu_seconds, wall, "the shipped scenarios' trials take ~0.5-1 s each",
+                    "--timeout S");
     }
   }
   WallLimit limit(a.timeout);

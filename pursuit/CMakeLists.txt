@@ -13,6 +13,7 @@ add_library(netcatch_pursuit
   src/full_net_scorer.cc
   src/scenario.cc
   src/runner.cc
+  src/trial_cost.cc
   src/sim.cc
   src/run_output.cc
   src/decision_log.cc

@@ -2,13 +2,16 @@
 // RunPursuit bit for bit, observers see every step and event, injected commands act at the next
 // step, a commanded target waypoint is reached, an estimator plug-in behind the C++ interface gives
 // the built-in estimator's estimates exactly, and a failing plug-in ends the run with a status.
+// The size guard's cost model (trial_cost.h): its parts timed apart and combined as it says.
 #include <cmath>
+#include <map>
 #include <memory>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
 #include "netcatch/pursuit/sim.h"
+#include "netcatch/pursuit/trial_cost.h"
 
 namespace netcatch::pursuit {
 namespace {
@@ -157,6 +160,68 @@ TEST(PursuitSim, FailingPluginEndsTheRunWithStatusEstimatorError) {
   EXPECT_LT(r.status.t_reached, 5.0);
   EXPECT_GT(r.status.t_reached, 0.0);
   EXPECT_EQ(ToBatchRow(r).status, "estimator_error");
+}
+
+// The cost model's arithmetic (issue 13 D2), without a clock: the injected timer runs each part for
+// real and charges it scripted seconds, so the test sees exactly how the parts are measured and
+// combined. Fails when set-up and loop are summed and scaled by the duration (the flaw of the first
+// guard: set-up counted once per simulated second), when the probe is not min(duration, 1) s long,
+// when a part is timed twice or not at all, or when the shots are left out.
+TEST(TrialCost, PartsAreTimedApartAndCombinedAsTheModelSays) {
+  const std::map<std::string, double> charge = {{"setup", 0.25}, {"loop", 0.5}, {"shot", 2.0}};
+  for (const double duration : {5.0, 0.4}) {
+    SCOPED_TRACE(duration);
+    const PursuitScenario cfg = Short({"duration=" + std::to_string(duration)});
+    std::map<std::string, int> calls;
+    const TrialCost c = MeasureTrialCost(cfg, nullptr, ".", [&](const char* what, const std::function<void()>& work) {
+      work();
+      ++calls[what];
+      return charge.at(what);
+    });
+    // "3 capture" arms paper_sim's 4 pursuers (one net each) in a 5 s trial, none in a 0.4 s one,
+    // which times no shot.
+    const int shots = duration > 3 ? 4 : 0;
+    EXPECT_EQ(c.max_shots, shots);
+    EXPECT_EQ(calls["setup"], 1);
+    EXPECT_EQ(calls["loop"], 1);
+    EXPECT_EQ(calls["shot"], shots > 0 ? 1 : 0);
+    EXPECT_EQ(calls.size(), 3u);  // no other part
+    EXPECT_DOUBLE_EQ(c.setup_seconds, 0.25);
+    // The probe flew min(duration, 1) s: 0.5 s charged for 1 s, or for 0.4 s.
+    EXPECT_NEAR(c.seconds_per_sim_second, 0.5 / std::min(duration, 1.0), 1e-9);
+    EXPECT_DOUBLE_EQ(c.seconds_per_shot, shots > 0 ? 2.0 : 0.0);
+    // 10 more simulated seconds cost 10 x the loop only; the set-up and shots once per trial.
+    EXPECT_NEAR(c.Trial(50) - c.Trial(40), 10 * c.seconds_per_sim_second, 1e-9);
+    EXPECT_NEAR(c.Trial(0), 0.25 + shots * 2.0, 1e-12);
+    // A batch: trials x trial(D) of CPU over min(jobs, trials, cores) threads.
+    const BatchCost b = EstimateBatch(c, 10, 40, 4, 2);
+    EXPECT_EQ(b.threads, 2);
+    EXPECT_NEAR(b.cpu_seconds, 10 * (0.25 + 40 * c.seconds_per_sim_second + shots * 2.0), 1e-9);
+    EXPECT_NEAR(b.wall_seconds, b.cpu_seconds / 2, 1e-12);
+    EXPECT_EQ(EstimateBatch(c, 1, 40, 8, 2).threads, 1);
+    EXPECT_EQ(EstimateBatch(c, 0, 40, 8, 2).cpu_seconds, 0);
+  }
+}
+
+// Only a pursuer the script puts in mode capture can fire its one net.
+TEST(TrialCost, ArmablePursuersAreThoseTheScriptCommandsToCapture) {
+  EXPECT_EQ(ArmablePursuers(Short({"modes.commands=[\"0 surround\"]"})), 0);
+  EXPECT_EQ(ArmablePursuers(Short({"modes.commands=[\"0 surround\", \"2 capture 0,2\", \"3 capture 2\"]"})), 2);
+  EXPECT_EQ(ArmablePursuers(Short({"modes.commands=[\"1 capture 1\", \"4 capture\"]"})), 4);
+  EXPECT_EQ(ArmablePursuers(Short({"modes.commands=[\"1 capture 1\", \"5 capture\"]"})), 1);  // at the end: too late
+}
+
+// The timed shot is one the decision would fire: the static test holds for it and the envelope
+// scorer captures it.
+TEST(TrialCost, RepresentativeShotIsCapturable) {
+  const PursuitScenario cfg = Short();
+  const Envelope env = BuildEnvelope(cfg.fire, cfg.gun);
+  const ShotRecord rec = RepresentativeShot(cfg, env, 1.0);
+  ASSERT_EQ(rec.target.size(), 2u);
+  EXPECT_TRUE(Capturable(env, "static", rec.frame, rec.shooter_state.R_WB, rec.target.front().p, rec.target.front().v));
+  ScorerParams p;
+  p.kind = "envelope";
+  EXPECT_EQ(MakeShotScorer(p, env)->Score(rec).kind, ShotVerdict::Kind::kCaptured);
 }
 
 }  // namespace
