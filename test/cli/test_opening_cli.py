@@ -10,6 +10,10 @@ Run by ctest (test/cli/CMakeLists.txt) as cli.opening: the functions test_openin
     stats.json      the "opening" summary (new keys; the existing keys are still there), finite;
                     the drag-free default opens fully between 0.15 and 0.30 s (measured: 90 % of
                     nominal at 0.21 s, 4.2 m) and is closing again by 6 m
+    air_250g        the physical candidate of D2 (data/scenarios/net_air_250g.yaml) keeps >= 60 % of the
+                    mouth over 4-8 m along the axis (the issue's goal; measured 0.618), and its shot at
+                    a hovering Mavic 8 m out (shoot_air_250g.yaml, contact.frequency 20000) is captured
+                    with no thread reaching the target's surface
 
 By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_opening_cli.py -q
 """
@@ -178,3 +182,20 @@ def test_opening_accordion_launch(tmp_path):
     r = run("shoot", "--set", "launch.model=accordion", "--set", "capture.stop_at_verdict=true",
             "--out", tmp_path / "shot", "--quiet")
     assert r.returncode == 0, r.stderr
+
+
+def test_opening_air_250g_keeps_the_mouth_open_and_captures(tmp_path):
+    out = tmp_path / "net"
+    r = run("net", REPO / "data" / "scenarios" / "net_air_250g.yaml", "--set", "output.nodes=false", "--out", out,
+            "--quiet")
+    assert r.returncode == 0, r.stderr
+    o = json.loads((out / "stats.json").read_text())["opening"]
+    # The goal: >= 60 % over the pursuers' 4-8 m; the drag-free default keeps it to 5.0 m only.
+    assert o["window_4_8m_min_fraction"] >= 0.60, o
+    assert o["open_60pct_from_m"] <= 4.0 and o["open_60pct_to_m"] >= 8.0, o
+    shot = tmp_path / "shot"
+    r = run("shoot", REPO / "data" / "scenarios" / "shoot_air_250g.yaml", "--no-plots", "--out", shot, "--quiet")
+    assert r.returncode == 0, r.stderr
+    s = json.loads((shot / "stats.json").read_text())
+    assert s["verdict"]["outcome"] == "captured" and s["verdict"]["contact_held"], s["verdict"]
+    assert s["contact"]["pierced_queries"] == 0 and "reached the target's surface" not in r.stderr, s["contact"]
