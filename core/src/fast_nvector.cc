@@ -2,179 +2,39 @@
 #include "fast_nvector.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 namespace netcatch::detail {
 namespace {
 
-// Hot loops get an AVX2 clone chosen at load time (same IEEE operations, no FMA contraction: the
-// trajectories were checked bitwise identical to the SSE2 baseline; an AVX-512 clone was not, and
-// was no faster).
-#define NETCATCH_CLONES __attribute__((target_clones("avx2", "default")))
+// The vector kernels are compiled twice from one source (fast_nvector_kernels.inc): for the
+// baseline x86-64 (SSE2) and for AVX2, chosen when the ops are installed (the CPU's best unless
+// the caller pins one). Same IEEE operations, no FMA contraction: the two give bitwise identical
+// trajectories, which fast_kernels_test checks on both paths (an AVX-512 build was not identical
+// and was no faster).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define NETCATCH_AVX2_KERNELS 1
+#else
+#define NETCATCH_AVX2_KERNELS 0
+#endif
 
 inline sunindextype Len(N_Vector v) { return NV_LENGTH_S(v); }
 inline double* Data(N_Vector v) { return NV_DATA_S(v); }
 
-NETCATCH_CLONES void LinearSum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
-  const sunindextype n = Len(x);
-  const double* xd = Data(x);
-  const double* yd = Data(y);
-  double* zd = Data(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
-}
-void Const(double c, N_Vector z) {
-  double* zd = Data(z);
-  std::fill(zd, zd + Len(z), c);
-}
-NETCATCH_CLONES void Prod(N_Vector x, N_Vector y, N_Vector z) {
-  const sunindextype n = Len(x);
-  const double *xd = Data(x), *yd = Data(y);
-  double* zd = Data(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] * yd[i];
-}
-void Div(N_Vector x, N_Vector y, N_Vector z) {
-  const sunindextype n = Len(x);
-  const double *xd = Data(x), *yd = Data(y);
-  double* zd = Data(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] / yd[i];
-}
-NETCATCH_CLONES void Scale(double c, N_Vector x, N_Vector z) {
-  const sunindextype n = Len(x);
-  const double* xd = Data(x);
-  double* zd = Data(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
-}
-NETCATCH_CLONES void Abs(N_Vector x, N_Vector z) {
-  const sunindextype n = Len(x);
-  const double* xd = Data(x);
-  double* zd = Data(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = std::fabs(xd[i]);
-}
-NETCATCH_CLONES void Inv(N_Vector x, N_Vector z) {
-  const sunindextype n = Len(x);
-  const double* xd = Data(x);
-  double* zd = Data(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = 1.0 / xd[i];
-}
-NETCATCH_CLONES void AddConst(N_Vector x, double b, N_Vector z) {
-  const sunindextype n = Len(x);
-  const double* xd = Data(x);
-  double* zd = Data(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + b;
-}
-// Reductions keep 4 partial sums (a fixed, deterministic order): a single running sum is bound by
-// the latency of one addition per element.
-double DotProd(N_Vector x, N_Vector y) {
-  const sunindextype n = Len(x);
-  const double *xd = Data(x), *yd = Data(y);
-  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-  sunindextype i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += xd[i] * yd[i];
-    s1 += xd[i + 1] * yd[i + 1];
-    s2 += xd[i + 2] * yd[i + 2];
-    s3 += xd[i + 3] * yd[i + 3];
-  }
-  for (; i < n; ++i) s0 += xd[i] * yd[i];
-  return (s0 + s1) + (s2 + s3);
-}
-double MaxNorm(N_Vector x) {
-  const sunindextype n = Len(x);
-  const double* xd = Data(x);
-  double m = 0;
-  for (sunindextype i = 0; i < n; ++i) m = std::max(m, std::fabs(xd[i]));
-  return m;
-}
-NETCATCH_CLONES double WSqrSum(N_Vector x, N_Vector w) {
-  const sunindextype n = Len(x);
-  const double *xd = Data(x), *wd = Data(w);
-  double s[4] = {0, 0, 0, 0};
-  sunindextype i = 0;
-  for (; i + 4 <= n; i += 4)
-    for (int k = 0; k < 4; ++k) {
-      const double p = xd[i + k] * wd[i + k];
-      s[k] += p * p;
-    }
-  for (; i < n; ++i) s[0] += (xd[i] * wd[i]) * (xd[i] * wd[i]);
-  return (s[0] + s[1]) + (s[2] + s[3]);
-}
-double WrmsNorm(N_Vector x, N_Vector w) { return std::sqrt(WSqrSum(x, w) / Len(x)); }
-double Min(N_Vector x) {
-  const sunindextype n = Len(x);
-  const double* xd = Data(x);
-  double m = xd[0];
-  for (sunindextype i = 1; i < n; ++i) m = std::min(m, xd[i]);
-  return m;
-}
-void Compare(double c, N_Vector x, N_Vector z) {
-  const sunindextype n = Len(x);
-  const double* xd = Data(x);
-  double* zd = Data(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = std::fabs(xd[i]) >= c ? 1.0 : 0.0;
-}
-booleantype InvTest(N_Vector x, N_Vector z) {
-  const sunindextype n = Len(x);
-  const double* xd = Data(x);
-  double* zd = Data(z);
-  booleantype ok = SUNTRUE;
-  for (sunindextype i = 0; i < n; ++i) {
-    if (xd[i] == 0.0) ok = SUNFALSE;
-    else zd[i] = 1.0 / xd[i];
-  }
-  return ok;
-}
-// Fused: z = sum_i c_i X_i.
-NETCATCH_CLONES int LinearCombination(int nv, double* c, N_Vector* X, N_Vector z) {
-  const sunindextype n = Len(z);
-  double* zd = Data(z);
-  if (nv == 1) {
-    Scale(c[0], X[0], z);
-    return 0;
-  }
-  // z may alias X[0] (CVODE does z = X[0] + sum ...): handle the first term in place.
-  const double* x0 = Data(X[0]);
-  const double* x1 = Data(X[1]);
-  for (sunindextype j = 0; j < n; ++j) zd[j] = c[0] * x0[j] + c[1] * x1[j];
-  for (int i = 2; i < nv; ++i) {
-    const double* xi = Data(X[i]);
-    const double ci = c[i];
-    for (sunindextype j = 0; j < n; ++j) zd[j] += ci * xi[j];
-  }
-  return 0;
-}
-// Fused: Z_i = c_i x + Y_i.
-NETCATCH_CLONES int ScaleAddMulti(int nv, double* c, N_Vector x, N_Vector* Y, N_Vector* Z) {
-  const sunindextype n = Len(x);
-  const double* xd = Data(x);
-  for (int i = 0; i < nv; ++i) {
-    const double* yd = Data(Y[i]);
-    double* zd = Data(Z[i]);
-    const double ci = c[i];
-    for (sunindextype j = 0; j < n; ++j) zd[j] = ci * xd[j] + yd[j];
-  }
-  return 0;
-}
-int DotProdMulti(int nv, N_Vector x, N_Vector* Y, double* d) {
-  for (int i = 0; i < nv; ++i) d[i] = DotProd(x, Y[i]);
-  return 0;
-}
-int LinearSumVectorArray(int nv, double a, N_Vector* X, double b, N_Vector* Y, N_Vector* Z) {
-  for (int i = 0; i < nv; ++i) LinearSum(a, X[i], b, Y[i], Z[i]);
-  return 0;
-}
-int ScaleVectorArray(int nv, double* c, N_Vector* X, N_Vector* Z) {
-  for (int i = 0; i < nv; ++i) Scale(c[i], X[i], Z[i]);
-  return 0;
-}
-int ConstVectorArray(int nv, double c, N_Vector* Z) {
-  for (int i = 0; i < nv; ++i) Const(c, Z[i]);
-  return 0;
-}
-int WrmsNormVectorArray(int nv, N_Vector* X, N_Vector* W, double* nrm) {
-  for (int i = 0; i < nv; ++i) nrm[i] = WrmsNorm(X[i], W[i]);
-  return 0;
-}
+namespace baseline {
+#include "fast_nvector_kernels.inc"
+}  // namespace baseline
+#if NETCATCH_AVX2_KERNELS
+namespace avx2 {
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#include "fast_nvector_kernels.inc"
+#pragma GCC pop_options
+}  // namespace avx2
+#endif
 
 // Sparse CSC matrix ops.
 int SparseZero(SUNMatrix A) {
@@ -228,36 +88,65 @@ int SparseMatvec(SUNMatrix A, N_Vector x, N_Vector y) {
   return SUNMAT_SUCCESS;
 }
 
+template <class K>
+void InstallSerialOps(N_Vector_Ops o) {
+  o->nvlinearsum = K::LinearSum;
+  o->nvconst = K::Const;
+  o->nvprod = K::Prod;
+  o->nvdiv = K::Div;
+  o->nvscale = K::Scale;
+  o->nvabs = K::Abs;
+  o->nvinv = K::Inv;
+  o->nvaddconst = K::AddConst;
+  o->nvdotprod = K::DotProd;
+  o->nvmaxnorm = K::MaxNorm;
+  o->nvwrmsnorm = K::WrmsNorm;
+  o->nvmin = K::Min;
+  o->nvcompare = K::Compare;
+  o->nvinvtest = K::InvTest;
+  o->nvlinearcombination = K::LinearCombination;
+  o->nvscaleaddmulti = K::ScaleAddMulti;
+  o->nvdotprodmulti = K::DotProdMulti;
+  o->nvlinearsumvectorarray = K::LinearSumVectorArray;
+  o->nvscalevectorarray = K::ScaleVectorArray;
+  o->nvconstvectorarray = K::ConstVectorArray;
+  o->nvwrmsnormvectorarray = K::WrmsNormVectorArray;
+  o->nvdotprodlocal = K::DotProd;
+  o->nvmaxnormlocal = K::MaxNorm;
+  o->nvminlocal = K::Min;
+  o->nvinvtestlocal = K::InvTest;
+  o->nvwsqrsumlocal = K::WSqrSum;
+}
+
 }  // namespace
 
+bool CpuHasAvx2() {
+#if NETCATCH_AVX2_KERNELS
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+
+namespace {
+std::atomic<KernelIsa> g_pinned{KernelIsa::kBest};
+}  // namespace
+
+void PinKernelIsa(KernelIsa isa) {
+  if (isa == KernelIsa::kAvx2 && !CpuHasAvx2())
+    throw std::invalid_argument("PinKernelIsa: the AVX2 kernels asked for on a CPU (or build) without AVX2");
+  g_pinned = isa;
+}
+
 void InstallFastSerialOps(N_Vector v) {
-  N_Vector_Ops o = v->ops;
-  o->nvlinearsum = LinearSum;
-  o->nvconst = Const;
-  o->nvprod = Prod;
-  o->nvdiv = Div;
-  o->nvscale = Scale;
-  o->nvabs = Abs;
-  o->nvinv = Inv;
-  o->nvaddconst = AddConst;
-  o->nvdotprod = DotProd;
-  o->nvmaxnorm = MaxNorm;
-  o->nvwrmsnorm = WrmsNorm;
-  o->nvmin = Min;
-  o->nvcompare = Compare;
-  o->nvinvtest = InvTest;
-  o->nvlinearcombination = LinearCombination;
-  o->nvscaleaddmulti = ScaleAddMulti;
-  o->nvdotprodmulti = DotProdMulti;
-  o->nvlinearsumvectorarray = LinearSumVectorArray;
-  o->nvscalevectorarray = ScaleVectorArray;
-  o->nvconstvectorarray = ConstVectorArray;
-  o->nvwrmsnormvectorarray = WrmsNormVectorArray;
-  o->nvdotprodlocal = DotProd;
-  o->nvmaxnormlocal = MaxNorm;
-  o->nvminlocal = Min;
-  o->nvinvtestlocal = InvTest;
-  o->nvwsqrsumlocal = WSqrSum;
+  const KernelIsa isa = g_pinned;
+#if NETCATCH_AVX2_KERNELS
+  if (isa == KernelIsa::kAvx2 || (isa == KernelIsa::kBest && CpuHasAvx2())) {
+    InstallSerialOps<avx2::Kernels>(v->ops);
+    return;
+  }
+#endif
+  InstallSerialOps<baseline::Kernels>(v->ops);
 }
 
 void InstallFastSparseOps(SUNMatrix A) {

@@ -14,7 +14,18 @@
 
 namespace netcatch::detail {
 
-/// Replaces the arithmetic ops of a serial N_Vector (and enables the fused ops CVODE uses).
+/// The vector kernels have two builds of one source (fast_nvector_kernels.inc), baseline x86-64
+/// (SSE2) and AVX2, which give bitwise identical results (fast_kernels_test).
+enum class KernelIsa { kBest, kBaseline, kAvx2 };
+/// Whether this CPU runs the AVX2 build (x86-64 with AVX2, a GCC build).
+bool CpuHasAvx2();
+/// Which build InstallFastSerialOps installs from now on, process-wide: kBest (the default) is AVX2
+/// when the CPU has it. Tests pin one to compare the builds on the same shot; kAvx2 on a CPU
+/// without AVX2 throws std::invalid_argument.
+void PinKernelIsa(KernelIsa isa);
+
+/// Replaces the arithmetic ops of a serial N_Vector (and enables the fused ops CVODE uses) with the
+/// chosen build of the kernels (PinKernelIsa).
 void InstallFastSerialOps(N_Vector v);
 
 /// Replaces copy / zero / scale-add-identity / matvec of a CSC SUNSparseMatrix whose pattern

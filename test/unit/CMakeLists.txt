@@ -81,6 +81,8 @@ netcatch_gtest(calibrate_validation_test validation calibrate_validation_test.cc
 netcatch_gtest(alloc_test unit alloc_test.cc)
 # Issue 13: core/src/fast_nvector.cc kernels against stock SUNDIALS on the same shots.
 netcatch_gtest(fast_kernels_test unit fast_kernels_test.cc)
+target_include_directories(fast_kernels_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # fast_nvector.h
+target_link_libraries(fast_kernels_test PRIVATE SUNDIALS::nvecserial)
 netcatch_gtest(integrators_test validation integrators_test.cc)
 netcatch_gtest(mesh_test unit mesh_test.cc)
 netcatch_gtest(contact_test unit contact_test.cc)
