@@ -24,7 +24,7 @@
 #   NETCATCH_RELEASE_UNIT_TESTS=1  build and run the unit tests in the release tree too
 #   NETCATCH_LONG=auto|1|0   the long validation sweeps (label long): when the phases before took at most
 #                            NETCATCH_LONG_IF_BEFORE s (default 1260; auto, the default), always, never
-#   NETCATCH_ASAN_LABELS     ctest labels of the sanitizer run (default unit; e.g. 'unit|regression|validation')
+#   NETCATCH_ASAN_LABELS     ctest labels of the sanitizer run (default 'unit|sanitize'; e.g. 'unit|regression|validation')
 # `test` prints the wall and CPU time of every phase in its summary (the CI budget: <= 30 min on 2 cores).
 # Relative paths are relative to the repository root.
 set -euo pipefail
@@ -229,11 +229,14 @@ ctest --test-dir "$BUILD_DIR" -LE '^(long|packaging|bench)$' --output-on-failure
 phase_done
 
 # The sanitizer tree: ASan + UBSan at -O1 -g1 (line tables are enough for ASan's reports, and the
-# tree compiles faster than at -O2 -g), no Python module, no benchmarks. Its tests: label `unit` by
-# default; NETCATCH_ASAN_LABELS='unit|regression|validation' adds the CLI and validation tests
-# (minus the entries that only time things or rebuild a CMake project, ASAN_EXCLUDE). Not the
-# default yet: that run was not measured within the CI budget (notes/issue-13.md).
-ASAN_LABELS="${NETCATCH_ASAN_LABELS:-unit}"
+# tree compiles faster than at -O2 -g), no Python module, no benchmarks. Its tests, by default: label
+# `unit` and label `sanitize`, the CLI and validation tests at reduced size (issue 13 D5: the
+# bad-input tables of every command, a good shot, the golden, the usage checks, the config fuzzer at
+# 200 cases, the cheap validation tests; test/cli/CMakeLists.txt NETCATCH_SANITIZE_CLI,
+# test/unit/CMakeLists.txt SANITIZE). NETCATCH_ASAN_LABELS='unit|regression|validation' runs every
+# CLI and validation test there (minus the entries that only time things or rebuild a CMake project,
+# ASAN_EXCLUDE): ~1 h of CPU, beyond CI's budget (the full-net shots cost ~20x under ASan).
+ASAN_LABELS="${NETCATCH_ASAN_LABELS:-unit|sanitize}"
 ASAN_EXCLUDE='^(cli\.bench|cli\.vision_bench|cli\.vision_loop_bench|cli\.install_consumer)$'
 asan_rc=0
 asan_summary="skipped (NETCATCH_SKIP_ASAN=1)"
@@ -252,10 +255,13 @@ if [[ "${NETCATCH_SKIP_ASAN:-0}" != 1 ]]; then
     # Labels of GoogleTest executables only (unit, validation): build just those (target
     # netcatch_gtests: no CLI, which is a fifth of the tree's compile time); any other label needs
     # the whole tree.
-    # Label unit alone: target netcatch_unit_gtests (not the validation-only executables either).
+    # Label unit alone: target netcatch_unit_gtests (not the validation-only executables either);
+    # with sanitize: those, the validation executables with sanitize tests and the CLI.
     ASAN_TARGET=()
     if [[ "$ASAN_LABELS" == unit ]]; then
       ASAN_TARGET=(--target netcatch_unit_gtests)
+    elif [[ "$ASAN_LABELS" == 'unit|sanitize' || "$ASAN_LABELS" == 'sanitize|unit' ]]; then
+      ASAN_TARGET=(--target netcatch_unit_gtests netcatch_sanitize_gtests netcatch)
     elif [[ "$ASAN_LABELS" =~ ^(unit|validation)(\|(unit|validation))*$ ]]; then
       ASAN_TARGET=(--target netcatch_gtests)
     fi

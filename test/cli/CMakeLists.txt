@@ -22,12 +22,24 @@ function(netcatch_cli_tests file)
               --basetemp "${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp-${group}"
               -k "test_${group}_" "${CMAKE_CURRENT_SOURCE_DIR}/${file}"
       WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+    set(_labels regression)
+    if(group IN_LIST NETCATCH_SANITIZE_CLI)
+      list(APPEND _labels sanitize)
+    endif()
     set_tests_properties(cli.${group} PROPERTIES
-      LABELS regression
+      LABELS "${_labels}"
       TIMEOUT 600
-      ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1")
+      ENVIRONMENT "NETCATCH_BIN=$<TARGET_FILE:netcatch>;PYTHONDONTWRITEBYTECODE=1;${NETCATCH_LSAN_OPTIONS}")
   endforeach()
 endfunction()
+
+# Issue 13 D5: the CLI groups that also carry the label `sanitize`: `bootstrap.sh test` runs them in
+# the sanitizer tree (ASan + UBSan) as well, with the fuzzer below at 200 cases. The bad-input tables
+# of every command, a good shot with its outputs, the golden, the timeout and the usage / argument
+# checks: the paths a user's mistake takes. Not the groups whose full-net shots or batches run
+# ~20x slower there (pursuit_run / pursuit_batch / batch_jobs: a 600 s timeout under ASan).
+set(NETCATCH_SANITIZE_CLI bad_config good_run timeout golden pursuit_bad shoot_bad calibrate_bad usage
+    batch_args map_bad)
 
 netcatch_cli_tests(test_cli.py bad_config good_run timeout golden)
 # NETCATCH_REGEN_GOLDEN=1 rewrites the goldens and checks nothing: reported as skipped, never passed.
@@ -82,11 +94,21 @@ endif()
 # `ctest -L regression`). Cost: ~115 s of CPU (the process start of each case dominates), ~1 min
 # wall on 2 idle cores; 19 min at load 13. A larger run by hand:
 #   python3 test/fuzz/fuzz_cli.py --bin build/apps/netcatch --cases 10000 --seed 1 --jobs 2
+# In the sanitizer tree (NETCATCH_SANITIZE) it runs 200 cases (the first 200 of the same seed) and also
+# carries the label `sanitize`: a case costs ~0.4 s of CPU there against ~0.11 s (issue 13 D5).
+if(NETCATCH_SANITIZE)
+  set(_fuzz_cases 200)
+  set(_fuzz_labels "fuzz;sanitize")
+else()
+  set(_fuzz_cases 1000)
+  set(_fuzz_labels fuzz)
+endif()
 add_test(NAME fuzz.cli
   COMMAND ${Python_EXECUTABLE} "${PROJECT_SOURCE_DIR}/test/fuzz/fuzz_cli.py" --bin $<TARGET_FILE:netcatch>
-          --cases 1000 --seed 1 --jobs 2 --case-timeout 120
+          --cases ${_fuzz_cases} --seed 1 --jobs 2 --case-timeout 120
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-set_tests_properties(fuzz.cli PROPERTIES LABELS fuzz TIMEOUT 3600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+set_tests_properties(fuzz.cli PROPERTIES LABELS "${_fuzz_labels}" TIMEOUT 3600
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;${NETCATCH_LSAN_OPTIONS}")
 # Issue 14: `netcatch shoot --aim` and the capture maps of `netcatch shoot map`.
 netcatch_cli_tests(test_map_cli.py aim map_bad map_good warnings replay)
 # Issue 14: OUTPUTS.md documents every column / key the commands write (test_outputs_doc.py).

@@ -19,7 +19,8 @@ one-node table, two validation draws, ...) so a valid mutation also finishes fas
 prints a table of outcomes by command and exit code and the failures (each with the command line
 that reruns just that case: --seed S --only INDEX, its argv and its config), writes --report FILE
 (JSON) when asked, and exits 1 if any case failed. The same seed gives the same cases: case i does
-not depend on --cases. ctest runs 1,000 cases (fuzz.cli, label fuzz; test/cli/CMakeLists.txt).
+not depend on --cases. ctest runs 1,000 cases (fuzz.cli, label fuzz; test/cli/CMakeLists.txt), and
+the first 200 of them in the sanitizer tree (label sanitize too).
 """
 
 import argparse

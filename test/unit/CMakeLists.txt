@@ -7,7 +7,8 @@
 # python labels, which run on the release tree, do not depend on them.
 option(NETCATCH_UNIT_TESTS "Build and register the label-unit GoogleTest executables" ON)
 include(GoogleTest)
-# netcatch_gtest(name label sources... [WHOLE] [ENVIRONMENT env...] [VALIDATION gtest-filter])
+# netcatch_gtest(name label sources... [WHOLE] [ENVIRONMENT env...] [VALIDATION gtest-filter]
+#                [SANITIZE gtest-filter])
 # Each GoogleTest is its own ctest (a process of its own), except with WHOLE: one ctest runs the
 # whole executable, for suites whose tests share an expensive SetUpTestSuite (a net simulated once
 # instead of once per test: a minute of the sanitizer run for envelope_test).
@@ -17,9 +18,19 @@ include(GoogleTest)
 # impact, scheme against scheme): at ASan + UBSan -O1 they run ~20x slower than in release (a
 # centred capture 125 s CPU against 6.4 s) while the sanitizers see the same code on the short
 # shots left in `unit` (Shoot.FreeTargetConservesMomentum, Contact.*, Allocation.*).
+# SANITIZE (label-validation executables): the validation tests cheap enough to run under the
+# sanitizers too (issue 13 D5). In the sanitizer tree (NETCATCH_SANITIZE) one more ctest,
+# <name>.sanitize, label `sanitize`, runs them (--gtest_filter); `bootstrap.sh test` runs
+# `ctest -L 'unit|sanitize'` there (not the label validation). Their executables are the target
+# netcatch_sanitize_gtests. (One ctest, not one per test: gtest_discover_tests of CMake 3.25 cannot
+# give a test two labels.)
 set(_netcatch_unit_gtest_targets "")
+set(_netcatch_sanitize_gtest_targets "")
 function(netcatch_gtest name label)
-  cmake_parse_arguments(PARSE_ARGV 2 G "WHOLE" "VALIDATION" "ENVIRONMENT")
+  cmake_parse_arguments(PARSE_ARGV 2 G "WHOLE" "VALIDATION;SANITIZE" "ENVIRONMENT")
+  if(G_SANITIZE AND NOT label STREQUAL "validation")
+    message(FATAL_ERROR "netcatch_gtest(${name}): SANITIZE is for label-validation executables")
+  endif()
   set(_units ${NETCATCH_UNIT_TESTS})
   if(NOT label STREQUAL "unit")
     set(_units TRUE)
@@ -44,6 +55,9 @@ function(netcatch_gtest name label)
   if(label STREQUAL "unit")
     set(_netcatch_unit_gtest_targets ${_netcatch_unit_gtest_targets} ${name} PARENT_SCOPE)
   endif()
+  if(G_SANITIZE)
+    set(_netcatch_sanitize_gtest_targets ${_netcatch_sanitize_gtest_targets} ${name} PARENT_SCOPE)
+  endif()
   set(_env "")
   if(G_ENVIRONMENT)
     set(_env ENVIRONMENT "${G_ENVIRONMENT}")
@@ -64,6 +78,13 @@ function(netcatch_gtest name label)
   elseif(_units)
     gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${_env} DISCOVERY_TIMEOUT 60)
   endif()
+  if(G_SANITIZE AND NETCATCH_SANITIZE)
+    add_test(NAME ${name}.sanitize COMMAND ${name} --gtest_filter=${G_SANITIZE})
+    set_tests_properties(${name}.sanitize PROPERTIES LABELS sanitize TIMEOUT 1200)
+    if(G_ENVIRONMENT)
+      set_tests_properties(${name}.sanitize PROPERTIES ENVIRONMENT "${G_ENVIRONMENT}")
+    endif()
+  endif()
 endfunction()
 
 netcatch_gtest(core_test unit core_test.cc)
@@ -81,7 +102,8 @@ netcatch_gtest(calibrate_validation_test validation calibrate_validation_test.cc
 netcatch_gtest(alloc_test unit alloc_test.cc)
 # Issue 13: core/src/fast_nvector.cc kernels against stock SUNDIALS on the same shots.
 netcatch_gtest(fast_kernels_test unit fast_kernels_test.cc)
-netcatch_gtest(integrators_test validation integrators_test.cc)
+# Issue 13 D5: the scheme-against-scheme agreement and the rtol convergence also under the sanitizers.
+netcatch_gtest(integrators_test validation integrators_test.cc SANITIZE "Convergence.*:AllMethods/Agreement.*")
 netcatch_gtest(mesh_test unit mesh_test.cc)
 netcatch_gtest(contact_test unit contact_test.cc)
 # Issue 11: the target mesh's signed distance field against FCL, the winding number and thin parts.
@@ -110,7 +132,10 @@ netcatch_gtest(envelope_table_test unit envelope_table_test.cc VALIDATION
 # Issue 12: the build and validation in the pieces the Dask engine runs (BuildNode / Assemble,
 # PrepareValidation / ShootValidationDraw / ScoreValidation), in the sanitizer tree.
 netcatch_gtest(envelope_pieces_test unit envelope_pieces_test.cc)
-netcatch_gtest(envelope_validation_test validation envelope_validation_test.cc)
+# Issue 13 D5: the validation's draws, crossings, twins and summary also under the sanitizers (not
+# the skill check's 200 draws of full-net shots, nor SameSeedSameDraw's: ~20x slower there).
+netcatch_gtest(envelope_validation_test validation envelope_validation_test.cc SANITIZE
+  "EnvelopeValidation.BoundaryDraw*:EnvelopeValidation.CrossingAfterOpen*:EnvelopeValidation.Distributions*:EnvelopeValidation.UnknownDistribution*:EnvelopeValidation.TwinShot*:EnvelopeValidation.SummaryCarries*")
 # The skill check on a larger boundary draw (1,000 targets, seed 3, ~5 minutes of CPU): not in CI's default run.
 add_test(NAME envelope_validation_full COMMAND envelope_validation_test --gtest_filter=*TofHasSkill*)
 set_tests_properties(envelope_validation_full PROPERTIES LABELS long ENVIRONMENT NETCATCH_VALIDATION_DRAWS=1000 TIMEOUT 1800)
@@ -118,7 +143,7 @@ set_tests_properties(envelope_validation_full PROPERTIES LABELS long ENVIRONMENT
 # Golden image: test/unit/golden/render_fixed_160x120.png (regenerate: NETCATCH_REGEN_GOLDEN=1).
 if(TARGET netcatch_render)
   netcatch_gtest(render_test unit render_test.cc
-    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_render.supp")
+    ENVIRONMENT "${NETCATCH_LSAN_OPTIONS}")
   # OpenCV's PNG codec reads the golden image and checks core's WritePng (the library itself has no
   # imgcodecs).
   find_package(OpenCV 4.6 REQUIRED COMPONENTS imgcodecs)
@@ -137,7 +162,7 @@ target_link_libraries(full_net_scorer_test PRIVATE netcatch_pursuit)
 # sensing.model: vision (vision_bridge/): the vision bearing sensor of the pursuit loop.
 if(TARGET netcatch_vision_bridge)
   netcatch_gtest(vision_sensor_test unit vision_sensor_test.cc
-    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_render.supp")
+    ENVIRONMENT "${NETCATCH_LSAN_OPTIONS}")
   target_link_libraries(vision_sensor_test PRIVATE netcatch_vision_bridge)
 endif()
 
@@ -149,3 +174,5 @@ add_custom_target(netcatch_gtests DEPENDS ${_netcatch_gtest_targets})
 # `netcatch_unit_gtests`: only the executables with label-unit tests (what the sanitizer tree runs by
 # default), not the validation-only ones (integrators, shoot / envelope / calibrate validation).
 add_custom_target(netcatch_unit_gtests DEPENDS ${_netcatch_unit_gtest_targets})
+# `netcatch_sanitize_gtests`: the validation executables with label-sanitize tests (SANITIZE above).
+add_custom_target(netcatch_sanitize_gtests DEPENDS ${_netcatch_sanitize_gtest_targets})
