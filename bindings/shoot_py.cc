@@ -99,7 +99,9 @@ py::dict RunShoot(const py::object& config, const py::object& overrides, const p
   stats["contact"] = {{"queries", r.contact_queries},
                       {"culled", r.contact_skipped},
                       {"near_substeps", r.near_substeps},
-                      {"seconds", r.contact_seconds}};
+                      {"seconds", r.contact_seconds},
+                      {"max_penetration", r.max_penetration},
+                      {"pierced_queries", r.pierced_queries}};
 
   py::dict out;
   AddOpening(out, net.model, net.trajectory, cfg.launch.direction);  // before the trajectory is moved out
@@ -249,7 +251,9 @@ Returns a dict:
   verdict      dict: outcome (captured | grazed | missed), first_contact_time (s, -1 = none),
                contact_held, enclosure_depth (m), contact_time, approach_axis, final_contacts,
                window_end, note
-  stats        dict, integrator statistics plus contact {queries, culled, near_substeps, seconds}
+  stats        dict, integrator statistics plus contact {queries, culled, near_substeps, seconds,
+               max_penetration (m, over every query), pierced_queries (queries in which a thread or
+               node reached the target's surface: the net may have passed through it, contact.h)}
   opening, opening_history  the opening metrics, as in netcatch.net_shot (net/opening.h)
   status       dict {"status", "solver_flag", "message", "t_reached"}
   wall_seconds float, s of wall time of the shot

@@ -44,6 +44,11 @@ def test_centred_hit_is_captured(hit):
     assert np.all(c["num_contacts"][: k] == 0)
     assert c["force"][k:, 0].max() > 0
     assert hit["stats"]["contact"]["queries"] > 0
+    # As stats.json: the deepest penetration, and the pierce count behind netcatch shoot's warning
+    # (a pierce is a contact whose axis reached the surface: d >= R = 5.5 mm).
+    c = hit["stats"]["contact"]
+    assert 0 < c["max_penetration"] and c["pierced_queries"] >= 0
+    assert c["pierced_queries"] == 0 or c["max_penetration"] >= 0.0055 - 1e-9
 
 
 def test_far_miss_is_missed_and_net_flies_free():
