@@ -447,19 +447,58 @@ DrawReplay LoadDrawReplay(const std::string& dir, long index) {
     throw ConfigError("validation.table", e.value(), e.expected());
   }
   {
-    std::ifstream in((fs::path(dir) / "summary.json").string());
-    nlohmann::json sum;
-    if (in) sum = nlohmann::json::parse(in, nullptr, false);
-    const std::string want = sum.is_object() ? sum.value("table_hash", "") : "";
+    // summary.json's table_hash checks the table (a folder without summary.json is not checked);
+    // a summary.json that is there must be the validation's: an object whose table_hash is a string.
+    const std::string sum_path = (fs::path(dir) / "summary.json").string();
+    std::ifstream in(sum_path);
+    std::string want;
+    if (in) {
+      const nlohmann::json sum = nlohmann::json::parse(in, nullptr, false);
+      if (!sum.is_object())
+        throw ConfigError(sum_path, sum.is_discarded() ? "not JSON" : sum.dump().substr(0, 40),
+                          "the summary.json of `netcatch envelope validate --out` (a JSON object)");
+      if (sum.contains("table_hash")) {
+        if (!sum["table_hash"].is_string())
+          throw ConfigError(sum_path + ": table_hash", sum["table_hash"].dump().substr(0, 40),
+                            "the hash of the table the draws were scored with, a string");
+        want = sum["table_hash"].get<std::string>();
+      }
+    }
     if (!want.empty() && want != rp.table.hash())
       throw ConfigError("validation.table", vp.table + " (hash " + rp.table.hash() + ")",
                         "the table the draws were scored with, hash " + want + " (summary.json table_hash)");
   }
+  // The row's inputs as validate wrote them: finite numbers, outcome codes, a drawn launch inside
+  // the table's grid (a mutated row is refused naming the column, not flown as garbage).
+  const std::string row = "row " + std::to_string(index) + ": ";
+  auto bad = [&](const char* n, const std::string& expected) {
+    throw ConfigError(draws_path, row + n + " = " + FormatValue(col(n)), expected);
+  };
+  for (const char* n : {"x_S", "y_S", "z_S", "vx_S", "vy_S", "vz_S", "yaw", "shooter_vx", "shooter_vy", "shooter_vz",
+                        "wind_x", "axis_pitch_deg", "first_contact_time"})
+    if (!std::isfinite(col(n))) bad(n, "a finite number");
+  auto outcome_code = [](double v) { return v == 0 || v == 1 || v == 2; };
+  if (!outcome_code(col("truth"))) bad("truth", "an outcome code: 0 missed, 1 grazed, 2 captured");
+  if (!std::isnan(col("twin_truth")) && !outcome_code(col("twin_truth")))
+    bad("twin_truth", "an outcome code (0 missed, 1 grazed, 2 captured) or nan without a twin");
+  if (col("first_contact_time") != -1 && col("first_contact_time") < 0)
+    bad("first_contact_time", "a time >= 0, or -1 without contact");
+  const bool loop_state = !std::isnan(col("source"));
+  if (loop_state)
+    for (const char* n : {"source", "trial", "pursuer", "t_run"})
+      if (!std::isfinite(col(n))) bad(n, "a finite number (a loop state's source folder, trial, pursuer, time)");
   ValidationDraw& d = rp.recorded;
   d.p_S = Vector3d(col("x_S"), col("y_S"), col("z_S"));
   d.v_S = Vector3d(col("vx_S"), col("vy_S"), col("vz_S"));
   d.yaw = col("yaw");
   d.conditions = {col("shooter_vx"), col("shooter_vy"), col("shooter_vz"), col("wind_x"), col("axis_pitch_deg")};
+  if (!loop_state && !rp.table.InGrid(d.conditions))
+    throw ConfigError(draws_path,
+                      row + "launch conditions (" + FormatValue(col("shooter_vx")) + ", " + FormatValue(col("shooter_vy")) +
+                          ", " + FormatValue(col("shooter_vz")) + ", " + FormatValue(col("wind_x")) + ", " +
+                          FormatValue(col("axis_pitch_deg")) + ")",
+                      "shooter_vx, shooter_vy, shooter_vz, wind_x, axis_pitch_deg inside the table's grid "
+                      "(a drawn state is drawn inside it)");
   d.truth = static_cast<CaptureVerdict::Outcome>(static_cast<int>(col("truth")));
   d.first_contact_time = col("first_contact_time");
   d.has_twin = !std::isnan(col("twin_truth"));

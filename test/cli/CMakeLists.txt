@@ -85,11 +85,20 @@ endif()
 # `ctest -L regression`). Cost: ~115 s of CPU (the process start of each case dominates), ~1 min
 # wall on 2 idle cores; 19 min at load 13. A larger run by hand:
 #   python3 test/fuzz/fuzz_cli.py --bin build/apps/netcatch --cases 10000 --seed 1 --jobs 2
+# fuzz.cli names its commands: its 1,000 cases stay those of the 8 config commands (case i's command
+# is the i-th of the list in turn, so adding one to the list redraws every case). `envelope replay`
+# (a validation folder mutated) has its own ctest, fuzz.replay: 200 cases, ~15 s of CPU.
 add_test(NAME fuzz.cli
   COMMAND ${Python_EXECUTABLE} "${PROJECT_SOURCE_DIR}/test/fuzz/fuzz_cli.py" --bin $<TARGET_FILE:netcatch>
           --cases 1000 --seed 1 --jobs 2 --case-timeout 120
+          --commands net,shoot,envelope_build,envelope_validate,run,batch,vision_eval,vision_dataset
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 set_tests_properties(fuzz.cli PROPERTIES LABELS fuzz TIMEOUT 3600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+add_test(NAME fuzz.replay
+  COMMAND ${Python_EXECUTABLE} "${PROJECT_SOURCE_DIR}/test/fuzz/fuzz_cli.py" --bin $<TARGET_FILE:netcatch>
+          --cases 200 --seed 1 --jobs 2 --case-timeout 120 --commands envelope_replay
+  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+set_tests_properties(fuzz.replay PROPERTIES LABELS fuzz TIMEOUT 1800 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 # Issue 14: `netcatch shoot --aim` and the capture maps of `netcatch shoot map`.
 netcatch_cli_tests(test_map_cli.py aim map_bad map_good warnings replay)
 # Issue 14: OUTPUTS.md documents every column / key the commands write (test_outputs_doc.py).

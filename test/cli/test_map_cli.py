@@ -368,3 +368,25 @@ def test_replay_bad_input_exits_2_naming_it(validation, tmp_path):
     p = nc("envelope", "replay", other, "--draw", "0", "--out", out)
     assert p.returncode == 2 and "validation.table" in p.stderr and "0123456789abcdef" in p.stderr, p.stderr
     assert not out.exists()
+    # A table_hash that is not a string (was exit 1, an internal error; found by fuzz_cli.py).
+    s["table_hash"] = 12
+    (other / "summary.json").write_text(json.dumps(s))
+    p = nc("envelope", "replay", other, "--draw", "0", "--out", out)
+    assert p.returncode == 2 and "table_hash" in p.stderr and "a string" in p.stderr, p.stderr
+    assert not out.exists()
+    # A draws.csv row that validate cannot have written is refused naming the column (these were
+    # flown: a NaN target, an outcome code of 1e300, a launch far outside the table's grid).
+    (other / "summary.json").write_bytes((validation / "summary.json").read_bytes())
+    head, _ = read_rows(validation / "draws.csv")
+    lines = (validation / "draws.csv").read_text().splitlines()
+    for col, value, expected in [("truth", "7", "an outcome code"), ("x_S", "nan", "a finite number"),
+                                 ("yaw", "inf", "a finite number"), ("twin_truth", "1e300", "an outcome code"),
+                                 ("first_contact_time", "-2", "-1 without contact"),
+                                 ("shooter_vx", "1e300", "inside the table's grid")]:
+        cells = lines[1].split(",")
+        cells[head.index(col)] = value
+        (other / "draws.csv").write_text("\n".join([lines[0], ",".join(cells), *lines[2:]]) + "\n")
+        p = nc("envelope", "replay", other, "--draw", "0", "--out", out)
+        assert p.returncode == 2 and "draws.csv: row 0" in p.stderr and expected in p.stderr, (col, p.stderr)
+        assert col in p.stderr or col == "shooter_vx", (col, p.stderr)
+        assert not out.exists()

@@ -4,7 +4,10 @@
 Every subcommand that reads a config (net, shoot, envelope build, envelope validate, run, batch,
 vision eval, vision dataset) is run on mutated inputs: wrong types, quoted numbers, out-of-range
 and non-finite values, huge sizes, unknown keys, malformed YAML, missing / unreadable / directory
-config files, missing includes, bad command-line options. Each case must end with
+config files, missing includes, bad command-line options. `envelope replay` reads a validation
+folder instead: each case copies a baseline folder (2 draws) and mutates its config.resolved.yaml
+(as above), a cell, column or the bytes of draws.csv, summary.json (table_hash), the folder itself,
+or --draw. Each case must end with
 
     exit 0 or 3   (complete / non-complete status: outputs written), or
     exit 2        (bad input): the message on stderr names a config key or the option / file at
@@ -18,8 +21,10 @@ one-node table, two validation draws, ...) so a valid mutation also finishes fas
 
 prints a table of outcomes by command and exit code and the failures (each with the command line
 that reruns just that case: --seed S --only INDEX, its argv and its config), writes --report FILE
-(JSON) when asked, and exits 1 if any case failed. The same seed gives the same cases: case i does
-not depend on --cases. ctest runs 1,000 cases (fuzz.cli, label fuzz; test/cli/CMakeLists.txt).
+(JSON) when asked, and exits 1 if any case failed. The same seed and --commands give the same cases:
+case i does not depend on --cases (case i is a case of the i-th command of the list in turn, so a
+longer list redraws them all). ctest runs 1,000 cases of the 8 config commands (fuzz.cli) and 200 of
+`envelope replay` (fuzz.replay), label fuzz (test/cli/CMakeLists.txt); the default list has all 9.
 """
 
 import argparse
@@ -57,6 +62,10 @@ COMMANDS = {
                 base=["duration=0.5"], extra=["--quiet", "--no-plots"]),
     "batch": dict(argv=["batch"], config="scenarios/pursuit_default.yaml", out="dir",
                   base=["duration=0.5"], extra=["--quiet", "--trials", "2", "--jobs", "2"]),
+    # The folder `envelope replay` reads: envelope_validate's baseline run once (replay_base);
+    # `config` names the file whose keys are mutated.
+    "envelope_replay": dict(argv=["envelope", "replay"], config="config.resolved.yaml", out="dir", folder=True,
+                            base=[], extra=["--quiet", "--no-plots"]),
     "vision_eval": dict(argv=["vision", "eval"], config="scenarios/vision_wide.yaml", out="dir",
                         base=["scenes.sequences=1", "scenes.frames=2", "eval.example_frames=0"], extra=["--quiet"]),
     "vision_dataset": dict(argv=["vision", "dataset"], config="scenarios/vision_wide.yaml", out="dir",
@@ -87,8 +96,24 @@ def flatten(node, prefix=""):
     return out
 
 
+def replay_base(bin_, work):
+    """The validation folder `envelope replay` cases start from (envelope_validate's baseline)."""
+    spec = COMMANDS["envelope_validate"]
+    out = work / "replay_base"
+    cmd = [bin_, *spec["argv"], str(DATA / spec["config"])]
+    for s in spec["base"]:
+        cmd += ["--set", s]
+    cmd += [*spec["extra"], "--out", str(out)]
+    r = subprocess.run(cmd, capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=600)
+    if r.returncode != 0:
+        raise SystemExit(f"fuzz_cli: the replay baseline failed (exit {r.returncode}):\n{' '.join(cmd)}\n{r.stderr}")
+    return out
+
+
 def resolved_keys(bin_, name, spec, work):
     """The command's every key (from one baseline run's resolved config)."""
+    if spec.get("folder"):
+        return flatten(yaml.safe_load((replay_base(bin_, work) / spec["config"]).read_text()))
     out = work / f"baseline_{name}" / ("t.json" if spec["out"] == "file" else "o")
     out.parent.mkdir(parents=True, exist_ok=True)
     cmd = [bin_, *spec["argv"], str(DATA / spec["config"])]
@@ -174,6 +199,136 @@ def mutate(rng, keys, spec):
     return kind, "args", rng.choice(opts)
 
 
+# envelope replay: what a case does to the folder besides its config (mutate_replay).
+DRAWS_CELLS = ["abc", "", "nan", "inf", "-inf", "1e400", "-1", "3", "2.5", "1e300", "-1e300", "0x10", "1,2", "\"1\""]
+DRAW_ARGS = ["-1", "2", "1000000000", "9223372036854775808", "x", "", "0.5", "1e3", "--quiet"]
+DRAW_COLUMNS = ["draw", "x_S", "y_S", "z_S", "vx_S", "vy_S", "vz_S", "yaw", "shooter_vx", "shooter_vy", "shooter_vz",
+                "wind_x", "axis_pitch_deg", "truth", "first_contact_time", "twin_truth", "cross_time", "cross_radius",
+                "source", "trial", "pursuer", "t_run", "path_end"]
+
+
+def mutate_replay(rng, keys, spec):
+    """One `envelope replay` case: (kind, how, payload); how: set (config.resolved.yaml keys) | file
+    (config.resolved.yaml replaced) | draws | summary | folder | draw_arg."""
+    where = rng.choices(["config", "draws", "summary", "folder", "draw_arg"], weights=[40, 35, 10, 5, 10])[0]
+    if where == "config":
+        kind, how, payload = mutate(rng, keys, spec)
+        if how == "yaml":
+            how = "set"  # one way in: the key's value in config.resolved.yaml
+        if how == "path":
+            return kind, "folder", "config_missing" if payload != "DIR" else "config_is_dir"
+        if how == "args":
+            return "bad_option", "draw_arg", rng.choice(DRAW_ARGS)
+        return kind, how, payload
+    if where == "draws":
+        kind = rng.choice(["cell", "cell", "cell", "drop_column", "truncate", "empty", "missing", "header_only",
+                           "extra_field", "swap_rows", "binary"])
+        if kind == "cell":
+            return kind, "draws", (rng.randrange(2), rng.choice(DRAW_COLUMNS), rng.choice(DRAWS_CELLS))
+        if kind == "drop_column":
+            return kind, "draws", rng.choice(DRAW_COLUMNS)
+        if kind == "truncate":
+            return kind, "draws", rng.random()
+        if kind == "binary":
+            return kind, "draws", bytes(rng.randrange(256) for _ in range(64)).decode("latin-1")
+        return kind, "draws", None
+    if where == "summary":
+        return rng.choice([("summary_malformed", "summary", "{\"table_hash\": "),
+                           ("summary_hash", "summary", {"table_hash": "0123456789abcdef"}),
+                           ("summary_hash_type", "summary", {"table_hash": 12}),
+                           ("summary_list", "summary", []),
+                           ("summary_missing", "summary", None)])
+    if where == "folder":
+        kind = rng.choice(["folder_missing", "folder_is_file", "folder_empty"])
+        return kind, "folder", kind
+    return "draw_arg", "draw_arg", rng.choice(DRAW_ARGS)
+
+
+def replay_folder(base, d, kind, how, payload):
+    """The case's folder: a copy of the baseline with the mutation applied. Returns (folder, what
+    an exit-2 message may name, the --draw argument)."""
+    folder = d / "val"
+    shutil.copytree(base, folder)
+    cfg, draws, summary = folder / "config.resolved.yaml", folder / "draws.csv", folder / "summary.json"
+    draw = "1"
+    if how == "set":
+        # Each mutated key's value in the resolved config: the raw YAML text of the value.
+        tree = yaml.safe_load(cfg.read_text())
+        raw = {}
+        for n, (key, value) in enumerate(payload):
+            node = tree
+            parts = key.split(".")
+            for p in parts[:-1]:
+                if not isinstance(node.get(p), dict):
+                    node[p] = {}
+                node = node[p]
+            node[parts[-1]] = f"FUZZVALUE{n}"
+            raw[f"FUZZVALUE{n}"] = value
+        text = yaml.safe_dump(tree, sort_keys=False)
+        for mark, value in raw.items():
+            text = text.replace(mark, value)
+        cfg.write_text(text)
+        names = [k for k, _ in payload]
+        if kind == "deep_unknown":
+            names += [k[: -len(".sub")] for k, _ in payload]
+        return folder, names, draw
+    if how == "file":
+        cfg.write_text(payload, encoding="latin-1")
+        return folder, ["config.resolved.yaml", "includes"], draw
+    if how == "draws":
+        lines = draws.read_text().splitlines()
+        head = lines[0].split(",")
+        names = ["draws.csv", "--draw"]
+        if kind == "cell":
+            row, col, value = payload
+            cells = lines[1 + row].split(",")
+            cells[head.index(col)] = value
+            lines[1 + row] = ",".join(cells)
+            draw, names = str(row), names + [col]
+        elif kind == "drop_column":
+            k = head.index(payload)
+            lines = [",".join(c for j, c in enumerate(line.split(",")) if j != k) for line in lines]
+            names.append(payload)
+        elif kind == "header_only":
+            lines = lines[:1]
+        elif kind == "extra_field":
+            lines[2] += ",7"
+        elif kind == "swap_rows":
+            lines[1], lines[2] = lines[2], lines[1]
+        if kind == "truncate":
+            raw = draws.read_bytes()
+            draws.write_bytes(raw[: int(payload * len(raw))])
+        elif kind == "binary":
+            draws.write_text(payload, encoding="latin-1")
+        elif kind == "empty":
+            draws.write_text("")
+        elif kind == "missing":
+            draws.unlink()
+        else:
+            draws.write_text("\n".join(lines) + "\n")
+        return folder, names, draw
+    if how == "summary":
+        if payload is None:
+            summary.unlink()
+        else:
+            summary.write_text(payload if isinstance(payload, str) else json.dumps(payload))
+        return folder, ["summary.json", "table_hash", "validation.table"], draw
+    if how == "draw_arg":
+        return folder, ["--draw"], payload
+    # how == "folder": payload says what
+    if payload in ("folder_missing", "folder_is_file", "folder_empty"):
+        shutil.rmtree(folder)
+    if payload == "folder_is_file":
+        folder.write_text("not a folder\n")
+    elif payload == "folder_empty":
+        folder.mkdir()
+    elif payload in ("config_missing", "config_is_dir"):
+        cfg.unlink()
+        if payload == "config_is_dir":
+            cfg.mkdir()
+    return folder, ["FOLDER", "config.resolved.yaml", "val"], draw
+
+
 def run_case(bin_, name, spec, case, work, idx, timeout):
     kind, how, payload = case
     d = work / f"c{idx}"
@@ -211,16 +366,26 @@ def run_case(bin_, name, spec, case, work, idx, timeout):
         else:
             config = payload
             keys_named = [Path(payload).name]
-    cmd = [bin_, *spec["argv"], config]
-    # The baseline goes first so the mutation (a --set of the same key, or the file) wins.
-    base_sets = sum((["--set", s] for s in spec["base"] if s.split("=")[0] not in keys_named), [])
-    cmd += base_sets + args
-    extra = list(spec["extra"])
-    if how == "args":
-        extra = list(payload) + extra
-        keys_named = [a.split("=")[0].lstrip(".") for a in payload if not a.startswith("--")] + \
-                     [a for a in payload if a.startswith("--")]
-    cmd += extra + ["--out", str(out)]
+    if spec.get("folder"):
+        # envelope replay: the mutation is in the folder (or --draw), not in a config argument.
+        folder, keys_named, draw = replay_folder(work / "replay_base", d, kind, how, payload)
+        cmd = [bin_, *spec["argv"], str(folder), "--draw", draw, *spec["extra"], "--out", str(out)]
+        config = str(folder / "config.resolved.yaml")
+        if how == "set":
+            how = "yaml"  # a key's value in a YAML file: the verdict below wants that key named
+        elif how != "file":
+            how = "folder"
+    else:
+        cmd = [bin_, *spec["argv"], config]
+        # The baseline goes first so the mutation (a --set of the same key, or the file) wins.
+        base_sets = sum((["--set", s] for s in spec["base"] if s.split("=")[0] not in keys_named), [])
+        cmd += base_sets + args
+        extra = list(spec["extra"])
+        if how == "args":
+            extra = list(payload) + extra
+            keys_named = [a.split("=")[0].lstrip(".") for a in payload if not a.startswith("--")] + \
+                         [a for a in payload if a.startswith("--")]
+        cmd += extra + ["--out", str(out)]
     t0 = time.monotonic()
     try:
         r = subprocess.run(cmd, capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=timeout,
@@ -307,7 +472,7 @@ def main():
         cases = []
         for i in range(max([a.cases - 1, *only]) + 1):
             n = names[i % len(names)]
-            c = mutate(rng, keys[n], COMMANDS[n])
+            c = (mutate_replay if COMMANDS[n].get("folder") else mutate)(rng, keys[n], COMMANDS[n])
             if (not only and i < a.cases) or i in only:
                 cases.append((i, n, c))
         done = [0]
