@@ -23,8 +23,9 @@ prints a table of outcomes by command and exit code and the failures (each with 
 that reruns just that case: --seed S --only INDEX, its argv and its config), writes --report FILE
 (JSON) when asked, and exits 1 if any case failed. The same seed and --commands give the same cases:
 case i does not depend on --cases (case i is a case of the i-th command of the list in turn, so a
-longer list redraws them all). ctest runs 1,000 cases of the 8 config commands (fuzz.cli) and 200 of
-`envelope replay` (fuzz.replay), label fuzz (test/cli/CMakeLists.txt); the default list has all 9.
+longer list redraws them all). ctest runs 1,000 cases of the 8 config commands (fuzz.cli, label
+fuzz; the first 200 of them in the sanitizer tree, label sanitize too) and 200 of `envelope replay`
+(fuzz.replay, label fuzz) (test/cli/CMakeLists.txt); the default list has all 9.
 """
 
 import argparse
