@@ -99,6 +99,9 @@ endif()
 #   python3 test/fuzz/fuzz_cli.py --bin build/apps/netcatch --cases 10000 --seed 1 --jobs 2
 # In the sanitizer tree (NETCATCH_SANITIZE) it runs 200 cases (the first 200 of the same seed) and also
 # carries the label `sanitize`: a case costs ~0.4 s of CPU there against ~0.11 s (issue 13 D5).
+# fuzz.cli names its commands: its cases stay those of the 8 config commands (case i's command is the
+# i-th of the list in turn, so adding one to the list redraws every case). `envelope replay` (a
+# validation folder mutated) has its own ctest, fuzz.replay: 200 cases, ~15 s of CPU (label fuzz only).
 if(NETCATCH_SANITIZE)
   set(_fuzz_cases 200)
   set(_fuzz_labels "fuzz;sanitize")
@@ -109,8 +112,15 @@ endif()
 add_test(NAME fuzz.cli
   COMMAND ${Python_EXECUTABLE} "${PROJECT_SOURCE_DIR}/test/fuzz/fuzz_cli.py" --bin $<TARGET_FILE:netcatch>
           --cases ${_fuzz_cases} --seed 1 --jobs 2 --case-timeout 120
+          --commands net,shoot,envelope_build,envelope_validate,run,batch,vision_eval,vision_dataset
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 set_tests_properties(fuzz.cli PROPERTIES LABELS "${_fuzz_labels}" TIMEOUT 3600
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;${NETCATCH_LSAN_OPTIONS}")
+add_test(NAME fuzz.replay
+  COMMAND ${Python_EXECUTABLE} "${PROJECT_SOURCE_DIR}/test/fuzz/fuzz_cli.py" --bin $<TARGET_FILE:netcatch>
+          --cases 200 --seed 1 --jobs 2 --case-timeout 120 --commands envelope_replay
+  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+set_tests_properties(fuzz.replay PROPERTIES LABELS fuzz TIMEOUT 1800
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;${NETCATCH_LSAN_OPTIONS}")
 # Issue 14: `netcatch shoot --aim` and the capture maps of `netcatch shoot map`.
 netcatch_cli_tests(test_map_cli.py aim map_bad map_good warnings replay)
