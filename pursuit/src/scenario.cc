@@ -29,7 +29,9 @@ void PursuitScenario::Validate() const {
   target.vehicle.Check("target.vehicle");
   if (pursuers.vehicle.max_thrust <= pursuers.vehicle.mass * gravity)
     throw ConfigError("pursuers.vehicle.max_thrust", FormatValue(pursuers.vehicle.max_thrust),
-                      "must exceed the weight m g = " + FormatValue(pursuers.vehicle.mass * gravity) + " N");
+                      "must exceed the weight pursuers.vehicle.mass x gravity = " + FormatValue(pursuers.vehicle.mass) +
+                          " kg x " + FormatValue(gravity) + " m/s^2 = " + FormatValue(pursuers.vehicle.mass * gravity) +
+                          " N");
   mpc.Check("mpc");
   formation.Check("formation");
   gimbal.Check("gimbal");
