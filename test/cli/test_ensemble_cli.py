@@ -41,7 +41,8 @@ trajectory: rtol 1e-6 against 1e-8 differs by 3.6e-4 / 2.4e-3 / 3.8e-3 m (max ov
 amplifies. A single CVODE golden would need the chaos-floor tolerance (~5 mm at 0.25 s), above what a
 1 % change of the physics moves a single shot; a CVODE ensemble like this one would cost 128 x 5 s =
 640 s CPU, and the 12 twins that fit in 60 s would have 3.3x the standard errors (young_modulus +1 %
-at ~3.6 SE: not caught). The BDF-KLU shot to 0.25 s is slower still (issue 13's notes).
+at ~3.6 SE: not caught). BDF-KLU is slower still: at rtol 1e-6 it reached 0.22 s in 306 s CPU, when
+its 900 s wall limit (solver.timeout) stopped it (load 9).
 
 Regenerating (after a deliberate change of the dynamics; review the diff):
     NETCATCH_REGEN_GOLDEN=1 ctest --test-dir build -R cli.ensemble --output-on-failure
