@@ -173,8 +173,9 @@ endif()
 # sanitizer tree of `bootstrap.sh test` builds only this when its labels need no CLI.
 get_property(_netcatch_gtest_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
 add_custom_target(netcatch_gtests DEPENDS ${_netcatch_gtest_targets})
-# `netcatch_unit_gtests`: only the executables with label-unit tests (what the sanitizer tree runs by
-# default), not the validation-only ones (integrators, shoot / envelope / calibrate validation).
+# `netcatch_unit_gtests`: only the executables with label-unit tests (the sanitizer tree builds them
+# with netcatch_sanitize_gtests and the CLI for its default labels unit|sanitize), not the
+# validation-only ones (integrators, shoot / envelope / calibrate validation).
 add_custom_target(netcatch_unit_gtests DEPENDS ${_netcatch_unit_gtest_targets})
 # `netcatch_sanitize_gtests`: the validation executables with label-sanitize tests (SANITIZE above).
 add_custom_target(netcatch_sanitize_gtests DEPENDS ${_netcatch_sanitize_gtest_targets})
