@@ -105,8 +105,8 @@ int RunShootCommand(const ShootCommandArgs& a) {
                   "a thread or node of the net reached the target's surface in %ld contact queries (deepest "
                   "penetration %.2f mm; a thread's contact radius, net.thread_radius + contact.thickness, is %.2f mm): "
                   "there the penalty pushes no harder and the net can pass through the target, so the verdict may be "
-                  "a contact artefact; compare with a larger contact.frequency (now %g rad/s; none of the centred "
-                  "shots of README \"What it does to captures\" pierces at 20000) (contact.h \"Limits\")",
+                  "a contact artefact; compare with a larger contact.frequency (now %g rad/s; at the default 20000 "
+                  "none of the centred shots of README \"What it does to captures\" pierces) (contact.h \"Limits\")",
                   r.pierced_queries, 1e3 * r.max_penetration, 1e3 * (cfg.net.thread_radius + cfg.contact.thickness),
                   cfg.contact.frequency);
     PrintWarnings("shoot", {w});

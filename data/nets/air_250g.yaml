@@ -2,7 +2,7 @@
 # 250 g corner weights and braided nylon's thread damping. A named set, not the default: see README
 # "Thread material and the physical default net" (what it does to the mouth, to captures, and why
 # it waits on the contact stiffness). Launch it with data/scenarios/net_air_250g.yaml (spread 20 deg)
-# and shoot it with data/scenarios/shoot_air_250g.yaml (contact.frequency 20000).
+# and shoot it with data/scenarios/shoot_air_250g.yaml (at the default contact.frequency 20000).
 includes: [default.yaml]
 net:
   # Air: quadratic drag on each thread segment's velocity normal to it, sphere drag on the weights.

@@ -14,7 +14,8 @@ target:
   yaw: 0.0                        # rad
   mass: 0.9                       # kg
 contact:
-  frequency: 5000                 # rad/s, contact natural frequency (mass-proportional penalty)
+  frequency: 20000                # rad/s, contact natural frequency (mass-proportional penalty;
+                                  # at 5000 the weights' pull pushes threads through the target)
   damping_ratio: 0.5              # -
   friction_coefficient: 0.3       # -
   thickness: 0.005                # m, contact skin

@@ -12,7 +12,7 @@ Run by ctest (test/cli/CMakeLists.txt) as cli.opening: the functions test_openin
                     nominal at 0.21 s, 4.2 m) and is closing again by 6 m
     air_250g        the physical candidate of D2 (data/scenarios/net_air_250g.yaml) keeps >= 60 % of the
                     mouth over 4-8 m along the axis (the issue's goal; measured 0.618), and its shot at
-                    a hovering Mavic 8 m out (shoot_air_250g.yaml, contact.frequency 20000) is captured
+                    a hovering Mavic 8 m out (shoot_air_250g.yaml, the default contact) is captured
                     with no thread reaching the target's surface
 
 By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_opening_cli.py -q

@@ -7,8 +7,8 @@ Run by ctest (test/cli/CMakeLists.txt), one ctest per group of functions test_<g
                      stats.json; the resolved config reproduces the run; the shot ends at its
                      verdict unless --full-window, which gives the same verdict; shot.png drawn
                      (not with --no-plots); the pierce warning (a thread reaching the target's
-                     surface, contact.h "Limits") is printed exactly when stats.json counts a pierce,
-                     and a stiff contact (contact.frequency 20000) does not pierce
+                     surface, contact.h "Limits") is printed exactly when stats.json counts a pierce:
+                     never at the default contact (20000 rad/s), always at contact.frequency 5000
 
 By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_shoot_cli.py -q
 """
@@ -162,22 +162,23 @@ def test_shoot_good_centred_hit_captured(tmp_path):
 
 
 def test_shoot_good_pierce_warning(default_runs, tmp_path):
-    # The default contact (5000 rad/s) lets the centred capture's threads reach the Mavic's surface
-    # (issue 9: README "What it does to captures"): the warning says so, in both runs, exactly when
-    # stats.json counts a pierce; at 20000 rad/s the deepest penetration stays inside the skin.
+    # At the default contact (20000 rad/s) the default capture's deepest penetration stays inside the
+    # skin: no pierce, no warning, captured. At 5000 rad/s (the default until 2026-12-24) the weights'
+    # pull pushes its threads to the Mavic's surface (issue 9: README "What it does to captures") and
+    # the warning says so. In every run the warning is printed exactly when stats.json counts a pierce.
     ra, rb, a, _ = default_runs
-    c = json.loads((a / "stats.json").read_text())["contact"]
-    for r in (ra, rb):
-        assert ("reached the target's surface" in r.stderr) == (c["pierced_queries"] > 0), (c, r.stderr)
     skin = 0.0005 + 0.005  # net.thread_radius + contact.thickness of shoot_default.yaml, m
-    assert c["pierced_queries"] == 0 or c["max_penetration"] >= skin - 1e-9, c  # a pierce is d >= R
-    stiff = tmp_path / "stiff"
-    r = shoot("--set", "contact.frequency=20000", "--out", stiff, "--quiet", "--no-plots")
-    assert r.returncode == 0, r.stderr
-    c = json.loads((stiff / "stats.json").read_text())["contact"]
+    c = json.loads((a / "stats.json").read_text())["contact"]
     assert c["pierced_queries"] == 0 and 0 < c["max_penetration"] < skin, c
-    assert "reached the target's surface" not in r.stderr
-    assert json.loads((stiff / "verdict.json").read_text())["outcome"] == "captured"
+    for r in (ra, rb):
+        assert "reached the target's surface" not in r.stderr, r.stderr
+    assert json.loads((a / "verdict.json").read_text())["outcome"] == "captured"
+    soft = tmp_path / "soft"
+    r = shoot("--set", "contact.frequency=5000", "--out", soft, "--quiet", "--no-plots")
+    assert r.returncode == 0, r.stderr
+    c = json.loads((soft / "stats.json").read_text())["contact"]
+    assert c["pierced_queries"] > 0 and c["max_penetration"] >= skin - 1e-9, c  # a pierce is d >= R
+    assert "reached the target's surface" in r.stderr, r.stderr
 
 
 def test_shoot_good_full_window_same_verdict(default_runs, tmp_path):

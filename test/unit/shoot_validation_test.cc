@@ -3,8 +3,8 @@
 // 2.5 us step through the whole flight so that both reach the impact with the same net state). Slow (CVODE takes small steps through the stiff penalty
 // contact: seconds), hence the `validation` label.
 // The contact's stiffness against the pierce (issue 9, README "What it does to captures"): centred
-// captures of both nets at contact.frequency 5000 (the shipped value) have threads reaching the
-// target's surface, at 20000 none does.
+// captures of both nets at contact.frequency 5000 (the default until 2026-12-24) have threads
+// reaching the target's surface; at the default (20000) none does.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -44,7 +44,8 @@ TEST(ShootValidation, AdamsAgreesWithRk4ThroughContact) {
 }
 
 // A kinematic hovering Mavic on the net centre's path at `range` (m along the gun axis; the path of
-// the scenario's own free flight, as `netcatch shoot --aim`), contact.frequency w, ended at the verdict.
+// the scenario's own free flight, as `netcatch shoot --aim`), contact.frequency w (w <= 0: the
+// scenario's own, i.e. the default), ended at the verdict.
 ShotResult CentredShot(const std::string& scenario, double range, double w, const TriangleMesh& mesh) {
   ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/" + scenario, {});
   NetShotConfig flight = cfg;
@@ -53,7 +54,7 @@ ShotResult CentredShot(const std::string& scenario, double range, double w, cons
   EXPECT_TRUE(c.reached) << scenario << " " << range;
   cfg.target.position = {c.p_W.x(), c.p_W.y(), c.p_W.z()};
   cfg.target.motion = "kinematic";
-  cfg.contact.frequency = w;
+  if (w > 0) cfg.contact.frequency = w;
   cfg.capture.stop_at_verdict = true;
   return SimulateShot(cfg, mesh);
 }
@@ -61,10 +62,15 @@ ShotResult CentredShot(const std::string& scenario, double range, double w, cons
 // The penalty is mass-proportional (k = m_eff w^2, m_eff about a 0.2 g knot's), so at 5000 rad/s a
 // thread pulled by the corner weights over the target reaches its surface (d = R = 5.5 mm), where
 // the force stops growing and the net can pass through (contact.h "Limits"; the 250 g air net's
-// pocket does so at 5 m: grazed). At 20000 the same centred shots stay inside the skin and capture.
-// Measured (release, load ~10): 5000 pierces in every case; at 20000 the deepest is 1-4 mm.
+// pocket does so at 5 m: grazed). At the default 20000 the same centred shots stay inside the skin
+// and capture. Measured (release, load ~10): 5000 pierces in every case; at 20000 the deepest is
+// 2.0-2.5 mm. The scenarios' contact is the default (one value: ContactParams), checked first.
 TEST(ShootValidation, StiffContactDoesNotPierceCentredCaptures) {
   const TriangleMesh mesh = LoadTargetMesh("meshes/target_mavic.obj");
+  for (const char* s : {"shoot_default.yaml", "shoot_air_250g.yaml"})
+    EXPECT_EQ(LoadConfig<ShootConfig>(DataDir() + "/scenarios/" + s, {}).contact.frequency, ContactParams{}.frequency)
+        << s;
+  ASSERT_GE(ContactParams{}.frequency, 20000.0) << "the default contact pierces below 20000 (README)";
   struct Case {
     const char* scenario;
     double range;
@@ -74,15 +80,15 @@ TEST(ShootValidation, StiffContactDoesNotPierceCentredCaptures) {
     const std::string what = std::string(k.scenario) + " at " + std::to_string(k.range) + " m";
     const ShotResult soft = CentredShot(k.scenario, k.range, 5000, mesh);
     ASSERT_TRUE(soft.net.status.ok()) << what << ": " << soft.net.status.message;
-    EXPECT_GT(soft.pierced_queries, 0) << what << ": expected the shipped contact to pierce";
-    const ShotResult stiff = CentredShot(k.scenario, k.range, 20000, mesh);
+    EXPECT_GT(soft.pierced_queries, 0) << what << ": expected the contact at 5000 rad/s to pierce";
+    const ShotResult stiff = CentredShot(k.scenario, k.range, 0, mesh);  // the default contact
     ASSERT_TRUE(stiff.net.status.ok()) << what << ": " << stiff.net.status.message;
     EXPECT_EQ(stiff.pierced_queries, 0) << what << ": deepest " << stiff.max_penetration << " m";
     EXPECT_EQ(stiff.verdict.outcome, CaptureVerdict::Outcome::kCaptured) << what;
     EXPECT_TRUE(stiff.verdict.contact_held) << what;
-    std::printf("[ pierce ] %s: 5000 rad/s %ld pierced queries (deepest %.2f mm, %s); 20000 rad/s deepest %.2f mm\n",
+    std::printf("[ pierce ] %s: 5000 rad/s %ld pierced queries (deepest %.2f mm, %s); default %g rad/s deepest %.2f mm\n",
                 what.c_str(), soft.pierced_queries, 1e3 * soft.max_penetration, OutcomeName(soft.verdict.outcome),
-                1e3 * stiff.max_penetration);
+                ContactParams{}.frequency, 1e3 * stiff.max_penetration);
   }
 }
 

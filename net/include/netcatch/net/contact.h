@@ -21,7 +21,7 @@
 // The penalty is mass-proportional: w (`frequency`) and zeta (`damping_ratio`) are the contact's
 // own natural frequency and damping ratio, the same for a 0.2 g knot and a 50 g corner mass, so
 // the largest penetration of a primitive arriving at normal speed u is about u / w whatever its
-// mass (u = 26 m/s, w = 5000 rad/s: 5 mm before damping) and an explicit step h is stable for
+// mass (u = 26 m/s, w = 20000 rad/s: 1.3 mm before damping) and an explicit step h is stable for
 // h w sqrt(5) < 2 (a node pushed by its sphere and up to 4 threads). m_eff is the mass the
 // contact point carries: the node's mass for a sphere; 1 / ((1-t)^2/m_i + t^2/m_j) for a thread
 // whose contact point divides it at t (the force is split (1-t, t), see below).
@@ -69,9 +69,11 @@
 // penetrations below R (d <= 2R by construction). A contact whose axis has reached the surface
 // (d >= R: a thread's segment cuts a face, a node's centre is on or inside it) is counted in
 // ContactResult::pierced: from there on the net can pass through the target. Measured (issue 9,
-// README "What it does to captures"): at frequency 5000 the default net's centred captures reach
-// d = R, and the 250 g air-drag net's pocket slips through a hovering Mavic within 0.11 s; at
-// 20000 neither pierces. A thread
+// README "What it does to captures"): at frequency 5000 (the default until 2026-12-24) the default
+// net's centred captures reach d = R, and the 250 g air-drag net's pocket slips through a hovering
+// Mavic within 0.11 s; at 20000 neither pierces, and verdicts stop changing with w (to the rim's
+// step chaos) from 10000 for the drag-free net and 20000 for the air net: hence the default 20000.
+// A thread
 // touching the mesh in several places gets one contact (at its nearest triangle). When node
 // spheres are on, a knot touching the mesh is pushed by its sphere and by its threads.
 //
@@ -94,7 +96,8 @@ namespace netcatch {
 
 /// Penalty contact between the net and a rigid target (schema struct, `contact.` keys).
 struct ContactParams {
-  double frequency = 5000.0;          // rad/s, contact natural frequency w (k = m_eff w^2)
+  double frequency = 20000.0;         // rad/s, contact natural frequency w (k = m_eff w^2): the
+                                      // weights' pull cannot push a thread through (Limits)
   double damping_ratio = 0.5;         // -, zeta on the approaching normal velocity only
   double friction_coefficient = 0.3;  // mu, Coulomb
   double friction_velocity = 0.01;    // m/s, v_s regularising Coulomb friction near zero slip

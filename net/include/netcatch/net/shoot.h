@@ -170,7 +170,8 @@ struct ShotResult {
   long pierced_queries = 0;    // contact queries (same count as max_penetration's) in which some
                                // primitive's axis reached the target's surface (ContactResult::pierced):
                                // > 0 means the net may have passed through the target, and the verdict
-                               // can be a contact artefact (raise contact.frequency; contact.h "Limits")
+                               // can be a contact artefact (raise contact.frequency; contact.h "Limits": at
+                               // the default 20000 no centred shot of issue 9's pierces)
 };
 
 /// How far the nodes of a net in free flight can get from its centre of mass, from a given state
