@@ -153,8 +153,14 @@ TEST(Shoot, CentredHitIsCaptured) {
 }
 
 TEST(Shoot, EdgeOrCornerThreadHitIsNotCaptured) {
-  // (0.65, -0.2): the net's right edge; (0.85, 0.05): corner thread / corner mass 2 only.
-  for (const auto& [y, z] : {std::pair{0.65, -0.2}, std::pair{0.85, 0.05}}) {
+  // (0.65, -0.1): the net's right edge; (0.85, 0.05): corner thread / corner mass 2 only.
+  // (Until contact.frequency became 20000 the edge case was (0.65, -0.2). Measured there at 20000,
+  // fcl, at the verdict: the free Mavic is wrapped (enclosure depth 0.064 m, held, no pierce:
+  // captured), the kinematic and 90 kg targets are pierced (5.50 mm = R, 9,080 / 12,044 queries;
+  // grazed / captured); at 40000 neither pierces (grazed / captured). At 5000 all three pierced. So
+  // it is a rim point, not an edge graze. At (0.65, -0.1) all three graze at 20000, enclosure depth
+  // -0.31 m, deepest 0.72 mm; sdf and multirate the same.)
+  for (const auto& [y, z] : {std::pair{0.65, -0.1}, std::pair{0.85, 0.05}}) {
     for (const Variant& var : kVariants) {
       const ShotResult r = SimulateShot(VerdictShot(y, z, var), Mavic());
       ASSERT_TRUE(r.net.status.ok());
@@ -195,7 +201,7 @@ TEST(Shoot, SdfNarrowPhaseAgreesWithExact) {
   struct Hit {
     double y, z;
   };
-  for (const Hit& hit : {Hit{0.05, -0.75}, Hit{0.65, -0.2}}) {
+  for (const Hit& hit : {Hit{0.05, -0.75}, Hit{0.65, -0.1}}) {  // the centred hit and the edge graze above
     const Variant& var = kVariants[0];
     ShootConfig cfg = Shot(hit.y, hit.z, var.motion, var.mass, var.inertia);
     cfg.duration = 0.6;  // the verdict is at first contact + 0.15 s ~ 0.54 s
@@ -216,13 +222,17 @@ TEST(Shoot, SdfNarrowPhaseAgreesWithExact) {
 }
 
 TEST(Shoot, ClearMissIsMissedAndCostsNothing) {
-  const ShootConfig base = Shot(1.5, -0.8, "kinematic");
+  // The free flight at the shot's own explicit step (the net's, min'ed with the contact's stability
+  // bound 2 / (sqrt 5 (1 + zeta) w) in shoot.cc: 3.0e-5 s at the default 20000 rad/s).
+  ShootConfig base = Shot(1.5, -0.8, "kinematic");
+  base.solver.fixed_step = AutoDouble::Of(SimulateShot(base, Mavic()).net.stats.fixed_step);
   const NetShotResult free_flight = SimulateNet(base);
   for (const Variant& var : kVariants) {
     const ShootConfig cfg = Shot(1.5, -0.8, var.motion, var.mass, var.inertia);
     const ShotResult r = SimulateShot(cfg, Mavic());
     EXPECT_EQ(r.verdict.outcome, CaptureVerdict::Outcome::kMissed);
     EXPECT_LT(r.verdict.first_contact_time, 0.0);
+    EXPECT_EQ(r.net.stats.fixed_step, base.solver.fixed_step.value);
     // The net never felt the target: bit-identical to the free flight.
     ASSERT_EQ(r.net.trajectory.positions.size(), free_flight.trajectory.positions.size());
     EXPECT_EQ(r.net.trajectory.positions, free_flight.trajectory.positions);
@@ -442,7 +452,7 @@ TEST(Shoot, MultirateMatchesRk4ThroughAnImpact) {
 // Issue 11: the multirate stepping gives the verdicts of the whole-net substeps on the centred and
 // edge shots, first contact at the same output step.
 TEST(Shoot, MultirateVerdictsMatchSubsteps) {
-  for (const auto& [y, z] : {std::pair{0.05, -0.75}, std::pair{0.65, -0.2}}) {
+  for (const auto& [y, z] : {std::pair{0.05, -0.75}, std::pair{0.65, -0.1}}) {  // centred; edge (EdgeOrCorner...)
     ShootConfig cfg = Shot(y, z, "kinematic");
     cfg.capture.stop_at_verdict = true;
     cfg.contact.narrow_phase = "sdf";
