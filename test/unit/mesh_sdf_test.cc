@@ -193,7 +193,8 @@ TEST(MeshSdf, ThinPartsAreKept) {
 }
 
 // A free thread (two knots, no tension) or a free knot thrown at a thin part at 26 m/s along
-// `dir`, integrated by symplectic Euler at h w = 0.1 with the contact forces only, for 3 ms.
+// `dir`, integrated by symplectic Euler at h w = 0.1 with the contact forces only, for 3 ms, at
+// contact frequency w (penetration ~ u / w).
 struct Throw {
   double max_depth = 0;       // m, largest penetration seen
   double min_progress = 1e9;  // m, smallest clearance of the mid-plane along -dir (< 0: crossed)
@@ -201,7 +202,7 @@ struct Throw {
 };
 
 Throw ThrowAt(const std::string& narrow_phase, const Vector3d& a0, const Vector3d& b0, const Vector3d& dir,
-              double mid_plane, bool thread) {
+              double mid_plane, bool thread, double w) {
   NetModel net;
   net.num_nodes = 2;
   net.thread_radius = 0.0005;
@@ -215,6 +216,7 @@ Throw ThrowAt(const std::string& narrow_phase, const Vector3d& a0, const Vector3
   p.narrow_phase = narrow_phase;
   p.sdf_cell = kCell;
   p.node_spheres = !thread;
+  p.frequency = w;
   NetTargetContact contact(net, Mavic(), p);
   std::vector<double> r = {a0.x(), a0.y(), a0.z(), b0.x(), b0.y(), b0.z()}, v(6), f(6);
   for (int i = 0; i < 2; ++i)
@@ -260,20 +262,26 @@ TEST(MeshSdf, NoThreadPassesThroughAThinPartAt26MetresPerSecond) {
       {"knot onto a rotor disc from above", {0.142, 0.062, 0.055}, {0.142, 0.062, 0.055}, -Vector3d::UnitZ(),
        {0, 0, 0.042}, false},
   };
-  for (const Case& c : cases) {
-    const Throw sdf = ThrowAt("sdf", c.a, c.b, c.dir, c.plane.dot(c.dir), c.thread);
-    const Throw fcl = ThrowAt("fcl", c.a, c.b, c.dir, c.plane.dot(c.dir), c.thread);
-    std::printf("[ sdf ] %s: max depth %.2f mm (fcl %.2f), closest to the mid-plane %.2f mm (fcl %.2f), rebound %.2f "
-                "m/s (fcl %.2f)\n",
-                c.name, 1e3 * sdf.max_depth, 1e3 * fcl.max_depth, 1e3 * sdf.min_progress, 1e3 * fcl.min_progress,
-                -sdf.v_end.dot(c.dir), -fcl.v_end.dot(c.dir));
-    EXPECT_GT(sdf.min_progress, 0.0) << c.name << ": crossed the mid-plane";
-    EXPECT_GT(fcl.min_progress, 0.0) << c.name << ": crossed the mid-plane (fcl)";
-    EXPECT_GT(fcl.max_depth, 0.002) << c.name << ": the throw must hit hard";
-    EXPECT_LT(sdf.v_end.dot(c.dir), -1.0) << c.name << ": must bounce back";
-    // The same rebound as the exact narrow phase (the impulse of the impact) within 1 %.
-    EXPECT_NEAR(sdf.v_end.dot(c.dir), fcl.v_end.dot(c.dir), 0.01 * std::abs(fcl.v_end.dot(c.dir))) << c.name;
-  }
+  // At 5000 rad/s (the default until 2026-12-24) the throws go deepest (> 2 mm into a 4 mm disc):
+  // the hard case for the grid's thin parts; at the default (20000) ~0.7 mm.
+  for (const double w : {5000.0, ContactParams{}.frequency})
+    for (const Case& c : cases) {
+      const Throw sdf = ThrowAt("sdf", c.a, c.b, c.dir, c.plane.dot(c.dir), c.thread, w);
+      const Throw fcl = ThrowAt("fcl", c.a, c.b, c.dir, c.plane.dot(c.dir), c.thread, w);
+      std::printf("[ sdf ] w %g, %s: max depth %.2f mm (fcl %.2f), closest to the mid-plane %.2f mm (fcl %.2f), "
+                  "rebound %.2f m/s (fcl %.2f)\n",
+                  w, c.name, 1e3 * sdf.max_depth, 1e3 * fcl.max_depth, 1e3 * sdf.min_progress, 1e3 * fcl.min_progress,
+                  -sdf.v_end.dot(c.dir), -fcl.v_end.dot(c.dir));
+      EXPECT_GT(sdf.min_progress, 0.0) << c.name << ": crossed the mid-plane";
+      EXPECT_GT(fcl.min_progress, 0.0) << c.name << ": crossed the mid-plane (fcl)";
+      if (w == 5000.0) {
+        EXPECT_GT(fcl.max_depth, 0.002) << c.name << ": the throw must hit hard";
+      }
+      EXPECT_GT(fcl.max_depth, 0.2 * 26.0 / w) << c.name << ": the throw must reach the skin's depth u / w";
+      EXPECT_LT(sdf.v_end.dot(c.dir), -1.0) << c.name << ": must bounce back";
+      // The same rebound as the exact narrow phase (the impulse of the impact) within 1 %.
+      EXPECT_NEAR(sdf.v_end.dot(c.dir), fcl.v_end.dot(c.dir), 0.01 * std::abs(fcl.v_end.dot(c.dir))) << c.name;
+    }
 }
 
 TEST(MeshSdf, BadInput) {
