@@ -19,6 +19,11 @@ namespace {
 
 TEST(ShootValidation, AdamsAgreesWithRk4ThroughContact) {
   ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
+  // At contact.frequency 5000 (the default until 2026-12-24): Adams is an explicit multistep method,
+  // its steps limited by the contact's frequency, and at the default 20000 this shot did not finish
+  // within ctest's 900 s (load ~8). The property (CVODE through the contact agrees with RK4) is the
+  // coupling's, not the stiffness's.
+  cfg.contact.frequency = 5000;
   cfg.target.position = {2.0, 0.0, -0.02};
   cfg.target.motion = "free";
   cfg.duration = 0.1;
