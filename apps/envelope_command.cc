@@ -117,9 +117,16 @@ int RunEnvelopeValidate(const EnvelopeValidateArgs& a) {
     return 2;
   }
   bar.Done();
+  if (r.truth_pierced > 0)  // as netcatch shoot warns: such a verdict may be a slip through the mesh
+    std::fprintf(stderr,
+                 "netcatch envelope validate: warning: %d of %zu truth shots had a thread's axis reach the target's "
+                 "surface (a net can pass through it; draws.csv pierced_queries): raise contact.frequency (now %g rad/s)\n",
+                 r.truth_pierced, r.draws.size(), cfg.contact.frequency);
   if (!a.quiet) {
     std::printf("  truth (full net + contact): %d captured, %d grazed, %d missed of %zu (%d runs not complete); %.1f s\n",
                 r.truth_captured, r.truth_grazed, r.truth_missed, r.draws.size(), r.failed, r.wall_seconds);
+    std::printf("  truth contact: deepest %.2f mm; %d shots with a thread through the target's surface\n",
+                1e3 * r.truth_max_penetration, r.truth_pierced);
     for (const auto& s : r.variants) PrintScore(s);
     std::printf("  no-skill rules on the same draws (-1: undefined):\n");
     for (const auto& [name, k] : {std::pair<const char*, const BinarySkill*>{"never", &r.no_skill.never},

@@ -85,11 +85,12 @@ struct ValidationPlan {
 py::tuple OutcomeTuple(const ValidationDraw& d) {
   return py::make_tuple(d.status, static_cast<int>(d.truth), d.first_contact_time, d.has_twin, d.twin_status,
                         static_cast<int>(d.twin_truth), d.fire_static, Array(d.tof.data(), d.tof.size()), d.tof_table,
-                        Array(d.rim.data(), d.rim.size()), d.late_cross_time, d.late_gauge);
+                        Array(d.rim.data(), d.rim.size()), d.late_cross_time, d.late_gauge, d.max_penetration,
+                        d.pierced_queries);
 }
 void SetOutcome(const py::handle& h, ValidationDraw& d) {
   const auto t = py::reinterpret_borrow<py::tuple>(h);
-  if (t.size() != 12) throw py::value_error("a draw's outcome is a tuple of 12 (ValidationPlan.shoot's)");
+  if (t.size() != 14) throw py::value_error("a draw's outcome is a tuple of 14 (ValidationPlan.shoot's)");
   d.status = t[0].cast<std::string>();
   d.truth = static_cast<CaptureVerdict::Outcome>(t[1].cast<int>());
   d.first_contact_time = t[2].cast<double>();
@@ -102,6 +103,8 @@ void SetOutcome(const py::handle& h, ValidationDraw& d) {
   d.rim = Vector(t[9]);
   d.late_cross_time = t[10].cast<double>();
   d.late_gauge = t[11].cast<double>();
+  d.max_penetration = t[12].cast<double>();
+  d.pierced_queries = t[13].cast<long>();
 }
 
 void RequireScored(const ValidationPlan& v) {

@@ -110,7 +110,8 @@ nlohmann::json ValidationResult::Summary() const {
                                     [&](const LoopDecisionState& s) { return s.path_end + 1e-6 < distribution.value("window", 0.0); })},
                      {"first_contact_after_log_end", beyond}};
   }
-  j["truth"] = {{"captured", truth_captured}, {"grazed", truth_grazed}, {"missed", truth_missed}, {"failed", failed}};
+  j["truth"] = {{"captured", truth_captured}, {"grazed", truth_grazed},       {"missed", truth_missed},
+                {"failed", failed},          {"pierced", truth_pierced},        {"max_penetration", truth_max_penetration}};
   j["wall_seconds"] = wall_seconds;
   if (!engine.is_null()) j["engine"] = engine;
   nlohmann::json v;
@@ -394,7 +395,7 @@ const std::vector<std::string>& DrawColumns() {
       "draw", "x_S", "y_S", "z_S", "vx_S", "vy_S", "vz_S", "yaw", "shooter_vx", "shooter_vy", "shooter_vz", "wind_x",
       "axis_pitch_deg", "truth", "first_contact_time", "fire_static", "fire_tof_corners", "fire_tof",
       "fire_tof_refit", "calibration", "twin_truth", "cross_time", "cross_radius", "late_cross_time", "late_gauge",
-      "source", "trial", "pursuer", "t_run", "path_end"};
+      "source", "trial", "pursuer", "t_run", "path_end", "max_penetration", "pierced_queries"};
   return c;
 }
 
@@ -416,7 +417,8 @@ void WriteDrawsCsv(const std::string& path, const ValidationResult& r) {
              d.first_contact_time, yes(d.fire_static), yes(d.tof[0] >= 0), yes(d.tof_table >= 0),
              yes(d.tof[k_cal] >= 0), yes(d.calibration), d.has_twin ? static_cast<double>(d.twin_truth) : NAN,
              d.cross_time, d.cross_radius, d.late_cross_time, d.late_gauge, ls ? ls->source : NAN,
-             ls ? ls->trial : NAN, ls ? ls->pursuer : NAN, ls ? ls->t : NAN, ls ? ls->path_end : NAN});
+             ls ? ls->trial : NAN, ls ? ls->pursuer : NAN, ls ? ls->t : NAN, ls ? ls->path_end : NAN,
+             d.max_penetration, static_cast<double>(d.pierced_queries)});
   }
   csv.Close();
 }
@@ -772,6 +774,8 @@ void ShootValidationDraw(const ValidationConfig& cfg, const EnvelopeTable& table
   d.status = r.net.status.name();
   d.truth = r.verdict.outcome;
   d.first_contact_time = r.verdict.first_contact_time;
+  d.max_penetration = r.max_penetration;
+  d.pierced_queries = r.pierced_queries;
   if (vp.twin) {
     const ShotResult r2 = SimulateShot(TwinShot(s, r, vp), mesh);
     d.has_twin = true;
@@ -828,7 +832,8 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
 
 void ScoreValidation(const ValidationConfig& cfg, const EnvelopeTable& table, ValidationResult& res) {
   const ValidationParams& vp = cfg.validation;
-  res.failed = res.truth_captured = res.truth_grazed = res.truth_missed = 0;
+  res.failed = res.truth_captured = res.truth_grazed = res.truth_missed = res.truth_pierced = 0;
+  res.truth_max_penetration = 0;
   res.variants.clear();
   res.fraction_by_time.clear();
   res.floor = {};
@@ -837,6 +842,8 @@ void ScoreValidation(const ValidationConfig& cfg, const EnvelopeTable& table, Va
     if (d.truth == CaptureVerdict::Outcome::kCaptured) ++res.truth_captured;
     else if (d.truth == CaptureVerdict::Outcome::kGrazed) ++res.truth_grazed;
     else ++res.truth_missed;
+    res.truth_pierced += d.pierced_queries > 0;
+    res.truth_max_penetration = std::max(res.truth_max_penetration, d.max_penetration);
   }
   SkillOptions so;
   so.bootstrap = vp.bootstrap;

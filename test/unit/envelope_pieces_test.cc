@@ -132,6 +132,8 @@ void CopyOutcome(const ValidationDraw& from, ValidationDraw& to) {
   to.rim = from.rim;
   to.late_cross_time = from.late_cross_time;
   to.late_gauge = from.late_gauge;
+  to.max_penetration = from.max_penetration;
+  to.pierced_queries = from.pierced_queries;
 }
 
 TEST(EnvelopePieces, DrawsShotApartAndScoredAreTheValidation) {

@@ -219,6 +219,8 @@ struct ValidationDraw {
   double cross_radius = NAN;          // -, boundary draw: the drawn offset rho (box: NaN)
   CaptureVerdict::Outcome truth = CaptureVerdict::Outcome::kMissed;
   double first_contact_time = -1;
+  double max_penetration = 0;         // m, the truth shot's deepest contact (ShotResult::max_penetration)
+  long pierced_queries = 0;           // its contact queries where a thread's axis reached the surface
   bool fire_static = false;
   std::vector<double> tof;            // crossing time per candidate capture fraction (< 0: hold)
   double tof_table = -1;              // crossing time with the table's capture fraction
@@ -269,6 +271,8 @@ struct ValidationResult {
   TruthFloor floor;                   // the truth's self-agreement (validation.twin)
   double goal_precision = 0.95, goal_recall = 0.90, floor_factor = 1.5;
   int truth_captured = 0, truth_grazed = 0, truth_missed = 0, failed = 0;
+  int truth_pierced = 0;          // truth shots with pierced_queries > 0 (the contact let a thread through)
+  double truth_max_penetration = 0;  // m, the deepest contact over every truth shot
   double wall_seconds = 0;
   std::string table_hash;             // the validated table's (summary.json: a replay checks it)
   nlohmann::json distribution;        // ValidationParams::DistributionJson() of the run
