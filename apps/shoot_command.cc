@@ -2,6 +2,7 @@
 // capture verdict. Outputs: those of `netcatch net` plus target.csv, contacts.csv, verdict.json,
 // shot.png. `netcatch shoot map`: capture maps (net/shoot_map.h).
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -186,6 +187,24 @@ int RunShootMapCommand(const ShootMapArgs& a) {
     return 2;
   }
   bar.Done();
+  {
+    // As netcatch shoot warns for one shot: points whose shot had a thread through the target.
+    int pierced = 0;
+    double deepest = 0;
+    for (const MapCell& c : r.cells) {
+      pierced += c.pierced_queries > 0;
+      deepest = std::max(deepest, c.max_penetration);
+    }
+    if (pierced > 0) {
+      char w[400];
+      std::snprintf(w, sizeof w,
+                    "%d of %zu points' shots had a thread or node reach the target's surface (deepest %.2f mm; "
+                    "map.csv pierced_queries): the net can pass through the target there, so those verdicts may be "
+                    "contact artefacts; compare with a larger contact.frequency (now %g rad/s)",
+                    pierced, r.cells.size(), 1e3 * deepest, cfg.contact.frequency);
+      PrintWarnings("shoot map", {w});
+    }
+  }
   bool plotted = false;
   if (!WriteStaged("shoot map", out, [&](const std::string& dir) {
         WriteShootMap(dir, cfg, ToYaml(cfg), p, r);

@@ -178,7 +178,8 @@ py::dict RunShootMap(const py::object& config, const py::object& range, const py
                               touched ? py::object(py::float_(v.first_contact_time)) : nan, py::bool_(v.contact_held),
                               touched ? py::object(py::float_(v.enclosure_depth)) : nan, py::float_(v.contact_time),
                               py::int_(c.twins), py::int_(c.twins_captured), py::float_(c.capture_probability),
-                              py::bool_(c.flips()), py::str(c.status)};
+                              py::bool_(c.flips()), py::str(c.status), py::float_(c.max_penetration),
+                              py::int_(c.pierced_queries)};
     for (std::size_t i = 0; i < MapColumns().size(); ++i) cols[MapColumns()[i].c_str()].cast<py::list>().append(row[i]);
   }
   py::list ranges;

@@ -170,6 +170,8 @@ MapResult ShootMap(const ShootConfig& cfg, const TriangleMesh& mesh, const MapPa
         if (k == 0) {
           c.verdict = r.verdict;
           c.status = r.net.status.name();
+          c.max_penetration = r.max_penetration;
+          c.pierced_queries = r.pierced_queries;
         }
         twin_captured[j] = r.verdict.captured();
       } catch (const std::exception& e) {
@@ -247,7 +249,7 @@ const std::vector<std::string>& MapColumns() {
   static const std::vector<std::string> c = {
       "range_m", "offset_m", "height_m", "x_m", "y_m", "z_m", "x0_m", "y0_m", "z0_m", "t_arrival_s",
       "outcome", "first_contact_s", "contact_held", "enclosure_depth_m", "contact_time_s", "twins",
-      "twins_captured", "capture_probability", "flips", "status"};
+      "twins_captured", "capture_probability", "flips", "status", "max_penetration_m", "pierced_queries"};
   return c;
 }
 
@@ -297,7 +299,7 @@ void WriteShootMap(const std::string& dir, const ShootConfig& cfg, const std::st
                     v.first_contact_time >= 0 ? Num(v.first_contact_time) : "", v.contact_held ? "yes" : "no",
                     v.first_contact_time >= 0 ? Num(v.enclosure_depth) : "", Num(v.contact_time),
                     std::to_string(c.twins), std::to_string(c.twins_captured), Num(c.capture_probability),
-                    c.flips() ? "yes" : "no", c.status});
+                    c.flips() ? "yes" : "no", c.status, Num(c.max_penetration), std::to_string(c.pierced_queries)});
   }
   WriteRows((fs::path(dir) / "map.csv").string(), MapColumns(), rows);
   rows.clear();

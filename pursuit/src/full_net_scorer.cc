@@ -84,6 +84,8 @@ ShotVerdict FullNetScorer::Score(const ShotRecord& shot) {
   const CaptureVerdict& cv = last_.verdict;
   v.kind = Map(cv.outcome);
   v.t_contact = cv.first_contact_time >= 0 ? shot.t_fire + cv.first_contact_time : -1;
+  v.max_penetration = last_.max_penetration;
+  v.pierced_queries = last_.pierced_queries;
 
   // How far the true target strayed from the constant-acceleration path the shot assumed, up to the
   // verdict (recorded at the physics rate from the fire time on).
@@ -111,6 +113,9 @@ ShotVerdict FullNetScorer::Score(const ShotRecord& shot) {
   v.status = last_.net.status;
   if (!last_.net.status.ok()) v.detail += "; shot status " + last_.net.status.name() + ": " + last_.net.status.message;
   if (!cv.note.empty()) v.detail += "; " + cv.note;
+  if (last_.pierced_queries > 0)
+    v.detail += "; a thread reached the target's surface in " + std::to_string(last_.pierced_queries) +
+                " contact queries (the net can pass through it: raise contact.frequency)";
   return v;
 }
 

@@ -58,6 +58,9 @@ nlohmann::json SummaryJson(const PursuitResult& r) {
                      {"scorer", s.verdict.scorer},
                      {"detail", s.verdict.detail},
                      {"shot_status", ToJson(s.verdict.status)},
+                     {"max_penetration", NumberOrNull(s.verdict.max_penetration)},
+                     {"pierced_queries", s.verdict.pierced_queries >= 0 ? nlohmann::json(s.verdict.pierced_queries)
+                                                                        : nlohmann::json(nullptr)},
                      {"estimate_in_shooter_frame", {s.p_S_estimate.x(), s.p_S_estimate.y(), s.p_S_estimate.z()}},
                      {"truth_in_shooter_frame", {s.p_S_true.x(), s.p_S_true.y(), s.p_S_true.z()}}});
   j["shots"] = shots;
@@ -149,7 +152,10 @@ BatchResult RunBatch(const PursuitScenario& cfg, int trials, int jobs, const std
   b.envelope_build_seconds = env->build_seconds;
   b.rows.resize(trials);
   std::vector<Table> dec(trials), dpath(trials);
-  std::vector<std::pair<int, int>> shot_counts(trials, {0, 0});
+  struct ShotCounts {
+    int captured = 0, scored = 0, pierced = 0;
+  };
+  std::vector<ShotCounts> shot_counts(trials);
   std::atomic<int> next{0}, done{0};
   std::mutex progress_mutex;
   auto worker = [&]() {
@@ -175,8 +181,9 @@ BatchResult RunBatch(const PursuitScenario& cfg, int trials, int jobs, const std
           const std::uint64_t seed = row.seed;
           PursuitResult r = RunPursuit(c, o);
           for (const auto& s : r.shot_list) {
-            ++shot_counts[i].second;
-            shot_counts[i].first += s.verdict.kind == ShotVerdict::Kind::kCaptured;
+            ++shot_counts[i].scored;
+            shot_counts[i].captured += s.verdict.kind == ShotVerdict::Kind::kCaptured;
+            shot_counts[i].pierced += s.verdict.pierced_queries > 0;
           }
           dec[i] = std::move(r.decisions);
           dpath[i] = std::move(r.decision_paths);
@@ -216,8 +223,9 @@ BatchResult RunBatch(const PursuitScenario& cfg, int trials, int jobs, const std
       ++b.failed;
       continue;
     }
-    b.shots_captured += shot_counts[i].first;
-    b.shots_scored += shot_counts[i].second;
+    b.shots_captured += shot_counts[i].captured;
+    b.shots_scored += shot_counts[i].scored;
+    b.shots_pierced += shot_counts[i].pierced;
     ++b.valid;
     shots += r.shots;
     if (r.verdict == "captured") {
@@ -284,6 +292,7 @@ nlohmann::json BatchJson(const BatchResult& b) {
                   {"capture_share", b.shots_scored ? nlohmann::json(double(b.shots_captured) / b.shots_scored)
                                                    : nlohmann::json(nullptr)},
                   {"capture_share_ci", {ci.lo, ci.hi}},
+                  {"pierced", b.shots_pierced},
                   {"note", "fired shots of the completed trials, captured by the scorer's verdict"}};
   }
   nlohmann::json rows = nlohmann::json::array();

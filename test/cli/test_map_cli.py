@@ -33,7 +33,7 @@ from cli_common import nc
 
 MAP_COLS = ["range_m", "offset_m", "height_m", "x_m", "y_m", "z_m", "x0_m", "y0_m", "z0_m", "t_arrival_s",
             "outcome", "first_contact_s", "contact_held", "enclosure_depth_m", "contact_time_s", "twins",
-            "twins_captured", "capture_probability", "flips", "status"]
+            "twins_captured", "capture_probability", "flips", "status", "max_penetration_m", "pierced_queries"]
 RANGE_COLS = ["range_m", "t_arrival_s", "aim_x_m", "aim_y_m", "aim_z_m", "aim_lateral_m", "aim_drop_m", "points",
               "captured", "grazed", "missed", "flips", "captured_radius_m", "radius_is_lower_bound",
               "nearest_uncaptured_m", "farthest_captured_m"]
@@ -163,6 +163,13 @@ def test_map_good_files_and_columns(small_map, free_flight):
     for row in rows:
         assert row["outcome"] in ("captured", "grazed", "missed") and row["contact_held"] in ("yes", "no")
         assert row["status"] == "complete"
+        # The contact depth: none without contact; a thread through the target only where it touched.
+        assert float(row["max_penetration_m"]) >= 0 and int(row["pierced_queries"]) >= 0
+        if row["first_contact_s"] == "":
+            assert float(row["max_penetration_m"]) == 0 and int(row["pierced_queries"]) == 0, row
+    # The warning says how many points' shots had a thread through the target, exactly when some did.
+    pierced = sum(int(r["pierced_queries"]) > 0 for r in rows)
+    assert (f"{pierced} of {len(rows)} points' shots had a thread" in ra.stderr) == (pierced > 0), ra.stderr
     for rg in ranges:
         R = float(rg["range_m"])
         t, c = centre_at(free_flight, R)

@@ -32,6 +32,19 @@ def test_shoot_map_is_a_dataframe_with_the_ranges(small):
     assert m.attrs["timing"]["jobs"] == 2 and m.attrs["shots"] == 3
 
 
+def test_shoot_map_contact_depth_is_each_points_shot(small):
+    # map.csv's max_penetration_m / pierced_queries (the warning's source) are the contact depth of the
+    # point's own shot: netcatch.shoot at the map's launch position gives the same figures.
+    touched = small[small["first_contact_s"].notna()]
+    assert len(touched) > 0, "a map with contact"
+    for _, row in touched.iterrows():
+        shot = netcatch.shoot(overrides={"duration": 0.6, "target.position": [row["x0_m"], row["y0_m"], row["z0_m"]]})
+        assert shot["verdict"]["outcome"] == row["outcome"]
+        assert shot["stats"]["contact"]["max_penetration"] == row["max_penetration_m"]
+        assert shot["stats"]["contact"]["pierced_queries"] == row["pierced_queries"]
+    assert (small.loc[small["first_contact_s"].isna(), "max_penetration_m"] == 0).all()
+
+
 def test_shoot_map_equals_the_cli(small, tmp_path):
     cli = os.environ.get("NETCATCH_CLI")
     if not cli:

@@ -137,6 +137,10 @@ TEST(FullNetScorer, SameShotAsByHandAndGalilean) {
   EXPECT_EQ(Map(direct.verdict.outcome), v.kind);
   EXPECT_EQ(rec.t_fire + direct.verdict.first_contact_time, v.t_contact);
   EXPECT_EQ(direct.verdict.enclosure_depth, scorer.last().verdict.enclosure_depth);
+  // The contact depth it reports (run summary shots[].max_penetration / pierced_queries) is that shot's.
+  EXPECT_GT(v.max_penetration, 0) << "a shot in contact";
+  EXPECT_EQ(direct.max_penetration, v.max_penetration);
+  EXPECT_EQ(direct.pierced_queries, v.pierced_queries);
 
   // Shooter and target both moving at (2, 0, 0.5) m/s: the relative motion is that of the shot
   // above (the target's heading along its velocity is 0, as for the hovering one).

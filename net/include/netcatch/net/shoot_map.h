@@ -63,6 +63,8 @@ struct MapCell {
   double t_arrival = 0;           // s, the net centre's arrival at the range
   CaptureVerdict verdict;         // of the shot itself (not a twin)
   std::string status;             // the shot's run status (complete | ...)
+  double max_penetration = 0;     // m, the shot's deepest contact (ShotResult::max_penetration)
+  long pierced_queries = 0;       // its contact queries where a thread's axis reached the target's surface
   int twins = 0, twins_captured = 0;
   double capture_probability = 0; // captured share of the shot and its twins
   bool flips() const { return twins > 0 && twins_captured != (verdict.captured() ? twins : 0); }

@@ -25,6 +25,7 @@
 //            with RegisterShotScorer("full_net", ...) takes precedence (tests probe the runner so).
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
@@ -133,6 +134,9 @@ struct ShotVerdict {
   enum class Kind { kCaptured, kGrazed, kMissed };
   Kind kind = Kind::kMissed;
   double t_contact = -1;   // s (run time) of first contact, -1 = none
+  double max_penetration = NAN;  // m, full_net: the shot's deepest contact (NaN: the scorer shoots no net)
+  long pierced_queries = -1;     // full_net: contact queries where a thread's axis reached the target's
+                                 // surface, where the net can pass through it (-1: no net shot)
   std::string scorer;      // "envelope" | "full_net" ...
   std::string detail;
   /// How the scorer's own simulation ended (full_net: the net + contact shot's status, e.g.

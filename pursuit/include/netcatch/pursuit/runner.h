@@ -128,6 +128,7 @@ struct BatchResult {
   double wall_seconds = 0, envelope_build_seconds = 0;
   std::string scorer;
   int shots_captured = 0, shots_scored = 0;  // fired shots and those the scorer said captured
+  int shots_pierced = 0;  // full_net: scored shots in which a thread reached the target's surface
   Table decisions, decision_paths;           // output.decision_states: every trial's (trial column)
   nlohmann::json decision_header;            // decisions.json (decision_log.h)
 };
