@@ -10,7 +10,8 @@
 //     Per shot: wall and CPU seconds per simulated second (thread CPU time: on the shared machine
 //     the wall clock also counts other people's work) and their ratios to the free shot. The runs
 //     are interleaved repetition by repetition so that a change of machine load hits every case;
-//     medians are reported with the load average before and after.
+//     medians are reported with the load average before and after. `--set key=value` overrides a
+//     key of every shot (e.g. contact.frequency), after the variant's keys.
 //  2. The cost of one contact query near the target: the centred capture is recorded at 10 kHz
 //     (positions; velocities by central differences) and every recorded state whose net box
 //     reaches the target is replayed through the narrow phase (NetTargetContact::Compute) of each
@@ -79,6 +80,7 @@ int RunBenchShoot(const BenchShootArgs& a) {
     for (const Variant& v : variants) {
       std::vector<std::string> sets = {"output.nodes=false", "duration=1.0"};
       sets.insert(sets.end(), v.sets.begin(), v.sets.end());
+      sets.insert(sets.end(), a.overrides.begin(), a.overrides.end());
       configs.push_back(LoadConfig<ShootConfig>(path, sets));
     }
     mesh = LoadTargetMesh(configs.front().target.mesh);
@@ -107,6 +109,7 @@ int RunBenchShoot(const BenchShootArgs& a) {
   const std::vector<double> load_before = LoadAverage();
   std::printf("load average before: %.2f %.2f %.2f; %d repetition(s), interleaved\n", load_before[0],
               load_before[1], load_before[2], reps);
+  for (const std::string& k : a.overrides) std::printf("every shot: --set %s\n", k.c_str());
 
   // 1. Shots. wall/cpu[variant][case] over repetitions, per simulated second.
   struct Row {
@@ -144,6 +147,7 @@ int RunBenchShoot(const BenchShootArgs& a) {
   std::printf("free shot of the same net: %.4f s CPU, %.4f s wall per simulated second\n", free_cpu, free_wall);
   nlohmann::json out;
   out["repetitions"] = reps;
+  out["overrides"] = a.overrides;
   out["free_shot"] = {{"cpu_per_simulated_s", free_cpu}, {"wall_per_simulated_s", free_wall}};
   nlohmann::json jcases = nlohmann::json::array();
   for (std::size_t v = 0; v < variants.size(); ++v) {
@@ -159,10 +163,10 @@ int RunBenchShoot(const BenchShootArgs& a) {
       const ShotResult& s = row.last;
       const double active =
           s.multirate_steps > 0 ? static_cast<double>(s.multirate_active) / static_cast<double>(s.multirate_steps) : 0.0;
-      std::printf("  %-34s CPU %.4f s/s = %5.2fx free, wall %.4f s/s = %5.2fx; %.3f s simulated; %ld queries, "
+      std::printf("  %-34s CPU %.4f s/s = %5.2fx free, wall %.4f s/s = %5.2fx; %.3f s simulated; %ld steps, %ld queries, "
                   "%ld culled, %ld near substeps, %.1f active nodes; max penetration %.2f mm; %s\n",
                   cases[c].name.c_str(), cpu, cpu / free_cpu, wall, wall / free_wall, s.net.status.t_reached,
-                  s.contact_queries,
+                  s.net.stats.steps, s.contact_queries,
                   s.contact_skipped, s.near_substeps, active, 1e3 * s.max_penetration, OutcomeName(s.verdict.outcome));
       jcases.push_back({{"variant", variants[v].label},
                         {"case", cases[c].name},

@@ -82,6 +82,7 @@ int RunEnvelopeReplay(const EnvelopeReplayArgs& a);
 struct BenchShootArgs {
   std::string json;    // write figures here too
   bool quick = false;  // one repetition
+  std::vector<std::string> overrides;  // --set key=value, applied to every shot (after the variant's)
 };
 int RunBenchShoot(const BenchShootArgs& a);
 

@@ -58,6 +58,36 @@ void TargetPathAt(const std::vector<TargetPathSample>& path, double t, Vector3d&
 
 namespace {
 
+// The broad phase of a free step (shoot.h "Free steps") in one pass over the nodes in SoA form:
+// the box of the positions x, y, z (lo[3], hi[3]) and the largest squared speed |v_i+ - u|^2 of a
+// node after the kick, v_i+ = v_i + h (F_i im_i + g) as SymplecticEulerSoA computes it, relative to
+// u. Written for the vectoriser: min, max and the largest speed are exact in any order, and
+// finite-math-only / no-signed-zeros only let it use vector min/max (a -0 for a +0 bound, or a NaN
+// state, which the step's finiteness check reports, cannot make a contact pass unseen).
+__attribute__((target_clones("avx2", "default"), optimize("no-signed-zeros", "finite-math-only"))) void
+SweepFreeStep(int n, double h, const double* __restrict x, const double* __restrict y, const double* __restrict z,
+              const double* __restrict vx, const double* __restrict vy, const double* __restrict vz,
+              const double* __restrict fx, const double* __restrict fy, const double* __restrict fz,
+              const double* __restrict im, const double* g, const double* u, double* lo, double* hi, double* speed2) {
+  const double gx = g[0], gy = g[1], gz = g[2], ux = u[0], uy = u[1], uz = u[2];
+  double lox = x[0], hix = x[0], loy = y[0], hiy = y[0], loz = z[0], hiz = z[0], w = 0;
+  for (int i = 0; i < n; ++i) {
+    lox = x[i] < lox ? x[i] : lox;
+    hix = x[i] > hix ? x[i] : hix;
+    loy = y[i] < loy ? y[i] : loy;
+    hiy = y[i] > hiy ? y[i] : hiy;
+    loz = z[i] < loz ? z[i] : loz;
+    hiz = z[i] > hiz ? z[i] : hiz;
+    const double ax = vx[i] + h * (fx[i] * im[i] + gx) - ux;
+    const double ay = vy[i] + h * (fy[i] * im[i] + gy) - uy;
+    const double az = vz[i] + h * (fz[i] * im[i] + gz) - uz;
+    const double s = ax * ax + ay * ay + az * az;
+    w = s > w ? s : w;
+  }
+  lo[0] = lox, lo[1] = loy, lo[2] = loz, hi[0] = hix, hi[1] = hiy, hi[2] = hiz;
+  *speed2 = w;
+}
+
 // The target's rigid-body motion: kinematic (a function of t) or free (integrated state).
 class TargetBody {
  public:
@@ -97,19 +127,20 @@ class TargetBody {
     *dw = I_W.ldlt().solve(tau - s.w_WT.cross(I_W * s.w_WT));
   }
 
-  // Symplectic Euler step of the free body; the kinematic pose is reevaluated at t + h.
-  void Step(double t, double h, const Vector3d& F, const Vector3d& tau) {
-    if (!free_) {
-      pose_ = KinematicAt(t + h);
-      return;
-    }
+  // The pose after a symplectic Euler step of the free body from pose_ at t under F, tau; the
+  // kinematic pose is reevaluated at t + h.
+  RigidPose Advanced(double t, double h, const Vector3d& F, const Vector3d& tau) const {
+    if (!free_) return KinematicAt(t + h);
+    RigidPose q = pose_;
     Vector3d dv, dw;
-    Accelerations(pose_, F, tau, &dv, &dw);
-    pose_.v_WT += h * dv;
-    pose_.p_WT += h * pose_.v_WT;
-    pose_.w_WT += h * dw;
-    pose_.R_WT = ExpSO3(h * pose_.w_WT) * pose_.R_WT;
+    Accelerations(q, F, tau, &dv, &dw);
+    q.v_WT += h * dv;
+    q.p_WT += h * q.v_WT;
+    q.w_WT += h * dw;
+    q.R_WT = ExpSO3(h * q.w_WT) * q.R_WT;
+    return q;
   }
+  void Step(double t, double h, const Vector3d& F, const Vector3d& tau) { pose_ = Advanced(t, h, F, tau); }
 
  private:
   bool free_;
@@ -131,8 +162,6 @@ class ContactCoupling {
   // True when some node may be within reach of the target (positions given per axis with a
   // stride: AoS stride 3, or SoA x/y/z arrays).
   bool MayTouch(const double* x, const double* y, const double* z, int stride, const RigidPose& pose) const {
-    const Vector3d c = pose.p_WT + pose.R_WT * contact_.reach_center();
-    const double reach = contact_.reach();
     double lo[3] = {x[0], y[0], z[0]}, hi[3] = {x[0], y[0], z[0]};
     const int n = m_.num_nodes;
     for (int i = 1; i < n; ++i) {
@@ -141,6 +170,13 @@ class ContactCoupling {
       lo[1] = std::min(lo[1], py); hi[1] = std::max(hi[1], py);
       lo[2] = std::min(lo[2], pz); hi[2] = std::max(hi[2], pz);
     }
+    return BoxMayTouch(lo, hi, pose, 0);
+  }
+  // The same for the box [lo, hi] of the net's nodes (which holds every point of the net), the
+  // reach grown by `margin` (m).
+  bool BoxMayTouch(const double lo[3], const double hi[3], const RigidPose& pose, double margin) const {
+    const Vector3d c = ReachCentre(pose);
+    const double reach = contact_.reach() + margin;
     double gap2 = 0;
     for (int d = 0; d < 3; ++d) {
       const double g = std::max({lo[d] - c[d], c[d] - hi[d], 0.0});
@@ -148,6 +184,9 @@ class ContactCoupling {
     }
     return gap2 <= reach * reach;
   }
+
+  // The centre of the target's reach sphere (world) at pose.
+  Vector3d ReachCentre(const RigidPose& pose) const { return pose.p_WT + pose.R_WT * contact_.reach_center(); }
 
   // Contact forces at AoS r, v: returns the result; forces on the nodes in forces().
   const ContactResult& Compute(const double* r, const double* v, const RigidPose& pose) {
@@ -187,6 +226,7 @@ class ContactCoupling {
   void NoteFirstContact(double t, const double* v, const RigidPose& pose) {
     if (first_t_ >= 0 || last_.num_contacts == 0) return;
     first_t_ = t;
+    first_depth_ = last_.max_penetration;
     Vector3d mom = Vector3d::Zero();
     double mass = 0;
     for (int i = 0; i < m_.num_nodes; ++i) {
@@ -200,6 +240,7 @@ class ContactCoupling {
   const std::vector<double>& forces() const { return f_; }
   const ContactResult& last() const { return last_; }
   double first_contact_time() const { return first_t_; }
+  double first_contact_penetration() const { return first_depth_; }
   const Vector3d& approach_axis() const { return axis_; }
   long queries() const { return queries_; }
   long skipped() const { return skipped_; }
@@ -213,7 +254,7 @@ class ContactCoupling {
   NetTargetContact contact_;
   std::vector<double> f_;
   ContactResult last_;
-  double first_t_ = -1;
+  double first_t_ = -1, first_depth_ = 0;
   Vector3d axis_ = Vector3d::Zero();
   long queries_ = 0, skipped_ = 0, pierced_queries_ = 0;
   double seconds_ = 0, max_penetration_ = 0;
@@ -569,9 +610,10 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
   if (symplectic) {
     // Symplectic Euler on [net; target], the net in structure-of-arrays form (the grid kernel's
     // layout); contact forces from the state at the start of the step, like the net's own.
-    const double w_c = cfg.contact.frequency * std::sqrt(5.0) * (1 + cfg.contact.damping_ratio);
-    const double h = cfg.solver.fixed_step.is_auto ? std::min(AutoFixedStep(m, "symplectic-euler"), 2.0 / w_c)
-                                                   : cfg.solver.fixed_step.value;
+    // The step away from the target is the net's own (no contact force acts in it: the broad
+    // phase below covers the step's travel, shoot.h "Free steps"); the contact's stability bound
+    // 2 / (sqrt(5) (1 + zeta) w) applies to the substeps near it (h_near below).
+    const double h = cfg.solver.fixed_step.is_auto ? AutoFixedStep(m, "symplectic-euler") : cfg.solver.fixed_step.value;
     std::vector<double> X(6 * static_cast<std::size_t>(N)), F(n3), r(n3), v(n3);
     auto to_soa = [&] {
       for (int i = 0; i < N; ++i)
@@ -593,9 +635,10 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     const double* im = m.inv_mass.data();
     double t = times.front();
     FixedStepper stepper;
-    // One symplectic Euler step of the coupled system; `near`: the broad phase passed.
-    auto substep = [&](double hh, bool near) {
-      dyn.ForcesSoA(Xc, Fp);
+    // One symplectic Euler step of the coupled system; `near`: the broad phase passed; `forces`:
+    // Fp already holds the net's forces at this state (the step's start, stepper.step below).
+    auto substep = [&](double hh, bool near, bool forces) {
+      if (!forces) dyn.ForcesSoA(Xc, Fp);
       const RigidPose& pose = body.pose();
       Vector3d Fc = Vector3d::Zero(), tau = Vector3d::Zero();
       if (near) {
@@ -617,8 +660,27 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       out.target_impulse += hh * Fc;
       t += hh;
     };
-    // Near the target the step is split so that h w_contact <= contact.step_fraction.
-    const double h_near = cfg.contact.step_fraction / cfg.contact.frequency;
+    // Near the target the step is split so that h w_contact <= contact.step_fraction, and within
+    // the contact's stability bound h w sqrt(5) (1 + zeta) < 2 (contact.h) for any step_fraction.
+    const double h_near =
+        std::min(cfg.contact.step_fraction, 2.0 / (std::sqrt(5.0) * (1 + cfg.contact.damping_ratio))) /
+        cfg.contact.frequency;
+    // The broad phase of a free step of hh from here (shoot.h "Free steps"): the net's box grown by
+    // how far any point of the net can move relative to the target's reach centre in the step.
+    // Node i moves by hh v_i+ (v_i+ its velocity after the kick of the forces in Fp), the centre by
+    // dc, both along straight lines in the scheme; a point of a thread moves by the same convex
+    // combination of its ends' moves; so relative to the centre no point moves farther than
+    // hh max_i |v_i+ - dc / hh|.
+    auto free_step_may_touch = [&](double hh) {
+      const RigidPose& p0 = body.pose();
+      const Vector3d u = (cc.ReachCentre(body.Advanced(t, hh, Vector3d::Zero(), Vector3d::Zero())) -
+                          cc.ReachCentre(p0)) / hh;  // the centre's mean velocity over the step
+      double lo[3], hi[3], speed2;
+      SweepFreeStep(N, hh, Xc[0], Xc[1], Xc[2], Xc[3], Xc[4], Xc[5], Fp[0], Fp[1], Fp[2], im, m.gravity.data(),
+                    u.data(), lo, hi, &speed2);
+      // The rounding of the step's own update (v_i+ is recomputed there, up to an ulp) is covered.
+      return cc.BoxMayTouch(lo, hi, p0, hh * std::sqrt(speed2) * (1 + 1e-12) + 1e-12);
+    };
     // Multirate (contact.stepping: multirate, shoot.h): one step of the whole net with its
     // internal forces at the step's start, the contact substeps only for the nodes of the
     // primitives that can touch within the step.
@@ -626,9 +688,8 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     std::vector<int> near_threads, near_nodes, active;
     std::vector<char> is_active(N, 0);
     std::vector<double> a_int;  // per active node: internal + gravity acceleration (AoS)
-    auto multirate_step = [&](double hh, long sub) {
+    auto multirate_step = [&](double hh, long sub) {  // Fp: the net's forces at the step's start
       const RigidPose pose0 = body.pose();
-      dyn.ForcesSoA(Xc, Fp);
       to_aos(r.data(), v.data());  // the state at the step's start
       // Every node's kick and drift (the whole net's symplectic Euler step, no contact).
       for (int d = 0; d < 3; ++d) SymplecticEulerSoA(N, hh, m.gravity[d], Fp[d], im, &X[d * N], &X[(3 + d) * N]);
@@ -697,8 +758,9 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       ++out.multirate_steps;
     };
     stepper.step = [&](double hh) {
-      if (!cc.MayTouch(Xc[0], Xc[1], Xc[2], 1, body.pose())) {
-        substep(hh, false);
+      dyn.ForcesSoA(Xc, Fp);  // at the step's start: the free step's, or the first substep's
+      if (!free_step_may_touch(hh)) {
+        substep(hh, false, true);
         return true;
       }
       const long sub = std::max(1L, static_cast<long>(std::ceil(hh / h_near - 1e-9)));
@@ -706,7 +768,8 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
         multirate_step(hh, sub);
         return true;
       }
-      for (long q = 0; q < sub; ++q) substep(hh / static_cast<double>(sub), q == 0 || cc.MayTouch(Xc[0], Xc[1], Xc[2], 1, body.pose()));
+      for (long q = 0; q < sub; ++q)
+        substep(hh / static_cast<double>(sub), q == 0 || cc.MayTouch(Xc[0], Xc[1], Xc[2], 1, body.pose()), q == 0);
       out.near_substeps += sub;
       return true;
     };
@@ -816,6 +879,7 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
   out.contact_skipped = cc.skipped();
   out.contact_seconds = cc.seconds();
   out.max_penetration = cc.max_penetration();
+  out.first_contact_penetration = cc.first_contact_penetration();
   out.pierced_queries = cc.pierced_queries();
 
   // The verdict, on what was simulated.
@@ -849,6 +913,7 @@ void WriteShot(const std::string& dir, const ShootConfig& cfg, const std::string
                       {"seconds", r.contact_seconds},
                       {"narrow_phase", cfg.contact.narrow_phase},
                       {"max_penetration", r.max_penetration},
+                      {"first_contact_penetration", r.first_contact_penetration},
                       {"pierced_queries", r.pierced_queries}};
   WriteNetShot(dir, cfg, resolved_yaml, r.net, extra);
   {

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "netcatch/core/config.h"
 #include "netcatch/net/shoot.h"
@@ -334,6 +335,90 @@ TEST(Shoot, MissStopsEarlyWithTheSameVerdict) {
   EXPECT_GE(contacts, 2);
   EXPECT_LE(contacts, 4);
   EXPECT_GE(early, 6);
+}
+
+// An icosphere: the octahedron with every triangle split in four `level` times, its vertices pushed
+// onto the sphere of radius `radius` (outward, closed; a facet lies within radius (1 - cos a) of the
+// sphere, a the largest angle from a vertex to its facet's centre: 0.07 mm for 0.12 m at level 5).
+TriangleMesh Sphere(double radius, int level) {
+  TriangleMesh m;
+  m.vertices = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  m.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int l = 0; l < level; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      m.vertices.push_back((m.vertices[a] + m.vertices[b]).normalized());
+      return mid[key] = static_cast<int>(m.vertices.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    for (const auto& t : m.triangles) {
+      const int a = midpoint(t[0], t[1]), b = midpoint(t[1], t[2]), c = midpoint(t[2], t[0]);
+      next.insert(next.end(), {{t[0], a, c}, {t[1], b, a}, {t[2], c, b}, {a, b, c}});
+    }
+    m.triangles = std::move(next);
+  }
+  for (auto& v : m.vertices) v *= radius;
+  return m;
+}
+
+// Issue 11, shoot.h "Free steps": symplectic Euler takes the net's own step away from the target,
+// not the contact's stability bound (at 20000 rad/s: 7.0e-5 s instead of 3.0e-5 s), because the
+// broad phase of a free step grows the reach by the step's travel, so that no contact can start
+// inside a free step unseen. The setting makes the reach tight: at 2 m the folded net's centre is
+// a flat disc of ~220 knots 1.1 cm apart leading the net at exactly 20 m/s (so the net's box is
+// led by it), and it meets a ball's pole (the bounding sphere is the ball, to 0.07 mm) within
+// 0.1 mm of the first point the box test admits. A contact that began inside a free step would be
+// first seen as deep as the disc travelled past the reach in that step: up to 20 m/s x 7e-5 s =
+// 1.4 mm (the ball is moved by 0.35 mm between the cases so the step's phase covers that range:
+// without the growth 0.15-1.3 mm is seen). With it the contact is first seen within one near
+// substep (h w = 0.1): at most the fastest node's travel in it relative to the target, taken here
+// as twice the fastest launched node's speed plus the target's (the threads' pull and gravity do
+// not double it in 0.1 s of free flight). Kinematic and free targets, at rest and approaching.
+TEST(Shoot, FreeStepsLetNoContactStartUnseen) {
+  const TriangleMesh ball = Sphere(0.12, 5);
+  ASSERT_TRUE(IsClosed(ball));
+  ASSERT_GT(SignedVolume(ball), 0);
+  const double w = 20000;
+  struct Case {
+    double dx, vx;
+    const char* motion;
+  };
+  const Case cases[] = {{0.0, 0, "kinematic"},      {0.00035, 0, "kinematic"}, {0.0007, 0, "free"},
+                        {0.00105, 0, "kinematic"},  {0.0, -6, "kinematic"},    {0.0007, -6, "free"}};
+  for (const Case& c : cases) {
+    ShootConfig cfg = Shot(0.0, -0.05, c.motion);
+    cfg.target.position = {2.0 + c.dx, 0.0, -0.05};
+    cfg.target.velocity = {c.vx, 0, 0};
+    cfg.contact.frequency = w;
+    // The reach is the bounding sphere plus the largest primitive radius (the corner masses'
+    // 11.5 mm + skin): a knot or thread would enter it ~1 cm before it can touch, slack that hides
+    // the travel of a step. With the corner spheres no larger than the threads' the reach is tight
+    // for every primitive (corner_radius enters only the air drag model, not used here).
+    cfg.net.corner_radius = 0;
+    cfg.capture.stop_at_verdict = true;
+    cfg.capture.judge_delay = 0.002;  // the entry is all this test looks at
+    cfg.output.nodes = false;
+    const ShotResult r = SimulateShot(cfg, ball);
+    const std::string what = std::to_string(c.dx) + " " + std::to_string(c.vx) + " " + c.motion;
+    ASSERT_TRUE(r.net.status.ok()) << r.net.status.message;
+    ASSERT_GT(r.verdict.first_contact_time, 0) << what << ": the net must hit the ball";
+    const NetModel& m = r.net.model;
+    const std::vector<double> s0 = LaunchState(m, cfg.net, cfg.launch);
+    double v_max = 0;
+    for (int i = 0; i < m.num_nodes; ++i)
+      v_max = std::max(v_max, Eigen::Map<const Vector3d>(&s0[3 * (m.num_nodes + i)]).norm());
+    const double per_substep = (2 * v_max + std::abs(c.vx)) * cfg.contact.step_fraction / w;
+    EXPECT_GT(r.net.stats.fixed_step, 2.0 / (std::sqrt(5.0) * (1 + cfg.contact.damping_ratio) * w))
+        << "the free steps take the net's own step";
+    EXPECT_GT(r.first_contact_penetration, 0) << what;
+    EXPECT_LE(r.first_contact_penetration, per_substep)
+        << what << ": first seen " << r.first_contact_penetration * 1e3 << " mm deep, bound " << per_substep * 1e3 << " mm";
+    std::printf("[ entry ] %s: first contact at %.5f s, seen %.3f mm deep (bound %.3f mm)\n", what.c_str(),
+                r.verdict.first_contact_time, r.first_contact_penetration * 1e3, per_substep * 1e3);
+  }
 }
 
 // Linear momentum of net + free target with g = 0 and no thrust: the contact forces are equal and

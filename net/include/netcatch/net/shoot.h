@@ -18,10 +18,11 @@
 // Coupling (documented in README "Contact"): the net, the contact forces and the target form one
 // ODE system, integrated together by the chosen method — no operator splitting, so the scheme
 // converges at the method's order as the step (explicit) or the tolerance (CVODE) shrinks:
-//   explicit   symplectic Euler (or RK4) on [net; target] at a fixed step: the net's automatic
-//              step, min'ed with the contact's stability bound 2 / (sqrt(5) (1 + zeta) w); while
-//              the net's box comes within reach of the target, each step is split into substeps
-//              of at most contact.step_fraction / w. Measured (README "Contact"): the impulse of
+//   explicit   symplectic Euler (or RK4) on [net; target] at a fixed step: symplectic Euler at the
+//              net's automatic step (see "Free steps" below), RK4 at it min'ed with its contact
+//              stability bound 2.78 / (sqrt(5) (1 + zeta) w); while the net's box comes within reach
+//              of the target, each step is split into substeps of at most contact.step_fraction / w
+//              (and at most the stability bound 2 / (sqrt(5) (1 + zeta) w), contact.h). Measured (README "Contact"): the impulse of
 //              an impact is 24 % too large at h w = 0.4, -5 % at 0.2, -1 % at 0.1 (the default);
 //              contact.stepping: multirate (issue 11; symplectic Euler only) pays the substeps on
 //              the contact's nodes only: each step kicks and drifts the whole net with its
@@ -45,7 +46,29 @@
 //
 // Broad phase: at every step the net's bounding box is compared with the target's bounding
 // sphere (one pass over the nodes); only a net that may touch it pays for the contact query, so
-// a shot far from the target costs what a free flight costs.
+// a shot far from the target costs about what a free flight costs (symplectic Euler, 20000 rad/s,
+// callgrind: 1 s culled at every step 1.20x the instructions of the same net's free flight).
+//
+// Free steps (symplectic Euler, issue 11): a step whose broad phase fails is one step of the whole
+// net at the net's own step h, with no contact force; the contact's stability bound is not applied
+// to it (at contact.frequency 20000 that bound, 3.0e-5 s, is less than half the net's 7.0e-5 s).
+// This is sound because no contact can start inside such a step unseen: its broad phase grows the
+// reach by the step's travel
+//     delta = h max_i |v_i+ - u|,   v_i+ = v_i + h (F_i / m_i + g)  (node i's velocity after the kick),
+//                                   u = (c(t + h) - c(t)) / h        (the reach centre's mean velocity,
+//                                   c(t + h) the pose the contact-free target step gives).
+// In the scheme node i moves by h v_i+ and the centre by c(t + h) - c(t), so a point of the net
+// (a node, or a point (1 - s) x_i + s x_j of a thread, which moves by the same convex combination)
+// moves by at most delta relative to the centre; every such point starts in the net's box, farther
+// than reach + delta from c(t), and so stays farther than reach from the centre at the step's end
+// (and along the straight-line path between): no primitive (of radius <= reach - the bounding
+// sphere's radius) touches the target at the end of a free step. The box and max_i |v_i+ - u| are
+// taken in one vectorised pass over the nodes, after the step's forces (which a near step's first
+// substep reuses). A contact therefore begins inside
+// a near step, whose substeps (<= contact.step_fraction / w) query every state: its depth when first
+// seen is at most the relative travel of one substep (ShotResult::first_contact_penetration;
+// shoot_test FreeStepsLetNoContactStartUnseen). RK4 keeps the bound on its whole step: its stages
+// query the contact at states the start-of-step sweep does not bound.
 //
 // Stopping at the verdict (capture.stop_at_verdict): a shot with a contact ends at its judgement
 // time (capture.h); a shot without one ends at the first output time at which it is proven that
@@ -165,6 +188,9 @@ struct ShotResult {
   Eigen::Vector3d target_impulse = Eigen::Vector3d::Zero();  // N s, world: the contact force on the
                                // target integrated as the explicit scheme applies it (symplectic
                                // Euler: sum F h; RK4: its stage weights); zero for CVODE methods
+  double first_contact_penetration = 0;  // m, the largest penetration of the first query that found a
+                               // contact: how deep the contact had got before it was first seen
+                               // (symplectic Euler: at most one substep's travel, "Free steps")
   double max_penetration = 0;  // m, largest penetration over every contact query (every substep /
                                // RHS call, CVODE's trial stages included), not just at the outputs
   long pierced_queries = 0;    // contact queries (same count as max_penetration's) in which some
