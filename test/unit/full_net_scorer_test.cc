@@ -12,6 +12,7 @@
 //    naming scorer.mesh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -144,10 +145,26 @@ TEST(FullNetScorer, SameShotAsByHandAndGalilean) {
   const ShotVerdict w = scorer.Score(Shot(8.0, 0.05, u, u));
   EXPECT_EQ(w.kind, v.kind) << w.detail;
   // Not bit-equal: the absolute positions differ, so round-off differs, and the opened net is
-  // chaotic (README: a 1e-9 launch perturbation moves the corners 5 mm by 0.25 s). Measured
-  // 0.32 ms (6 mm of net travel); a net that did not inherit the shooter's velocity would be
-  // 0.8 m behind (u * 0.39 s). Bound: 1 ms = 2 cm of travel.
-  EXPECT_NEAR(w.t_contact, v.t_contact, 1e-3);
+  // chaotic (README: a 1e-9 launch perturbation moves the corners 5 mm by 0.25 s). A net that did
+  // not inherit the shooter's velocity would be 0.8 m behind (u * 0.39 s: 40 ms late). This first
+  // contact is a graze of the first thread to arrive, so it moves at round-off level: the same
+  // static shot with the corner speed changed by -1e-9, 1e-9, 2e-9 (relative) first touches over
+  // 0.3925-0.3934 s (1.0 ms) before issue 11's free steps and 0.3912-0.3936 s (2.4 ms) after
+  // (measured; 0.48 ms and 1.7 ms between the moving and the static shot). So the moving shot's
+  // first contact must lie within that floor, the static shots' span, widened by 1 ms = 2 cm of
+  // travel.
+  double lo = v.t_contact, hi = v.t_contact;
+  for (double e : {-1e-9, 1e-9, 2e-9}) {
+    NetShotConfig twin = SmallNet();
+    twin.launch.corner_speed *= 1 + e;
+    FullNetScorer s(twin, p, SharedTargetMesh("meshes/target_mavic.obj", "scorer.mesh"));
+    const double t = s.Score(rec).t_contact;
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  EXPECT_GE(w.t_contact, lo - 1e-3) << "static shots' first contact " << lo << " to " << hi;
+  EXPECT_LE(w.t_contact, hi + 1e-3) << "static shots' first contact " << lo << " to " << hi;
+  EXPECT_LT(hi - lo, 5e-3) << "the floor itself stays within one output step";
 }
 
 TEST(FullNetScorer, FarOffAxisIsMissed) {
