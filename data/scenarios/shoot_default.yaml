@@ -8,7 +8,9 @@ includes: [net_default.yaml]
 target:
   mesh: meshes/target_mavic.obj   # made by netcatch_make_meshes (data/meshes/README.md)
   motion: kinematic               # kinematic | free
-  position: [8.0, 0.05, -0.75]    # m, world (the net drops ~0.75 m over 8 m of flight)
+  position: [8.0, 0.02, -0.79]    # m, world: on the net centre's measured path at 8 m (it drops
+                                  # ~0.79 m), where kinematic, free and 90 kg targets are all captured
+                                  # (issue 11); at (8, 0.05, -0.75), 4 cm off it, the capture is chaotic
   velocity: [0.0, 0.0, 0.0]       # m/s
   acceleration: [0.0, 0.0, 0.0]   # m/s^2
   yaw: 0.0                        # rad

@@ -7,8 +7,8 @@ Run by ctest (test/cli/CMakeLists.txt), one ctest per group of functions test_<g
                      stats.json; the resolved config reproduces the run; the shot ends at its
                      verdict unless --full-window, which gives the same verdict; shot.png drawn
                      (not with --no-plots); the pierce warning (a thread reaching the target's
-                     surface, contact.h "Limits") is printed exactly when stats.json counts a pierce:
-                     never at the default contact (20000 rad/s), always at contact.frequency 5000
+                     surface, contact.h "Limits") is printed exactly when stats.json counts a pierce,
+                     and a stiff contact (contact.frequency 20000) does not pierce
 
 By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_shoot_cli.py -q
 """
@@ -26,7 +26,7 @@ FILES = ("config.resolved.yaml", "corners.csv", "nodes.npz", "stats.json", "targ
          "verdict.json")
 TARGET_COLS = ["t", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"]
 CONTACT_COLS = ["t", "num_contacts", "max_penetration", "fx", "fy", "fz", "tx", "ty", "tz"]
-HIT = ["--set", "target.position=[8.0, 0.05, -0.75]"]  # the default stops at the verdict
+HIT = ["--set", "target.position=[8.0, 0.02, -0.79]"]  # the default stops at the verdict
 
 
 def shoot(*args, timeout=300):
@@ -122,7 +122,7 @@ def test_shoot_good_default_files(default_runs):
     assert v["first_contact_time"] > 0.3 and t_j - 0.005 < v["window_end"] <= t_j + 1e-12
     assert t_j - 1e-12 <= rows[-1][0] < t_j + 0.005
     assert head == TARGET_COLS and len(rows) == round(rows[-1][0] * 200) + 1
-    assert rows[0][1:4] == [8.0, 0.05, -0.75]  # shoot_default.yaml's target, kinematic and hovering
+    assert rows[0][1:4] == [8.0, 0.02, -0.79]  # shoot_default.yaml's target, kinematic and hovering
     head, crows = read_csv(a / "contacts.csv")
     assert head == CONTACT_COLS and len(crows) == len(rows)
     assert "--full-window" in ra.stdout  # the summary says how to get the whole window
@@ -162,17 +162,30 @@ def test_shoot_good_centred_hit_captured(tmp_path):
 
 
 def test_shoot_good_pierce_warning(default_runs, tmp_path):
-    # At the default contact (20000 rad/s) the default capture's deepest penetration stays inside the
-    # skin: no pierce, no warning, captured. At 5000 rad/s (the default until 2026-12-24) the weights'
-    # pull pushes its threads to the Mavic's surface (issue 9: README "What it does to captures") and
-    # the warning says so. In every run the warning is printed exactly when stats.json counts a pierce.
+    # At the default contact (20000 rad/s) the default capture stays inside the skin: no pierce, no
+    # warning. Near the rim a 1e-9 change of the corner speed can flip a capture (issue 11: at the old
+    # target 4 cm off the net centre's path, 5 of 6 such runs captured), so the verdict is the majority
+    # of the nominal run and two 1e-9 twins, each of which must stay inside the skin. At 5000 rad/s (the
+    # default until 2026-12-24) the weights' pull pushes the threads to the Mavic's surface (issue 9:
+    # README "What it does to captures") and the warning says so: it is printed exactly when
+    # stats.json counts a pierce.
     ra, rb, a, _ = default_runs
     skin = 0.0005 + 0.005  # net.thread_radius + contact.thickness of shoot_default.yaml, m
-    c = json.loads((a / "stats.json").read_text())["contact"]
-    assert c["pierced_queries"] == 0 and 0 < c["max_penetration"] < skin, c
     for r in (ra, rb):
         assert "reached the target's surface" not in r.stderr, r.stderr
-    assert json.loads((a / "verdict.json").read_text())["outcome"] == "captured"
+    runs = [a]
+    for k, corner_speed in enumerate(("22.000000022", "21.999999978")):
+        twin = tmp_path / f"twin{k}"
+        r = shoot("--set", f"launch.corner_speed={corner_speed}", "--out", twin, "--quiet", "--no-plots")
+        assert r.returncode == 0, r.stderr
+        assert "reached the target's surface" not in r.stderr
+        runs.append(twin)
+    outcomes = []
+    for d in runs:
+        c = json.loads((d / "stats.json").read_text())["contact"]
+        assert c["pierced_queries"] == 0 and 0 < c["max_penetration"] < skin, (d, c)
+        outcomes.append(json.loads((d / "verdict.json").read_text())["outcome"])
+    assert outcomes.count("captured") >= 2, outcomes
     soft = tmp_path / "soft"
     r = shoot("--set", "contact.frequency=5000", "--out", soft, "--quiet", "--no-plots")
     assert r.returncode == 0, r.stderr

@@ -66,7 +66,7 @@ def batch_dir(out):
 @pytest.fixture(scope="session")
 def shoot_dir(out):
     d = out / "shoot"
-    cli("shoot", "--set", "target.position=[8.0, 0.05, -0.75]", "--set", "capture.stop_at_verdict=true",
+    cli("shoot", "--set", "target.position=[8.0, 0.02, -0.79]", "--set", "capture.stop_at_verdict=true",
         "--out", d, "--quiet")
     return d
 
@@ -197,7 +197,7 @@ def test_shoot_folder(shoot_dir):
     stats = json.loads((shoot_dir / "stats.json").read_text())
     assert shot.kind == "shoot" and shot.stats == stats and shot.seed == stats["seed"]
     assert shot.config == yaml.safe_load((shoot_dir / "config.resolved.yaml").read_text())
-    assert shot.config["target"]["position"] == [8.0, 0.05, -0.75]
+    assert shot.config["target"]["position"] == [8.0, 0.02, -0.79]
     assert shot.verdict == json.loads((shoot_dir / "verdict.json").read_text()) == stats["verdict"]
     assert_table_equals_csv(shot.corners, shoot_dir / "corners.csv")
     assert_table_equals_csv(shot.target, shoot_dir / "target.csv")

@@ -1,6 +1,6 @@
 """netcatch.shoot: a net shot at a target from Python (same code as `netcatch shoot`).
 
-A centred hit is captured (the default launch's bunched centre passes (8, 0.05, -0.75) at ~0.39 s),
+A centred hit is captured (the default launch's bunched centre passes (8, 0.02, -0.79) at ~0.40 s),
 a target 3 m off the axis is missed and its net is the free flight of netcatch.net_shot (ended early
 once the miss is proven, the whole of it with capture.stop_at_verdict false), a bad key or
 mesh raises ConfigError naming it, the verdict equals the CLI's, and the GIL is released."""
@@ -16,7 +16,7 @@ import pytest
 
 import netcatch
 
-HIT = {"target.position": [8.0, 0.05, -0.75], "capture.stop_at_verdict": True}
+HIT = {"target.position": [8.0, 0.02, -0.79], "capture.stop_at_verdict": True}
 
 
 @pytest.fixture(scope="module")
@@ -36,7 +36,7 @@ def test_centred_hit_is_captured(hit):
     tg, c = hit["target"], hit["contacts"]
     assert tg["p"].shape == (T, 3) and tg["q"].shape == (T, 4) and tg["v"].shape == (T, 3) and tg["w"].shape == (T, 3)
     np.testing.assert_allclose(np.linalg.norm(tg["q"], axis=1), 1.0, atol=1e-12)
-    np.testing.assert_array_equal(tg["p"], np.tile([8.0, 0.05, -0.75], (T, 1)))  # kinematic, hovering
+    np.testing.assert_array_equal(tg["p"], np.tile([8.0, 0.02, -0.79], (T, 1)))  # kinematic, hovering
     assert c["num_contacts"].dtype == np.int32 and c["force"].shape == (T, 3) and c["torque"].shape == (T, 3)
     # Contact starts at the first output time at or after first contact, and pushes the target along +x.
     k = int(np.argmax(c["num_contacts"] > 0))
@@ -91,7 +91,7 @@ def test_verdict_equals_cli(hit, tmp_path):
     if not cli:
         pytest.skip("NETCATCH_CLI not set (the netcatch program is not built)")
     out = tmp_path / "shot"
-    sets = ["--set", "target.position=[8.0, 0.05, -0.75]", "--set", "capture.stop_at_verdict=true"]
+    sets = ["--set", "target.position=[8.0, 0.02, -0.79]", "--set", "capture.stop_at_verdict=true"]
     p = subprocess.run([cli, "shoot", *sets, "--out", str(out), "--quiet"], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     assert json.loads((out / "verdict.json").read_text()) == hit["verdict"]
