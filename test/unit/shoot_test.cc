@@ -202,7 +202,9 @@ TEST(Shoot, SdfNarrowPhaseAgreesWithExact) {
   struct Hit {
     double y, z;
   };
-  for (const Hit& hit : {Hit{0.05, -0.75}, Hit{0.65, -0.1}}) {  // the centred hit and the edge graze above
+  // The centred hit on the net centre's path (CentredHitIsCaptured's; at (0.05, -0.75), 4 cm off it, the
+  // capture is chaotic at 20000 rad/s, issue 11) and the edge graze above.
+  for (const Hit& hit : {Hit{0.02, -0.79}, Hit{0.65, -0.1}}) {
     const Variant& var = kVariants[0];
     ShootConfig cfg = Shot(hit.y, hit.z, var.motion, var.mass, var.inertia);
     cfg.duration = 0.6;  // the verdict is at first contact + 0.15 s ~ 0.54 s
@@ -537,7 +539,8 @@ TEST(Shoot, MultirateMatchesRk4ThroughAnImpact) {
 // Issue 11: the multirate stepping gives the verdicts of the whole-net substeps on the centred and
 // edge shots, first contact at the same output step.
 TEST(Shoot, MultirateVerdictsMatchSubsteps) {
-  for (const auto& [y, z] : {std::pair{0.05, -0.75}, std::pair{0.65, -0.1}}) {  // centred; edge (EdgeOrCorner...)
+  // Centred (on the net centre's path, as CentredHitIsCaptured) and the edge graze (EdgeOrCorner...).
+  for (const auto& [y, z] : {std::pair{0.02, -0.79}, std::pair{0.65, -0.1}}) {
     ShootConfig cfg = Shot(y, z, "kinematic");
     cfg.capture.stop_at_verdict = true;
     cfg.contact.narrow_phase = "sdf";
