@@ -16,6 +16,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "netcatch/core/config.h"
 #include "netcatch/pursuit/full_net_scorer.h"
@@ -147,7 +148,6 @@ TEST(FullNetScorer, SameShotAsByHandAndGalilean) {
   // above (the target's heading along its velocity is 0, as for the hovering one).
   const Vec3 u(2.0, 0.0, 0.5);
   const ShotVerdict w = scorer.Score(Shot(8.0, 0.05, u, u));
-  EXPECT_EQ(w.kind, v.kind) << w.detail;
   // Not bit-equal: the absolute positions differ, so round-off differs, and the opened net is
   // chaotic (README: a 1e-9 launch perturbation moves the corners 5 mm by 0.25 s). A net that did
   // not inherit the shooter's velocity would be 0.8 m behind (u * 0.39 s: 40 ms late). This first
@@ -157,15 +157,23 @@ TEST(FullNetScorer, SameShotAsByHandAndGalilean) {
   // (measured; 0.48 ms and 1.7 ms between the moving and the static shot). So the moving shot's
   // first contact must lie within that floor, the static shots' span, widened by 1 ms = 2 cm of
   // travel.
+  // The verdict likewise: at contact.frequency 20000 this short judgement (20 ms) flips between
+  // captured and grazed under those 1e-9 twins (measured: the static shot grazed and the moving one
+  // captured), so the moving shot's verdict must be one the static shot or a twin gives.
   double lo = v.t_contact, hi = v.t_contact;
+  std::vector<ShotVerdict::Kind> kinds = {v.kind};
   for (double e : {-1e-9, 1e-9, 2e-9}) {
     NetShotConfig twin = SmallNet();
     twin.launch.corner_speed *= 1 + e;
     FullNetScorer s(twin, p, SharedTargetMesh("meshes/target_mavic.obj", "scorer.mesh"));
-    const double t = s.Score(rec).t_contact;
-    lo = std::min(lo, t);
-    hi = std::max(hi, t);
+    const ShotVerdict tv = s.Score(rec);
+    lo = std::min(lo, tv.t_contact);
+    hi = std::max(hi, tv.t_contact);
+    kinds.push_back(tv.kind);
   }
+  EXPECT_NE(std::find(kinds.begin(), kinds.end(), w.kind), kinds.end())
+      << "moving shot's verdict " << static_cast<int>(w.kind) << " (0 captured, 1 grazed, 2 missed) is none of the "
+      << "static shot's and its twins' " << w.detail;
   EXPECT_GE(w.t_contact, lo - 1e-3) << "static shots' first contact " << lo << " to " << hi;
   EXPECT_LE(w.t_contact, hi + 1e-3) << "static shots' first contact " << lo << " to " << hi;
   EXPECT_LT(hi - lo, 5e-3) << "the floor itself stays within one output step";
