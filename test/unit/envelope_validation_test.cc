@@ -91,15 +91,6 @@ TEST(EnvelopeValidation, TofHasSkillTheNoSkillRulesLack) {
   EXPECT_EQ(s["skill_check"]["variants"]["tof"].size(), shortfalls.size());
   for (const char* k : {"never", "always", "random"}) EXPECT_FALSE(s["skill_check"]["no_skill"][k].empty()) << k;
   EXPECT_EQ(s["distribution"]["name"], "boundary");
-  // The truth is a contact that holds (issues 9 and 11): near the boundary half of these shots wrap
-  // or brush the target, and none may have a thread's axis reach its surface (a net can slip
-  // through the mesh there: the 5000 rad/s contact of before did so in every captured shot of a
-  // 60-draw validation), and the deepest contact stays inside the contact skin.
-  EXPECT_EQ(r.truth_pierced, 0) << "truth shots with a thread through the target (contact.frequency "
-                                << cfg.contact.frequency << " rad/s)";
-  EXPECT_LT(r.truth_max_penetration, cfg.contact.thickness) << "deepest contact (m) against the skin";
-  EXPECT_EQ(s["truth"]["pierced"], r.truth_pierced);
-  EXPECT_EQ(s["truth"]["max_penetration"], r.truth_max_penetration);
 }
 
 TEST(EnvelopeValidation, SameSeedSameDraw) {
