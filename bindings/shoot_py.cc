@@ -101,6 +101,7 @@ py::dict RunShoot(const py::object& config, const py::object& overrides, const p
                       {"near_substeps", r.near_substeps},
                       {"seconds", r.contact_seconds},
                       {"max_penetration", r.max_penetration},
+                      {"first_contact_penetration", r.first_contact_penetration},
                       {"pierced_queries", r.pierced_queries}};
 
   py::dict out;
@@ -253,8 +254,10 @@ Returns a dict:
                contact_held, enclosure_depth (m), contact_time, approach_axis, final_contacts,
                window_end, note
   stats        dict, integrator statistics plus contact {queries, culled, near_substeps, seconds,
-               max_penetration (m, over every query), pierced_queries (queries in which a thread or
-               node reached the target's surface: the net may have passed through it, contact.h)}
+               max_penetration (m, over every query), first_contact_penetration (m, of the first
+               query that found a contact: how deep it got before it was seen), pierced_queries
+               (queries in which a thread or node reached the target's surface: the net may have
+               passed through it, contact.h)}
   opening, opening_history  the opening metrics, as in netcatch.net_shot (net/opening.h)
   status       dict {"status", "solver_flag", "message", "t_reached"}
   wall_seconds float, s of wall time of the shot

@@ -48,6 +48,7 @@ def test_centred_hit_is_captured(hit):
     # (a pierce is a contact whose axis reached the surface: d >= R = 5.5 mm).
     c = hit["stats"]["contact"]
     assert 0 < c["max_penetration"] and c["pierced_queries"] >= 0
+    assert 0 < c["first_contact_penetration"] <= c["max_penetration"]  # the first one seen is one of them
     assert c["pierced_queries"] == 0 or c["max_penetration"] >= 0.0055 - 1e-9
 
 
