@@ -52,6 +52,7 @@ bool Load(const char* cmd, const std::string& config, const std::vector<std::str
   if (!CheckOutFolder((std::string("vision ") + cmd).c_str(), out)) return false;
   try {
     renderer = MakeRenderer(cfg.vision.render);
+    CheckImageSize(*renderer, cfg.vision.camera, "camera");
   } catch (const ConfigError& e) {
     std::cerr << "netcatch vision " << cmd << ": config error: " << e.what() << "\n";
     return false;

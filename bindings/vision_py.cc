@@ -50,6 +50,7 @@ class PyRenderer {
  public:
   explicit PyRenderer(const VisionRunConfig& cfg) : cfg_(cfg), K_(cfg.vision.camera.Resolve()) {
     renderer_ = MakeRenderer(cfg.vision.render);
+    CheckImageSize(*renderer_, cfg.vision.camera, "camera");
   }
 
   py::tuple Render(const Eigen::Vector3d& target_position, const std::optional<Eigen::Matrix3d>& target_rotation,

@@ -132,6 +132,8 @@ void CheckField(const std::string& key, double v, const Field& f) {
     case Field::Bound::kNone:
       break;
   }
+  if (f.bound != Field::Bound::kRange && v > f.hi)
+    throw ConfigError(key, text, WithUnit("must be <= " + FormatValue(f.hi), f) + ": " + f.why_hi);
 }
 
 void CheckField(const std::string& key, int v, const Field& f) {
@@ -145,6 +147,9 @@ void CheckField(const std::string& key, int v, const Field& f) {
   if (f.bound == Field::Bound::kRange && (v < f.lo || v > f.hi))
     throw ConfigError(key, std::to_string(v),
                       WithUnit("must be an integer in [" + FormatValue(f.lo) + ", " + FormatValue(f.hi) + "]", f));
+  if (f.bound != Field::Bound::kRange && v > f.hi)
+    throw ConfigError(key, std::to_string(v),
+                      WithUnit("must be an integer <= " + FormatValue(f.hi), f) + ": " + f.why_hi);
 }
 
 void CheckField(const std::string& key, const std::string& v, const Field& f) {

@@ -1,9 +1,14 @@
 #include "netcatch/net/net_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "netcatch/net/fixed_step.h"
 
 namespace netcatch {
 
@@ -12,6 +17,89 @@ double NetModel::total_mass() const {
   for (double x : mass) s += x;
   return s;
 }
+
+namespace {
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+// The explicit step's floor (issue 13, fixed_step.h kMinExplicitStep): a fixed step below it, or
+// an auto step (the stability limit, fixed_step.h) that parameters no net has push below it, is
+// refused naming the keys that set it. fuzz_cli.py hung on net.first_natural_frequency 1e-9 (a step
+// of 1.4e-17 s), net.corner_thread_length 1e-9 (1.1e-11 s), net.damping_ratio 50000 (1.2e-9 s).
+void CheckExplicitStep(const NetShotConfig& c) {
+  const bool fixed = c.solver.method == "explicit" || c.solver.method == "bullet";
+  if (!fixed) return;
+  const std::string floor = Num(kMinExplicitStep) + " s (" + Num(1 / kMinExplicitStep) +
+                            " steps per simulated second)";
+  if (!c.solver.fixed_step.is_auto) {
+    if (!(c.solver.fixed_step.value >= kMinExplicitStep))
+      throw ConfigError("solver.fixed_step", FormatValue(c.solver.fixed_step.value),
+                        "must be >= the explicit step's floor " + floor + ", or auto (the stability limit)");
+    return;
+  }
+  if (c.solver.method != "explicit") return;  // bullet's auto step is a constant 0.5 ms
+  const NetModel m = BuildNetModel(c.net, c.gravity);
+  int node = 0;
+  const double w = MaxAngularFrequencyBound(m, &node);
+  const double beta = RayleighStiffnessFactor(m);
+  const double h = StableFixedStep(c.solver.explicit_scheme, w, beta);
+  if (h >= kMinExplicitStep) return;
+  const NetParams d;
+  const NetParams& p = c.net;
+  // The keys that set the step, with their values and defaults; those changed from the default
+  // (the likely fault) first, the first of them is the error's key.
+  struct Key {
+    std::string name, value, default_value;
+  };
+  auto num = [](double v) { return FormatValue(v); };
+  std::vector<Key> keys;
+  std::string why;
+  const double zeta = 0.5 * beta * w;
+  // Damping or stiffness: zeta = beta w / 2 grows with both, so the cause is the factor further
+  // from the default net's (a 1e-9 m corner thread over-damps its mode through w alone).
+  const NetModel md = BuildNetModel(d, c.gravity);
+  const double w_default = MaxAngularFrequencyBound(md), beta_default = RayleighStiffnessFactor(md);
+  if (beta / beta_default > w / w_default) {
+    keys = {{"net.damping_ratio", num(p.damping_ratio), num(d.damping_ratio)},
+            {"net.first_natural_frequency",
+             p.first_natural_frequency.is_auto ? "auto (" + Num(m.omega_n1) + " rad/s)"
+                                               : num(p.first_natural_frequency.value),
+             "auto (" + Num(m.omega_n1) + " rad/s)"}};
+    why = "damps the net's fastest mode (" + Num(w) + " rad/s) at " + Num(zeta) +
+          " times critical (eq. (3): zeta = net.damping_ratio x omega / net.first_natural_frequency)";
+  } else {
+    // A corner thread or a grid thread: the stiffest thread at the fastest node.
+    int stiffest = -1;
+    for (int t = 0; t < m.num_threads(); ++t)
+      if ((m.ti[t] == node || m.tj[t] == node) && (stiffest < 0 || m.k[t] > m.k[stiffest])) stiffest = t;
+    const bool corner = stiffest >= m.num_grid_threads;
+    if (corner)
+      keys = {{"net.corner_thread_length", num(p.corner_thread_length), num(d.corner_thread_length)},
+              {"net.corner_mass", num(p.corner_mass), num(d.corner_mass)}};
+    else
+      keys = {{"net.side_length", num(p.side_length), num(d.side_length)},
+              {"net.nodes_per_side", std::to_string(p.nodes_per_side), std::to_string(d.nodes_per_side)},
+              {"net.knot_density", num(p.knot_density), num(d.knot_density)},
+              {"net.knot_length", num(p.knot_length), num(d.knot_length)}};
+    keys.push_back({"net.young_modulus", num(p.young_modulus), num(d.young_modulus)});
+    keys.push_back({"net.thread_radius", num(p.thread_radius), num(d.thread_radius)});
+    keys.push_back({"net.thread_density", num(p.thread_density), num(d.thread_density)});
+    why = std::string("makes the stiffest thread (") + (corner ? "a corner thread" : "a grid thread") +
+          ", k = E pi r^2 / l0 of eq. (3), on its node's mass of " + Num(m.mass[node]) + " kg) oscillate at " +
+          Num(w) + " rad/s";
+  }
+  std::stable_partition(keys.begin(), keys.end(), [](const Key& k) { return k.value != k.default_value; });
+  std::string others;
+  for (std::size_t i = 1; i < keys.size(); ++i) others += (i > 1 ? ", " : "") + keys[i].name + " = " + keys[i].value;
+  throw ConfigError(keys[0].name, keys[0].value,
+                    "(with " + others + ") " + why + ", which puts the explicit step (the stability limit) at " +
+                        Num(h) + " s, below its floor " + floor +
+                        ": no net has such values; change them, or use a CVODE solver.method");
+}
+}  // namespace
 
 void NetShotConfig::Validate() const {
   if (!(output.rate_hz * duration <= 1e7))
@@ -38,6 +126,7 @@ void NetShotConfig::Validate() const {
   const double n = std::sqrt(launch.direction[0] * launch.direction[0] + launch.direction[1] * launch.direction[1] +
                              launch.direction[2] * launch.direction[2]);
   if (!(n > 1e-12)) throw ConfigError("launch.direction", FormatValue(launch.direction), "must not be the zero vector");
+  CheckExplicitStep(*this);
   if (solver.method == "bullet" && net.drag_model == "paper" && net.drag_coefficient != 0)
     throw ConfigError("net.drag_model", "paper",
                       "cannot be represented by the Bullet backend (relative-velocity drag between nodes); "
@@ -171,14 +260,20 @@ std::vector<double> LaunchState(const NetModel& m, const NetParams& p, const Lau
   return s;
 }
 
-double MaxAngularFrequencyBound(const NetModel& m) {
+double MaxAngularFrequencyBound(const NetModel& m, int* fastest_node) {
   std::vector<double> ksum(m.num_nodes, 0.0);
   for (int t = 0; t < m.num_threads(); ++t) {
     ksum[m.ti[t]] += m.k[t];
     ksum[m.tj[t]] += m.k[t];
   }
   double lam = 0;
-  for (int n = 0; n < m.num_nodes; ++n) lam = std::max(lam, 2.0 * ksum[n] * m.inv_mass[n]);
+  int arg = 0;
+  for (int n = 0; n < m.num_nodes; ++n)
+    if (2.0 * ksum[n] * m.inv_mass[n] > lam) {
+      lam = 2.0 * ksum[n] * m.inv_mass[n];
+      arg = n;
+    }
+  if (fastest_node) *fastest_node = arg;
   return std::sqrt(lam);
 }
 

@@ -43,7 +43,9 @@ void PursuitScenario::Validate() const {
   if (pursuers.count > 1 && pursuers.start_radius * 2 * std::sin(M_PI / pursuers.count) < formation.min_separation &&
       pursuers.start_radius > 0)
     throw ConfigError("pursuers.start_radius", FormatValue(pursuers.start_radius),
-                      "puts neighbouring pursuers closer than formation.min_separation at the start");
+                      "puts neighbouring pursuers of pursuers.count = " + std::to_string(pursuers.count) +
+                          " closer than formation.min_separation (" + FormatValue(formation.min_separation) +
+                          " m) at the start: raise it or lower pursuers.count");
 }
 
 int PursuitScenario::PhysicsPerControl() const { return IntegerRatio(rates.physics_hz, rates.control_hz); }

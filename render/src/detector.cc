@@ -12,7 +12,7 @@ namespace netcatch::render {
 void DetectorConfig::Validate(const std::string& prefix) const {
   if (low_threshold > threshold)
     throw ConfigError(JoinKey(prefix, "low_threshold"), FormatValue(low_threshold),
-                      "<= threshold (" + FormatValue(threshold) + ")");
+                      "must be <= " + JoinKey(prefix, "threshold") + " (" + FormatValue(threshold) + ")");
   if (background_median % 2 == 0)
     throw ConfigError(JoinKey(prefix, "background_median"), FormatValue(background_median), "an odd number");
 }

@@ -201,6 +201,10 @@ class GlRenderer final : public Renderer {
     gl_.Load(*ctx_);
     description_ = ctx_->Backend() + ": " + reinterpret_cast<const char*>(gl_.GetString(GL_RENDERER)) + ", " +
                    reinterpret_cast<const char*>(gl_.GetString(GL_VERSION));
+    GLint rb = 0, vp[2] = {0, 0};
+    gl_.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &rb);
+    gl_.GetIntegerv(GL_MAX_VIEWPORT_DIMS, vp);
+    max_side_ = std::min({rb, vp[0], vp[1]});
     bg_prog_ = Program(kBackgroundVs, kBackgroundFs);
     mesh_prog_ = Program(kMeshVs, kMeshFs);
     const TriangleMesh target = LoadVehicleMesh("render.target_mesh", cfg.target_mesh);
@@ -231,6 +235,8 @@ class GlRenderer final : public Renderer {
     gl_.DeleteProgram(mesh_prog_);
     FreeFramebuffer();
   }
+
+  int MaxImageSide() const override { return max_side_; }
 
   Frame Render(const SceneSnapshot& scene, const Intrinsics& K, const CameraPose& cam) override {
     Frame f;
@@ -470,11 +476,21 @@ class GlRenderer final : public Renderer {
   GLuint clouds_tex_ = 0, ground_tex_ = 0, detail_tex_ = 0;
   GLuint fbo_ = 0, color_rb_ = 0, depth_rb_ = 0;
   int fb_w_ = 0, fb_h_ = 0;
+  int max_side_ = 0;  // px, MaxImageSide()
   GpuMesh target_gpu_, pursuer_gpu_;
   std::vector<Eigen::Vector3d> target_vertices_, pursuer_vertices_;
 };
 
 }  // namespace
+
+void CheckImageSize(const Renderer& r, const CameraConfig& camera, const std::string& prefix) {
+  const int max = r.MaxImageSide();
+  for (const auto& [key, v] : {std::pair{"width", camera.width}, std::pair{"height", camera.height}})
+    if (v > max)
+      throw ConfigError(JoinKey(prefix, key), std::to_string(v),
+                        "must be <= " + std::to_string(max) + " px, the largest image this OpenGL context draws (" +
+                            r.Description() + ": GL_MAX_RENDERBUFFER_SIZE / GL_MAX_VIEWPORT_DIMS)");
+}
 
 std::unique_ptr<Renderer> MakeRenderer(const RenderConfig& cfg) {
   std::unique_ptr<detail::GlContext> ctx;

@@ -13,6 +13,13 @@
 namespace netcatch::render {
 
 void SceneConfig::Validate(const std::string& prefix) const {
+  // Size bound (issue 13): 1e5 frames is ~5-15 min of rendering and detection.
+  constexpr double kMaxFrames = 1e5;
+  if (double(sequences) * frames > kMaxFrames)
+    throw ConfigError(JoinKey(prefix, "sequences"), FormatValue(sequences),
+                      "x " + JoinKey(prefix, "frames") + " (" + FormatValue(frames) + ") must be <= " +
+                          FormatValue(kMaxFrames) + " frames (208x the default evaluation's 16 x 30; ~5-15 min of "
+                          "rendering and detection): lower one of them");
   if (range_max < range_min)
     throw ConfigError(JoinKey(prefix, "range_max"), FormatValue(range_max), "must be >= " + JoinKey(prefix, "range_min") + " (" + FormatValue(range_min) + " m)");
   if (camera_altitude_max < camera_altitude_min)

@@ -99,9 +99,9 @@ endif()
 #   python3 test/fuzz/fuzz_cli.py --bin build/apps/netcatch --cases 10000 --seed 1 --jobs 2
 # In the sanitizer tree (NETCATCH_SANITIZE) it runs 200 cases (the first 200 of the same seed) and also
 # carries the label `sanitize`: a case costs ~0.4 s of CPU there against ~0.11 s (issue 13 D5).
-# fuzz.cli names its commands: its cases stay those of the 8 config commands (case i's command is the
-# i-th of the list in turn, so adding one to the list redraws every case). `envelope replay` (a
-# validation folder mutated) has its own ctest, fuzz.replay: 200 cases, ~15 s of CPU (label fuzz only).
+# fuzz.cli names its commands: the 8 config commands (each command draws its cases from its own
+# seeded stream, so a list change moves indices, not cases). `envelope replay` (a validation folder
+# mutated) has its own ctest, fuzz.replay: 200 cases, ~15 s of CPU (label fuzz only).
 if(NETCATCH_SANITIZE)
   set(_fuzz_cases 200)
   set(_fuzz_labels "fuzz;sanitize")
@@ -121,6 +121,23 @@ add_test(NAME fuzz.replay
           --cases 200 --seed 1 --jobs 2 --case-timeout 120 --commands envelope_replay
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 set_tests_properties(fuzz.replay PROPERTIES LABELS fuzz TIMEOUT 1800
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;${NETCATCH_LSAN_OPTIONS}")
+# Every case an earlier fuzz_cli.py run failed (test/fuzz/regressions.json: the 44 of the 10,000-case
+# run of 2026-12-24 and 4 of the 9-command list; 32 were hangs > 120 s): each must now end with exit
+# 0/3, or 2 naming its key with nothing written, within 30 s (60 s under the sanitizers). ~2-5 s of
+# CPU; in the default suite (label regression) and in the sanitizer tree.
+if(NETCATCH_SANITIZE)
+  set(_reg_labels "fuzz;regression;sanitize")
+  set(_reg_timeout 60)
+else()
+  set(_reg_labels "fuzz;regression")
+  set(_reg_timeout 30)
+endif()
+add_test(NAME fuzz.regressions
+  COMMAND ${Python_EXECUTABLE} "${PROJECT_SOURCE_DIR}/test/fuzz/fuzz_cli.py" --bin $<TARGET_FILE:netcatch>
+          --cases-file "${PROJECT_SOURCE_DIR}/test/fuzz/regressions.json" --jobs 2 --case-timeout ${_reg_timeout}
+  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+set_tests_properties(fuzz.regressions PROPERTIES LABELS "${_reg_labels}" TIMEOUT 600
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;${NETCATCH_LSAN_OPTIONS}")
 # Issue 14: `netcatch shoot --aim` and the capture maps of `netcatch shoot map`.
 netcatch_cli_tests(test_map_cli.py aim map_bad map_good warnings replay)

@@ -102,7 +102,9 @@ BAD_CONFIGS = [
     ("quoted_vector_element", "launch:\n  direction: [1, '0', 0]\n",
      ["launch.direction=[1,'0',0]"], ["launch.direction", "quoted"]),
     # size guards: a mistyped size is refused before it runs out of memory (issue 13)
-    ("huge_duration", "duration: 1000\n", ["duration=1000"], ["duration", "GiB", "output.rate_hz"]),
+    ("huge_duration", "duration: 90\noutput:\n  rate_hz: 100000\n", ["duration=90", "output.rate_hz=100000"],
+     ["duration", "GiB", "output.rate_hz"]),
+    ("duration_beyond_a_net_flight", "duration: 1000\n", ["duration=1000"], ["duration", "must be <= 100.0 (s)"]),
     ("huge_net", "net:\n  nodes_per_side: 1000\n", ["net.nodes_per_side=1000"], ["net.nodes_per_side", "GiB"]),
     # --set only
     ("set_without_equals", None, ["net.thread_radius"], ["net.thread_radius"]),

@@ -22,8 +22,10 @@ one-node table, two validation draws, ...) so a valid mutation also finishes fas
 prints a table of outcomes by command and exit code and the failures (each with the command line
 that reruns just that case: --seed S --only INDEX, its argv and its config), writes --report FILE
 (JSON) when asked, and exits 1 if any case failed. The same seed and --commands give the same cases:
-case i does not depend on --cases (case i is a case of the i-th command of the list in turn, so a
-longer list redraws them all). ctest runs 1,000 cases of the 8 config commands (fuzz.cli, label
+case i does not depend on --cases; case i is the next case of the (i mod L)-th command of the list
+(L commands), drawn from that command's own seeded stream, so a command's cases stay the same when
+the list changes (their indices move). --cases-file FILE reruns listed cases instead (e.g.
+test/fuzz/regressions.json, every earlier failure: ctest fuzz.regressions). ctest runs 1,000 cases of the 8 config commands (fuzz.cli, label
 fuzz; the first 200 of them in the sanitizer tree, label sanitize too) and 200 of `envelope replay`
 (fuzz.replay, label fuzz) (test/cli/CMakeLists.txt); the default list has all 9.
 """
@@ -448,6 +450,9 @@ def main():
                     help="comma-separated case indices: rerun just these cases of the same --seed / --cases / "
                          "--commands (the reproducer the failure list prints)")
     ap.add_argument("--report", help="write every case and the counts as JSON here")
+    ap.add_argument("--cases-file",
+                    help="run exactly the cases listed in this JSON file ({\"cases\": [{index, command, kind, how, "
+                         "payload}, ...]}, e.g. test/fuzz/regressions.json: earlier failures) instead of drawing them")
     a = ap.parse_args()
     a.bin = str(Path(a.bin).resolve())
     if not Path(a.bin).is_file():
@@ -466,16 +471,29 @@ def main():
     t0 = time.monotonic()
     work = Path(tempfile.mkdtemp(prefix="netcatch-fuzz-"))
     try:
-        keys = {n: resolved_keys(a.bin, n, COMMANDS[n], work) for n in names}
-        # The cases are drawn in order from one stream: case i is the same for a given seed,
-        # command list and i, whatever --cases or --only say (draws do not depend on results).
-        rng = random.Random(a.seed)
         cases = []
-        for i in range(max([a.cases - 1, *only]) + 1):
-            n = names[i % len(names)]
-            c = (mutate_replay if COMMANDS[n].get("folder") else mutate)(rng, keys[n], COMMANDS[n])
-            if (not only and i < a.cases) or i in only:
-                cases.append((i, n, c))
+        if a.cases_file:
+            # Fixed cases (a regression list): as recorded, no draws, no baselines needed (but the
+            # replay folder, which envelope_replay cases copy).
+            listed = json.loads(Path(a.cases_file).read_text())["cases"]
+            listed = [c for c in listed if c["command"] in names and (not only or c["index"] in only)]
+            if any(COMMANDS[c["command"]].get("folder") for c in listed):
+                replay_base(a.bin, work)
+            cases = [(c["index"], c["command"], (c["kind"], c["how"], c["payload"])) for c in listed]
+            if len({i for i, _, _ in cases}) != len(cases):
+                raise SystemExit(f"fuzz_cli: {a.cases_file}: two cases with the same index")
+        else:
+            keys = {n: resolved_keys(a.bin, n, COMMANDS[n], work) for n in names}
+            # Case i is the (i // len(names))-th draw of its command's own stream (seeded by the seed
+            # and the command's name): the same for a given seed, command list and i, whatever
+            # --cases or --only say (draws do not depend on results), and a command's cases stay
+            # the same, in the same order, when the list changes (only the indices move).
+            rngs = {n: random.Random(f"{a.seed}/{n}") for n in names}
+            for i in range(max([a.cases - 1, *only]) + 1):
+                n = names[i % len(names)]
+                c = (mutate_replay if COMMANDS[n].get("folder") else mutate)(rngs[n], keys[n], COMMANDS[n])
+                if (not only and i < a.cases) or i in only:
+                    cases.append((i, n, c))
         done = [0]
 
         def one(item):
@@ -523,8 +541,9 @@ def main():
         print(f"  {v}: {len(rs)}")
         for r in rs[:10]:
             print(f"    case #{r['index']} [{r['command']} {r['kind']}] {r['why']}: {r['how']} {r['payload']!r}\n"
-                  f"      reproduce: python3 {me} --bin {a.bin} --seed {a.seed} --commands {','.join(names)} "
-                  f"--only {r['index']}\n      argv: {r['argv']}")
+                  f"      reproduce: python3 {me} --bin {a.bin} "
+                  + (f"--cases-file {a.cases_file} " if a.cases_file else f"--seed {a.seed} --commands {','.join(names)} ")
+                  + f"--only {r['index']}\n      argv: {r['argv']}")
             if r["config_text"]:
                 print("      config:\n" + "".join(f"        | {line}\n" for line in r["config_text"][:600].splitlines()))
             print(f"      stderr: {r['stderr'].strip()[-300:]}")

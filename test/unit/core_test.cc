@@ -61,6 +61,60 @@ TEST(ConfigSchema, ErrorsNameKeyValueAndExpectation) {
   ExpectError({"solver.method=bullet", "net.drag_coefficient=0.1"}, "net.drag_model", "Bullet");
 }
 
+// Field::AtMost (issue 13): an upper bound on top of the lower one, its reason in the message; the
+// bound itself is accepted.
+TEST(ConfigSchema, AtMostRefusesAboveTheBoundWithItsReason) {
+  const Field fd = Field{"m", "d"}.Positive().AtMost(1000, "beyond a kilometre");
+  EXPECT_NO_THROW(CheckField("k", 1000.0, fd));
+  try {
+    CheckField("k", 1000.5, fd);
+    ADD_FAILURE() << "1000.5 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "k");
+    EXPECT_EQ(std::string(e.what()), "k: 1000.5 must be <= 1000.0 (m): beyond a kilometre");
+  }
+  EXPECT_THROW(CheckField("k", 0.0, fd), ConfigError);  // the lower bound still holds
+  const Field fi = Field{"-", "d"}.AtLeast(1).AtMost(64, "too many");
+  EXPECT_NO_THROW(CheckField("n", 64, fi));
+  try {
+    CheckField("n", 65, fi);
+    ADD_FAILURE() << "65 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "n: 65 must be an integer <= 64.0: too many");
+  }
+  EXPECT_THROW(CheckField("n", 0, fi), ConfigError);
+}
+
+TEST(ConfigSchema, UpperBoundsRefuseValuesNoNetHas) {
+  // The values of fuzz_cli.py's hangs (test/fuzz/regressions.json), refused at load naming the key.
+  ExpectError({"net.side_length=4294967296"}, "net.side_length", "must be <= 1000.0 (m): a net side beyond");
+  ExpectError({"net.young_modulus=9223372036854775808"}, "net.young_modulus", "diamond");
+  ExpectError({"net.damping_ratio=1e9"}, "net.damping_ratio", "critical");
+  EXPECT_NO_THROW(test::Config({"net.side_length=1000"}));
+  EXPECT_NO_THROW(test::Config({"net.damping_ratio=100"}));
+}
+
+// The explicit step's floor (fixed_step.h kMinExplicitStep): parameters whose stability limit
+// falls below 1e-8 s are refused naming the keys that set it, the one changed from its default
+// first; CVODE methods have no such floor; the shipped nets are far above it.
+TEST(ConfigSchema, ExplicitStepFloorNamesTheKeysThatSetIt) {
+  ExpectError({"net.first_natural_frequency=1e-9"}, "net.first_natural_frequency", "times critical");
+  ExpectError({"net.first_natural_frequency=1e-9"}, "net.first_natural_frequency", "net.damping_ratio = 0.1");
+  ExpectError({"net.damping_ratio=100", "net.first_natural_frequency=100"}, "net.damping_ratio",
+              "net.first_natural_frequency = 100.0");
+  ExpectError({"net.corner_thread_length=1e-9"}, "net.corner_thread_length", "a corner thread");
+  ExpectError({"net.side_length=1e-9"}, "net.side_length", "a grid thread");
+  ExpectError({"net.knot_density=0", "net.thread_density=1e-12"}, "net.knot_density", "net.thread_density = 1e-12");
+  ExpectError({"net.knot_density=0", "net.thread_density=1e-12"}, "net.knot_density", "below its floor 1e-08 s");
+  ExpectError({"solver.fixed_step=1e-300"}, "solver.fixed_step", "floor");
+  EXPECT_NO_THROW(test::Config({"net.first_natural_frequency=1e-9", "solver.method=bdf-klu"}));
+  EXPECT_NO_THROW(test::Config({"solver.fixed_step=1e-8"}));
+  for (const char* scenario : {"net_default", "net_air", "net_air_250g"}) {
+    const std::string path = DataDir() + "/scenarios/" + scenario + ".yaml";
+    EXPECT_NO_THROW(LoadConfig<NetShotConfig>(path, {"solver.method=explicit"})) << path;
+  }
+}
+
 TEST(ConfigSchema, AQuotedStringIsNeverANumber) {
   // duration: '1e3' in a file, or --set "duration='1e3'", is text: an error naming the key, the
   // text and the quotes, for every numeric kind (double, int, seed, vector element, auto, bool).

@@ -292,6 +292,33 @@ TEST(Renderer, BadMeshAndBackendNameTheKey) {
   }
 }
 
+// Issue 13: the largest image the context reports (MaxImageSide) is what it draws: a frame that
+// wide renders, one pixel wider is what the frame buffer refuses; CheckImageSize refuses the
+// camera above it naming camera.width / camera.height (fuzz_cli.py: width 1e5 was exit 1).
+TEST(Renderer, TheLargestImageSideIsWhatTheContextDraws) {
+  auto r = MakeRenderer(Cfg());
+  const int max = r->MaxImageSide();
+  ASSERT_GE(max, 4096) << r->Description();
+  Shot s = LookAtTarget(8, 5, 30, 0.1, 0.05, 6);
+  const Frame f = r->Render(s.scene, Intrinsics::FromHorizontalFov(max, 16, 50 * kDeg), s.cam);
+  EXPECT_EQ(f.image.width, max);
+  EXPECT_THROW(r->Render(s.scene, Intrinsics::FromHorizontalFov(max + 1, 16, 50 * kDeg), s.cam), std::runtime_error);
+  CameraConfig c;
+  c.width = max;
+  EXPECT_NO_THROW(CheckImageSize(*r, c, "camera"));
+  for (const bool wide : {true, false}) {
+    CameraConfig big;
+    (wide ? big.width : big.height) = max + 1;
+    try {
+      CheckImageSize(*r, big, "camera");
+      ADD_FAILURE() << "no error for a side of " << max + 1;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key(), wide ? "camera.width" : "camera.height");
+      EXPECT_NE(std::string(e.what()).find("must be <= " + std::to_string(max) + " px"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // --- detection -------------------------------------------------------------------------------
 bool Matches(const PixelBox& d, const PixelBox& t) { return IoU(d, t) >= 0.5; }
 

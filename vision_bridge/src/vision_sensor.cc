@@ -97,7 +97,9 @@ std::shared_ptr<render::Renderer> ThreadRenderer(const render::RenderConfig& cfg
 
 VisionBearingSensor::VisionBearingSensor(const pursuit::SensingParams& p, const render::VisionConfig& cfg,
                                          std::shared_ptr<render::Renderer> renderer)
-    : p_(p), renderer_(std::move(renderer)), pipeline_(cfg, renderer_) {}
+    : p_(p), renderer_(std::move(renderer)), pipeline_(cfg, renderer_) {
+  render::CheckImageSize(*renderer_, cfg.camera, "sensing.vision.camera");  // the scenario's camera (ResolveVisionConfig)
+}
 
 VisionBearingSensor::~VisionBearingSensor() {
   std::lock_guard<std::mutex> lock(g_stats_mutex);

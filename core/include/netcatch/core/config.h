@@ -64,12 +64,16 @@ struct Field {
   double hi = std::numeric_limits<double>::infinity();
   std::vector<std::string> choices;  // for strings: allowed words
   bool nonzero_vector = false;       // for Vec3: must not be the zero vector
+  std::string why_hi;                // AtMost: why values above hi are refused (in the message)
 
   Field(std::string unit_, std::string doc_) : unit(std::move(unit_)), doc(std::move(doc_)) {}
   Field& Positive() { bound = Bound::kPositive; return *this; }
   Field& NonNegative() { bound = Bound::kNonNegative; return *this; }
   Field& Range(double l, double h) { bound = Bound::kRange; lo = l; hi = h; return *this; }
   Field& AtLeast(double l) { bound = Bound::kMinInt; lo = l; return *this; }
+  /// An upper bound on top of Positive / NonNegative / AtLeast (issue 13: a value the schema accepts
+  /// must not make the work unbounded); `why` says what is beyond it, e.g. "far above critical".
+  Field& AtMost(double h, std::string why) { hi = h; why_hi = std::move(why); return *this; }
   Field& OneOf(std::vector<std::string> c) { choices = std::move(c); return *this; }
   Field& NonZero() { nonzero_vector = true; return *this; }
 };

@@ -113,11 +113,18 @@ struct ContactParams {
 
   template <class V>
   void Visit(V& v) {
-    v("frequency", frequency, Field{"rad/s", "contact natural frequency w (stiffness m_eff w^2)"}.Positive());
-    v("damping_ratio", damping_ratio, Field{"-", "contact damping ratio (approach only)"}.NonNegative());
+    // Upper bounds (issue 13; fuzz_cli.py hung on 2^31..1e18 rad/s, damping 65536..1e9, a 2^32 m
+    // skin): near the target the explicit step is contact.step_fraction / frequency, so 1e6 rad/s
+    // is already a 1e-6 s step at step_fraction 1, 50x the stiffest contact measured (20000-40000
+    // rad/s pierce nothing, README "What it does to captures").
+    v("frequency", frequency, Field{"rad/s", "contact natural frequency w (stiffness m_eff w^2)"}.Positive().AtMost(
+        1e6, "above what an explicit step can resolve in a shot of useful length (h <= step_fraction / frequency)"));
+    v("damping_ratio", damping_ratio, Field{"-", "contact damping ratio (approach only)"}.NonNegative().AtMost(
+        100, "100 times critical damping (1); the step shrinks as 1 / (1 + damping_ratio)"));
     v("friction_coefficient", friction_coefficient, Field{"-", "Coulomb friction mu"}.NonNegative());
     v("friction_velocity", friction_velocity, Field{"m/s", "slip speed regularising friction"}.Positive());
-    v("thickness", thickness, Field{"m", "contact skin added to the thread radius"}.NonNegative());
+    v("thickness", thickness, Field{"m", "contact skin added to the thread radius"}.NonNegative().AtMost(
+        0.1, "a skin of 10 cm around a thread (20x the default 5 mm) is no thread's contact"));
     v("node_spheres", node_spheres, Field{"-", "test node spheres as well as thread capsules"});
     v("step_fraction", step_fraction, Field{"-", "explicit step near the target: h * frequency <= this"}.Range(1e-3, 2.0));
     v("candidate_skin", candidate_skin, Field{"m", "FCL candidate-list skin (performance only), 0 = off"}.NonNegative());

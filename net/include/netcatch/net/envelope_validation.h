@@ -128,12 +128,17 @@ struct ValidationParams {
   template <class V>
   void Visit(V& v) {
     v("table", table, Field{"-", "envelope table (data folder or path)"});
-    v("draws", draws, Field{"-", "number of target states"}.AtLeast(1));
+    // Upper bound (issue 13): a draw is one truth shot (~0.1-0.4 s of CPU); fuzz_cli.py's 65536
+    // ran for hours. 20,000 is 10x the issue's full draw (2,000): a 95 % interval on a rate is
+    // then +-0.7 % wide at most.
+    v("draws", draws, Field{"-", "number of target states"}.AtLeast(1).AtMost(
+        20000, "10x the full validation's 2,000 draws, hours of CPU; intervals narrower than +-0.7 % gain nothing"));
     v("jobs", jobs, Field{"-", "worker threads (0 = all cores)"}.AtLeast(0));
     v("box_min", box_min, Field{"m", "draw box lower corner, shooter frame"});
     v("box_max", box_max, Field{"m", "draw box upper corner, shooter frame"});
     v("max_speed", max_speed, Field{"m/s", "target speed bound"}.NonNegative());
-    v("window", window, Field{"s", "flight simulated per truth shot"}.Positive());
+    v("window", window, Field{"s", "flight simulated per truth shot"}.Positive().AtMost(
+        100, "the truth shot's duration (net duration's bound)"));
     v("calibration_fraction", calibration_fraction, Field{"-", "draws used to fit the calibrated variant"}.Range(0.05, 0.95));
     v("output_rate_hz", output_rate_hz, Field{"Hz", "sampling of the truth shots"}.Positive());
     v("twin", twin, Field{"-", "shoot a perturbed twin of every draw (the truth's self-agreement)"});

@@ -34,15 +34,21 @@ struct NetParams {
   template <class V>
   void Visit(V& v) {
     v("nodes_per_side", nodes_per_side, Field{"-", "knots per side Ns (N = Ns^2 + 4)"}.AtLeast(2));
-    v("side_length", side_length, Field{"m", "unstretched knot-grid side"}.Positive());
+    // Upper bounds (issue 13): values the schema accepted but no net has, which made the work
+    // unbounded (a 2^32 m side, a modulus of 2^63 Pa, a damping ratio of 1e9: fuzz_cli.py hangs).
+    // Tiny lengths and frequencies are bounded through the explicit step they give (Validate()).
+    v("side_length", side_length, Field{"m", "unstretched knot-grid side"}.Positive().AtMost(
+        1000, "a net side beyond a kilometre is no launched net (the paper's is 2 m)"));
     v("thread_radius", thread_radius, Field{"m", "thread radius r"}.Positive());
     v("thread_density", thread_density, Field{"kg/m^3", "thread material density"}.Positive());
-    v("young_modulus", young_modulus, Field{"Pa", "thread Young's modulus E"}.Positive());
+    v("young_modulus", young_modulus, Field{"Pa", "thread Young's modulus E"}.Positive().AtMost(
+        1.2e12, "stiffer than diamond (~1.1e12 Pa), the stiffest known material"));
     v("knot_density", knot_density, Field{"kg/m^3", "knot material density"}.NonNegative());
     v("knot_length", knot_length, Field{"m", "thread length tied up in one knot"}.NonNegative());
     v("corner_mass", corner_mass, Field{"kg", "each corner mass"}.NonNegative());
     v("corner_thread_length", corner_thread_length, Field{"m", "corner thread rest length"}.Positive());
-    v("damping_ratio", damping_ratio, Field{"-", "xi_a of eq. (3)"}.NonNegative());
+    v("damping_ratio", damping_ratio, Field{"-", "xi_a of eq. (3)"}.NonNegative().AtMost(
+        100, "100 times critical damping (1): such a thread cannot oscillate at all"));
     v("first_natural_frequency", first_natural_frequency,
       Field{"rad/s", "omega_n1 of eq. (3), or auto"}.Positive());
     v("drag_model", drag_model, Field{"-", "external force model"}.OneOf({"paper", "air", "none"}));
@@ -152,7 +158,8 @@ struct NetShotConfig {
     v.Section("net", net);
     v.Section("launch", launch);
     v("gravity", gravity, Field{"m/s^2", "gravity, world"});
-    v("duration", duration, Field{"s", "simulated flight time"}.Positive());
+    v("duration", duration, Field{"s", "simulated flight time"}.Positive().AtMost(
+        100, "a launched net is on the ground within seconds (100 s: ~17 s of CPU for the default net)"));
     v.Section("solver", solver);
     v.Section("output", output);
     v("seed", seed, Field{"-", "run seed"});

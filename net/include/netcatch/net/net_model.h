@@ -105,6 +105,7 @@ std::vector<double> LaunchState(const NetModel& m, const NetParams& p, const Lau
 
 /// A conservative bound of the highest angular frequency of the linearised taut net,
 /// sqrt(max_i (2 / m_i) sum_{threads of i} k_j) (Gershgorin), rad/s. Explicit steps use it.
-double MaxAngularFrequencyBound(const NetModel& m);
+/// `fastest_node` (optional) receives the node i of the maximum.
+double MaxAngularFrequencyBound(const NetModel& m, int* fastest_node = nullptr);
 
 }  // namespace netcatch

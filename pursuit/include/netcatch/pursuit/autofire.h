@@ -94,7 +94,10 @@ struct ScorerParams {
   template <class V>
   void Visit(V& v) {
     v("kind", kind, Field{"-", "who scores a shot"}.OneOf({"envelope", "full_net"}));
-    v("window", window, Field{"s", "trajectory window after the shot, 0 = auto"}.NonNegative());
+    // Upper bound (issue 13): fuzz_cli.py's 5e4..1e6 s were refused naming fire.net_scenario's
+    // output rows instead of this key.
+    v("window", window, Field{"s", "trajectory window after the shot, 0 = auto"}.NonNegative().AtMost(
+        10, "a net flies 200 m in 10 s at 20 m/s, 25x the paper's 8 m shots"));
     v("mesh", mesh, Field{"-", "full_net: target mesh file (data folder or path)"});
     v("target_motion", target_motion, Field{"-", "full_net: target body in the shot"}.OneOf({"kinematic", "free"}));
     v("rate_hz", rate_hz, Field{"Hz", "full_net: shot output rate"}.Positive());

@@ -33,7 +33,10 @@ struct MpcParams {
 
   template <class V>
   void Visit(V& v) {
-    v("horizon", horizon, Field{"-", "MPC horizon K (steps)"}.AtLeast(1));
+    // Upper bound (issue 13): the MPC's set-up grows as K^2 (1000 steps: ~1 s; fuzz_cli.py's
+    // 50000 ran for hours).
+    v("horizon", horizon, Field{"-", "MPC horizon K (steps)"}.AtLeast(1).AtMost(
+        1000, "1000 steps of mpc.dt (100 s at 0.1 s) predict far beyond any pursuit (paper: 20)"));
     v("dt", dt, Field{"s", "MPC prediction step"}.Positive());
     v("q", q, Field{"1/m^2", "position weights diag(Q)"});
     v("r", r, Field{"s^4/m^2", "acceleration weights diag(R)"});

@@ -32,7 +32,9 @@ struct RateParams {
 
   template <class V>
   void Visit(V& v) {
-    v("physics_hz", physics_hz, Field{"Hz", "physics rate (integer multiple of control_hz)"}.Positive());
+    // Upper bound (issue 13): fuzz_cli.py's 1e9 and 2^31 Hz ran for hours (silently under --quiet).
+    v("physics_hz", physics_hz, Field{"Hz", "physics rate (integer multiple of control_hz)"}.Positive().AtMost(
+        1e5, "10 us RK4 steps already resolve the vehicle's fastest dynamics (attitude loop, tens of ms) 1000x over"));
     v("control_hz", control_hz, Field{"Hz", "control rate (integer multiple of estimation_hz)"}.Positive());
     v("estimation_hz", estimation_hz, Field{"Hz", "estimation rate"}.Positive());
   }

@@ -123,7 +123,14 @@ class Renderer {
                                               const CameraPose& cam, Image& out) = 0;
   /// "osmesa" or "egl", and the GL_RENDERER / GL_VERSION strings of the context.
   virtual std::string Description() const = 0;
+  /// The largest image side (px) the context can draw: min(GL_MAX_RENDERBUFFER_SIZE, GL_MAX_VIEWPORT_DIMS).
+  virtual int MaxImageSide() const = 0;
 };
+
+/// Throws ConfigError (key `prefix`.width / .height, e.g. camera.width) when the camera's image is
+/// larger than `r` can draw (Renderer::MaxImageSide; llvmpipe: 16384). Before: "GL frame buffer
+/// incomplete", an internal error (exit 1), at the first frame (issue 13, fuzz_cli.py).
+void CheckImageSize(const Renderer& r, const CameraConfig& camera, const std::string& prefix);
 
 /// Makes a renderer for the configured backend. Throws ConfigError (key render.backend) when the
 /// context cannot be created, or (key render.target_mesh / pursuer_mesh) for a bad mesh file.

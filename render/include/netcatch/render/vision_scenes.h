@@ -38,8 +38,13 @@ struct SceneConfig {
 
   template <class V>
   void Visit(V& v) {
-    v("sequences", sequences, Field{"-", "number of seeded sequences"}.AtLeast(1));
-    v("frames", frames, Field{"-", "frames per sequence"}.AtLeast(1));
+    // Upper bounds (issue 13): a frame is rendered and detected (~3-10 ms); fuzz_cli.py's 50000
+    // sequences, 100000 frames and 1e6 pursuers ran for hours. Validate() also bounds
+    // sequences x frames.
+    v("sequences", sequences, Field{"-", "number of seeded sequences"}.AtLeast(1).AtMost(
+        10000, "625x the default evaluation's 16"));
+    v("frames", frames, Field{"-", "frames per sequence"}.AtLeast(1).AtMost(
+        10000, "over 5 minutes of video at 30 frames/s per sequence"));
     v("dt", dt, Field{"s", "frame interval"}.Positive());
     v("range_min", range_min, Field{"m", "smallest camera-target range"}.Positive());
     v("range_max", range_max, Field{"m", "largest camera-target range"}.Positive());
@@ -49,7 +54,8 @@ struct SceneConfig {
     v("target_min_altitude", target_min_altitude, Field{"m", "the target stays above this"}.NonNegative());
     v("target_speed", target_speed, Field{"m/s", "target speed across the line of sight"}.NonNegative());
     v("max_offset_fraction", max_offset_fraction, Field{"-", "gimbal pointing error / half FOV"}.Range(0, 0.95));
-    v("pursuers", pursuers, Field{"-", "pursuers in the scene (observer included)"}.AtLeast(1));
+    v("pursuers", pursuers, Field{"-", "pursuers in the scene (observer included)"}.AtLeast(1).AtMost(
+        64, "16x the paper's formation of 4 drones in one camera's scene"));
     v("pursuers_in_view", pursuers_in_view, Field{"-", "pursuers placed in the field of view"}.AtLeast(0));
     v("neighbour_position_noise", neighbour_position_noise,
       Field{"m", "std dev of neighbour positions received over comms"}.NonNegative());
