@@ -71,7 +71,13 @@ ShotResult CentredShot(const std::string& scenario, double range, double w, cons
 // the force stops growing and the net can pass through (contact.h "Limits"; the 250 g air net's
 // pocket does so at 5 m: grazed). At the default 20000 the same centred shots stay inside the skin
 // and capture. Measured (release, load ~10): 5000 pierces in every case; at 20000 the deepest is
-// 2.0-2.5 mm. The scenarios' contact is the default (one value: ContactParams), checked first.
+// 1-4 mm.
+// The scenarios' contact is the default (one value: ContactParams), checked first.
+// The verdict of one shot is chaotic at the rim of the wrapped pocket: since issue 11's free steps
+// take the net's own step (108d560), the nominal drag-free 8 m shot springs off the kinematic target
+// inside its hold window (grazed, deepest 2.37 mm; the 5 m one too, 1.80 mm) while their 1e-9
+// corner-speed twins capture; so the nominal shot and two twins are shot, none may pierce and the
+// majority must capture and hold.
 TEST(ShootValidation, StiffContactDoesNotPierceCentredCaptures) {
   const TriangleMesh mesh = LoadTargetMesh("meshes/target_mavic.obj");
   for (const char* s : {"shoot_default.yaml", "shoot_air_250g.yaml"})
@@ -88,9 +94,7 @@ TEST(ShootValidation, StiffContactDoesNotPierceCentredCaptures) {
     const ShotResult soft = CentredShot(k.scenario, k.range, 5000, mesh);
     ASSERT_TRUE(soft.net.status.ok()) << what << ": " << soft.net.status.message;
     EXPECT_GT(soft.pierced_queries, 0) << what << ": expected the contact at 5000 rad/s to pierce";
-    // The default contact: the nominal shot and two 1e-9 corner-speed twins (the verdict of a shot
-    // is chaotic near the rim: with issue 11's uncapped free steps the nominal drag-free 5 m shot
-    // grazes), none may pierce and the majority must capture.
+    // The default contact: the nominal shot and two 1e-9 corner-speed twins (above).
     int captured = 0;
     ShotResult stiff;
     for (const double e : {0.0, 1e-9, -1e-9}) {
@@ -99,7 +103,7 @@ TEST(ShootValidation, StiffContactDoesNotPierceCentredCaptures) {
       EXPECT_EQ(stiff.pierced_queries, 0) << what << " " << e << ": deepest " << stiff.max_penetration << " m";
       if (stiff.verdict.outcome == CaptureVerdict::Outcome::kCaptured && stiff.verdict.contact_held) ++captured;
     }
-    EXPECT_GE(captured, 2) << what << ": captured by " << captured << " of 3";
+    EXPECT_GE(captured, 2) << what << ": captured and held by " << captured << " of 3";
     std::printf("[ pierce ] %s: 5000 rad/s %ld pierced queries (deepest %.2f mm, %s); default %g rad/s deepest %.2f mm\n",
                 what.c_str(), soft.pierced_queries, 1e3 * soft.max_penetration, OutcomeName(soft.verdict.outcome),
                 ContactParams{}.frequency, 1e3 * stiff.max_penetration);
