@@ -154,14 +154,16 @@ TEST(Shoot, CentredHitIsCaptured) {
 }
 
 TEST(Shoot, EdgeOrCornerThreadHitIsNotCaptured) {
-  // (0.65, -0.1): the net's right edge; (0.85, 0.05): corner thread / corner mass 2 only.
+  // (0.75, -0.2): the net's right edge; (0.85, 0.05): corner thread / corner mass 2 only.
   // (Until contact.frequency became 20000 the edge case was (0.65, -0.2). Measured there at 20000,
   // fcl, at the verdict: the free Mavic is wrapped (enclosure depth 0.064 m, held, no pierce:
   // captured), the kinematic and 90 kg targets are pierced (5.50 mm = R, 9,080 / 12,044 queries;
   // grazed / captured); at 40000 neither pierces (grazed / captured). At 5000 all three pierced. So
-  // it is a rim point, not an edge graze. At (0.65, -0.1) all three graze at 20000, enclosure depth
-  // -0.31 m, deepest 0.72 mm; sdf and multirate the same.)
-  for (const auto& [y, z] : {std::pair{0.65, -0.1}, std::pair{0.85, 0.05}}) {
+  // it is a rim point, not an edge graze. With issue 11's uncapped free steps (0.65, -0.1) is still
+  // grazed by all three, but the free and 90 kg targets reach inside the outline (enclosure depth
+  // +0.098 / +0.008 m): the rim again. At (0.75, -0.2) all three graze, enclosure depth -0.135 m,
+  // deepest 0.09 mm: a light touch of the edge thread; sdf and multirate below shoot it too.)
+  for (const auto& [y, z] : {std::pair{0.75, -0.2}, std::pair{0.85, 0.05}}) {
     for (const Variant& var : kVariants) {
       const ShotResult r = SimulateShot(VerdictShot(y, z, var), Mavic());
       ASSERT_TRUE(r.net.status.ok());
@@ -204,7 +206,7 @@ TEST(Shoot, SdfNarrowPhaseAgreesWithExact) {
   };
   // The centred hit on the net centre's path (CentredHitIsCaptured's; at (0.05, -0.75), 4 cm off it, the
   // capture is chaotic at 20000 rad/s, issue 11) and the edge graze above.
-  for (const Hit& hit : {Hit{0.02, -0.79}, Hit{0.65, -0.1}}) {
+  for (const Hit& hit : {Hit{0.02, -0.79}, Hit{0.75, -0.2}}) {
     const Variant& var = kVariants[0];
     ShootConfig cfg = Shot(hit.y, hit.z, var.motion, var.mass, var.inertia);
     cfg.duration = 0.6;  // the verdict is at first contact + 0.15 s ~ 0.54 s
@@ -540,7 +542,7 @@ TEST(Shoot, MultirateMatchesRk4ThroughAnImpact) {
 // edge shots, first contact at the same output step.
 TEST(Shoot, MultirateVerdictsMatchSubsteps) {
   // Centred (on the net centre's path, as CentredHitIsCaptured) and the edge graze (EdgeOrCorner...).
-  for (const auto& [y, z] : {std::pair{0.02, -0.79}, std::pair{0.65, -0.1}}) {
+  for (const auto& [y, z] : {std::pair{0.02, -0.79}, std::pair{0.75, -0.2}}) {
     ShootConfig cfg = Shot(y, z, "kinematic");
     cfg.capture.stop_at_verdict = true;
     cfg.contact.narrow_phase = "sdf";
