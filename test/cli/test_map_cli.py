@@ -307,11 +307,13 @@ TRUTH_WORDS = {0: "missed", 1: "grazed", 2: "captured"}  # README, "draws.csv"
 
 @pytest.fixture(scope="module")
 def validation(tmp_path_factory):
-    # The boundary draw puts most targets near the capture rim: seed 6's three are captured, grazed
-    # and captured (a contact shot costs ~40 free shots: a few draws only).
+    # The boundary draw puts most targets near the capture rim: seed 7's three are grazed, grazed and
+    # captured, each agreeing with its perturbed twin (a contact shot costs ~40 free shots: a few draws
+    # only). Seed 6 (captured, grazed, captured at contact.frequency 5000) captures all three at the
+    # default 20000.
     out = tmp_path_factory.mktemp("replay") / "val"
     r = nc("envelope", "validate", "--set", "validation.draws=3", "--set", "validation.distribution=boundary",
-           "--set", "seed=6", "--set", "validation.bootstrap=0", "--quiet", "--out", out)
+           "--set", "seed=7", "--set", "validation.bootstrap=0", "--quiet", "--out", out)
     assert r.returncode == 0, r.stderr
     return out
 
