@@ -19,6 +19,7 @@
 
 #include "netcatch/core/config.h"
 #include "netcatch/core/output.h"
+#include "netcatch/net/shot_cost.h"
 
 namespace netcatch::apps {
 
@@ -91,6 +92,25 @@ inline void WarnLargeCost(const char* cmd, const std::string& what, double cpu_s
                "netcatch %s: a large %s: about %.0f s of CPU%s (%s); progress is reported as it runs (%s limits "
                "the wall time)\n",
                cmd, what.c_str(), cpu_seconds, wall.c_str(), usual.c_str(), limit.c_str());
+}
+
+/// The net shot's size guard of a command that flies cfg (net/shot_cost.h): under --quiet a shot
+/// estimated above kQuietShotLimit s of CPU is refused (the config error naming the key is printed;
+/// false: exit 2, nothing written); otherwise one above 10 s is announced (WarnLargeCost).
+inline bool GuardShotCost(const char* cmd, const NetShotConfig& cfg, bool quiet, const ShotCostKeys& keys = {}) {
+  if (quiet) {
+    try {
+      CheckQuietShotCost(cfg, keys);
+    } catch (const ConfigError& e) {
+      std::cerr << "netcatch " << cmd << ": config error: " << e.what() << " (nothing written)\n";
+      return false;
+    }
+    return true;
+  }
+  const ShotCost c = EstimateShotCost(cfg);
+  if (c.predictable && c.cpu_seconds > 10)
+    WarnLargeCost(cmd, c.what, c.cpu_seconds, "", "the default shot takes 0.06 s", "solver.timeout");
+  return true;
 }
 
 /// A wall-clock limit (`run` / `batch` --timeout S): `flag()` turns true S seconds after the

@@ -31,6 +31,7 @@ int RunEnvelopeBuild(const EnvelopeBuildArgs& a) {
     if (stem.rfind("envelope_", 0) == 0) stem = stem.substr(9);
     out = (fs::path(DataDir()) / "envelope" / (stem + ".json")).string();
   }
+  if (!GuardShotCost("envelope build", cfg, a.quiet)) return 2;  // one grid node's shot (net/shot_cost.h)
   if (!CheckOutFile("envelope build", "--out", out)) return 2;
   if (!a.quiet) {
     std::cout << "netcatch envelope build: " << path << "\n";
@@ -96,6 +97,11 @@ int RunEnvelopeValidate(const EnvelopeValidateArgs& a) {
     std::cerr << "netcatch envelope validate: config error: " << e.what() << "\n";
     return 2;
   }
+  // The truth shots' size guard (net/shot_cost.h): their duration is validation.window, their net the table's.
+  const ShotCostKeys truth_keys{"validation.window", "validation.table", "'" + cfg.validation.table + "'",
+                                "validation.output_rate_hz"};
+  if (!GuardShotCost("envelope validate", DrawShot(cfg, table, ValidationDraw{}, nullptr), a.quiet, truth_keys))
+    return 2;
   if (!a.out.empty() && !CheckOutFolder("envelope validate", a.out)) return 2;
   if (!a.quiet) {
     std::cout << "netcatch envelope validate: " << path << "\n";
@@ -190,6 +196,10 @@ int RunEnvelopeReplay(const EnvelopeReplayArgs& a) {
     std::cerr << "netcatch envelope replay: config error: " << e.what() << " (nothing written)\n";
     return 2;
   }
+  if (!GuardShotCost("envelope replay", rp.shot, a.quiet,
+                     {"validation.window", "validation.table", "'" + rp.cfg.validation.table + "'",
+                      "validation.output_rate_hz"}))
+    return 2;
   if (!a.out.empty() && !CheckOutFolder("envelope replay", a.out)) return 2;
   const ValidationDraw& d = rp.recorded;
   if (!a.quiet) {

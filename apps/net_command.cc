@@ -9,7 +9,6 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "netcatch/core/config.h"
-#include "netcatch/net/fixed_step.h"
 #include "netcatch/net/net_model.h"
 #include "netcatch/net/net_shot.h"
 #include "netcatch/net/warnings.h"
@@ -34,48 +33,8 @@ int RunNetCommand(const NetCommandArgs& a) {
     std::cout << "netcatch net: " << path << "\n";
     PrintDiffFromDefaults(cfg);
   }
-  // Size guard (issue 13): the explicit shot's cost is predictable, nodes x steps at ~11 ns per
-  // node-step (symplectic Euler, README table: 0.059 s for 365 nodes x 15,000 steps); a shot far
-  // above the default's (~0.06 s) says what it will cost before it starts. CVODE's step count is
-  // not known in advance: its progress lines (below) extrapolate the remaining time instead.
-  // Under --quiet nobody sees the estimate or the progress: a shot above kQuietShotLimit is
-  // refused naming the key that makes it large (the largest factor against the default shot:
-  // duration, net.nodes_per_side or the step), unless solver.timeout bounds it.
-  if (cfg.solver.method == "explicit") {
-    const NetModel m = BuildNetModel(cfg.net, cfg.gravity);
-    const double h = cfg.solver.fixed_step.is_auto ? AutoFixedStep(m, cfg.solver.explicit_scheme)
-                                                   : cfg.solver.fixed_step.value;
-    const double steps = std::ceil(cfg.duration / h);
-    // Beyond the caches a node-step costs more: 24 ns measured for 1,000,004 nodes (124 s of CPU for
-    // 5,148 steps, estimated 57 s at 11 ns).
-    const double node_step = (m.num_nodes > 100000 ? 24e-9 : 11e-9) * (cfg.solver.explicit_scheme == "rk4" ? 4 : 1);
-    const double estimate = m.num_nodes * steps * node_step;
-    char what[120];
-    std::snprintf(what, sizeof what, "shot: %d nodes x %.3g steps of %.3g s", m.num_nodes, steps, h);
-    constexpr double kQuietShotLimit = 60;  // s of CPU: 1000x the default shot
-    if (a.quiet && estimate > kQuietShotLimit && !(cfg.solver.timeout > 0)) {
-      const NetShotConfig d;
-      const NetModel md = BuildNetModel(d.net, d.gravity);
-      const double r_duration = cfg.duration / d.duration, r_nodes = double(m.num_nodes) / md.num_nodes,
-                   r_step = AutoFixedStep(md, d.solver.explicit_scheme) / h;
-      std::string key = "duration", value = FormatValue(cfg.duration);
-      if (r_nodes >= r_duration && r_nodes >= r_step) {
-        key = "net.nodes_per_side";
-        value = std::to_string(cfg.net.nodes_per_side);
-      } else if (r_step > r_duration) {
-        key = cfg.solver.fixed_step.is_auto ? "the explicit step (its stability limit: net.*)" : "solver.fixed_step";
-        value = FormatValue(h);
-      }
-      std::fprintf(stderr,
-                   "netcatch net: config error: %s: %s makes a large %s: about %.0f s of CPU, above the --quiet "
-                   "limit of %.0f s (the default shot takes 0.06 s); lower it, or set solver.timeout (a wall "
-                   "limit) or drop --quiet (the estimate and progress are shown) to run it\n",
-                   key.c_str(), value.c_str(), what, estimate, kQuietShotLimit);
-      return 2;
-    }
-    if (!a.quiet && estimate > 10)
-      WarnLargeCost("net", what, estimate, "", "the default shot takes 0.06 s", "solver.timeout");
-  }
+  // Size guard (issue 13, net/shot_cost.h): the estimate and, under --quiet, the limit.
+  if (!GuardShotCost("net", cfg, a.quiet)) return 2;
   ProgressBar bar("integrating", a.quiet);
   ProgressFn progress = [&](double frac) {
     bar.Update(frac);

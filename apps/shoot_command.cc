@@ -46,6 +46,7 @@ int RunShootCommand(const ShootCommandArgs& a) {
     std::cerr << "netcatch shoot: config error: " << e.what() << "\n";
     return 2;
   }
+  if (!GuardShotCost("shoot", cfg, a.quiet)) return 2;  // the net's part of the shot (net/shot_cost.h)
   // The net centre's free flight: the aiming report, --aim (net/aim.h) and the reach warning.
   NetShotResult free_flight;
   try {
@@ -168,6 +169,7 @@ int RunShootMapCommand(const ShootMapArgs& a) {
   }
   const std::string out =
       a.out.empty() ? (fs::path("out") / (fs::path(path).stem().string() + "_map")).string() : a.out;
+  if (!GuardShotCost("shoot map", cfg, a.quiet)) return 2;  // one point's shot (net/shot_cost.h)
   if (!CheckOutFolder("shoot map", out)) return 2;
   PrintWarnings("shoot map", NetConfigWarnings(cfg));
   if (!a.quiet) {

@@ -18,7 +18,8 @@ add_library(netcatch_net
   src/capture.cc
   src/shoot.cc
   src/envelope_table.cc
-  src/envelope_validation.cc)
+  src/envelope_validation.cc
+  src/shot_cost.cc)
 add_library(netcatch::net ALIAS netcatch_net)
 set_target_properties(netcatch_net PROPERTIES EXPORT_NAME net OUTPUT_NAME netcatch_net)
 target_include_directories(netcatch_net PUBLIC

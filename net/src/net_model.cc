@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "netcatch/net/fixed_step.h"
+#include "netcatch/net/shot_cost.h"
 
 namespace netcatch {
 
@@ -42,56 +43,12 @@ void CheckExplicitStep(const NetShotConfig& c) {
   }
   if (c.solver.method != "explicit") return;  // bullet's auto step is a constant 0.5 ms
   const NetModel m = BuildNetModel(c.net, c.gravity);
-  int node = 0;
-  const double w = MaxAngularFrequencyBound(m, &node);
-  const double beta = RayleighStiffnessFactor(m);
-  const double h = StableFixedStep(c.solver.explicit_scheme, w, beta);
+  const double h = StableFixedStep(c.solver.explicit_scheme, MaxAngularFrequencyBound(m), RayleighStiffnessFactor(m));
   if (h >= kMinExplicitStep) return;
-  const NetParams d;
-  const NetParams& p = c.net;
-  // The keys that set the step, with their values and defaults; those changed from the default
-  // (the likely fault) first, the first of them is the error's key.
-  struct Key {
-    std::string name, value, default_value;
-  };
-  auto num = [](double v) { return FormatValue(v); };
-  std::vector<Key> keys;
-  std::string why;
-  const double zeta = 0.5 * beta * w;
-  // Damping or stiffness: zeta = beta w / 2 grows with both, so the cause is the factor further
-  // from the default net's (a 1e-9 m corner thread over-damps its mode through w alone).
-  const NetModel md = BuildNetModel(d, c.gravity);
-  const double w_default = MaxAngularFrequencyBound(md), beta_default = RayleighStiffnessFactor(md);
-  if (beta / beta_default > w / w_default) {
-    keys = {{"net.damping_ratio", num(p.damping_ratio), num(d.damping_ratio)},
-            {"net.first_natural_frequency",
-             p.first_natural_frequency.is_auto ? "auto (" + Num(m.omega_n1) + " rad/s)"
-                                               : num(p.first_natural_frequency.value),
-             "auto (" + Num(m.omega_n1) + " rad/s)"}};
-    why = "damps the net's fastest mode (" + Num(w) + " rad/s) at " + Num(zeta) +
-          " times critical (eq. (3): zeta = net.damping_ratio x omega / net.first_natural_frequency)";
-  } else {
-    // A corner thread or a grid thread: the stiffest thread at the fastest node.
-    int stiffest = -1;
-    for (int t = 0; t < m.num_threads(); ++t)
-      if ((m.ti[t] == node || m.tj[t] == node) && (stiffest < 0 || m.k[t] > m.k[stiffest])) stiffest = t;
-    const bool corner = stiffest >= m.num_grid_threads;
-    if (corner)
-      keys = {{"net.corner_thread_length", num(p.corner_thread_length), num(d.corner_thread_length)},
-              {"net.corner_mass", num(p.corner_mass), num(d.corner_mass)}};
-    else
-      keys = {{"net.side_length", num(p.side_length), num(d.side_length)},
-              {"net.nodes_per_side", std::to_string(p.nodes_per_side), std::to_string(d.nodes_per_side)},
-              {"net.knot_density", num(p.knot_density), num(d.knot_density)},
-              {"net.knot_length", num(p.knot_length), num(d.knot_length)}};
-    keys.push_back({"net.young_modulus", num(p.young_modulus), num(d.young_modulus)});
-    keys.push_back({"net.thread_radius", num(p.thread_radius), num(d.thread_radius)});
-    keys.push_back({"net.thread_density", num(p.thread_density), num(d.thread_density)});
-    why = std::string("makes the stiffest thread (") + (corner ? "a corner thread" : "a grid thread") +
-          ", k = E pi r^2 / l0 of eq. (3), on its node's mass of " + Num(m.mass[node]) + " kg) oscillate at " +
-          Num(w) + " rad/s";
-  }
-  std::stable_partition(keys.begin(), keys.end(), [](const Key& k) { return k.value != k.default_value; });
+  // The keys that set the step (shot_cost.h ExplicitStepCause), the one changed from its default first.
+  const StepCause cause = ExplicitStepCause(c);
+  const auto& keys = cause.keys;
+  const std::string& why = cause.why;
   std::string others;
   for (std::size_t i = 1; i < keys.size(); ++i) others += (i > 1 ? ", " : "") + keys[i].name + " = " + keys[i].value;
   throw ConfigError(keys[0].name, keys[0].value,

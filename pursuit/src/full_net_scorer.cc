@@ -25,11 +25,16 @@ ShotVerdict::Kind Map(CaptureVerdict::Outcome o) {
 }
 
 // A ConfigError of the assembled shot, renamed to the pursuit key the value came from: contact /
-// capture keys are scorer.*, everything else comes from the net scenario (fire.net_scenario).
-[[noreturn]] void Rethrow(const ConfigError& e, const std::string& prefix, const std::string& net_scenario) {
+// capture keys are scorer.*, and so are the shot's output rate (scorer.rate_hz) and its duration
+// when scorer.window sets it (FullNetShotConfig); everything else comes from the net scenario
+// (fire.net_scenario).
+[[noreturn]] void Rethrow(const ConfigError& e, const std::string& prefix, const ScorerParams& p,
+                          const std::string& net_scenario) {
   const std::string& k = e.key();
   if (k.rfind("contact.", 0) == 0 || k.rfind("capture.", 0) == 0) throw ConfigError(JoinKey(prefix, k), e.value(), e.expected());
   if (k.rfind("target.mesh", 0) == 0) throw ConfigError(JoinKey(prefix, "mesh"), e.value(), e.expected());
+  if (k == "output.rate_hz") throw ConfigError(JoinKey(prefix, "rate_hz"), e.value(), e.expected());
+  if (k == "duration" && p.window > 0) throw ConfigError(JoinKey(prefix, "window"), e.value(), e.expected());
   throw ConfigError("fire.net_scenario", "'" + net_scenario + "'",
                     "a net shot the full-net scorer can run (" + std::string(e.what()) + ")");
 }
@@ -157,7 +162,7 @@ std::unique_ptr<ShotScorer> MakeFullNetScorer(const Envelope& env, const ScorerP
   try {
     FullNetShotConfig(base, p, probe).Validate();
   } catch (const ConfigError& e) {
-    Rethrow(e, prefix, env.net_scenario);
+    Rethrow(e, prefix, p, env.net_scenario);
   }
   return std::make_unique<FullNetScorer>(std::move(base), p, std::move(mesh));
 }

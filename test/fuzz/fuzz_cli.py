@@ -21,7 +21,11 @@ one-node table, two validation draws, ...) so a valid mutation also finishes fas
 
 prints a table of outcomes by command and exit code and the failures (each with the command line
 that reruns just that case: --seed S --only INDEX, its argv and its config), writes --report FILE
-(JSON) when asked, and exits 1 if any case failed. The same seed and --commands give the same cases:
+(JSON) when asked, and exits 1 if any case failed. Each case's result is appended to --jsonl FILE
+(default with --report: the report's name with .jsonl) as it ends, and a progress line (cases ended,
+failures, wall, CPU, time to go) goes to stderr every --progress-every s; SIGTERM / SIGINT kills the
+running cases and reports those that ended (exit 3 if none failed: an incomplete run is no pass);
+--summarize FILE.jsonl prints the table of a run's jsonl, finished or not. The same seed and --commands give the same cases:
 case i does not depend on --cases; case i is the next case of the (i mod L)-th command of the list
 (L commands), drawn from that command's own seeded stream, so a command's cases stay the same when
 the list changes (their indices move). --cases-file FILE reruns listed cases instead (e.g.
@@ -40,11 +44,18 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import yaml
+
+# A run stopped by SIGTERM / SIGINT (e.g. a time limit) kills the running cases and reports the cases
+# that ended: STOP is set, RUNNING holds the live child processes.
+STOP = threading.Event()
+RUNNING = set()
+RUNNING_LOCK = threading.Lock()
 
 REPO = Path(__file__).resolve().parents[2]
 DATA = REPO / "data"
@@ -390,13 +401,27 @@ def run_case(bin_, name, spec, case, work, idx, timeout):
                          [a for a in payload if a.startswith("--")]
         cmd += extra + ["--out", str(out)]
     t0 = time.monotonic()
+    if STOP.is_set():
+        shutil.rmtree(d, ignore_errors=True)
+        return None
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL, text=True,
+                            errors="replace", cwd=d)
+    with RUNNING_LOCK:
+        RUNNING.add(proc)
     try:
-        r = subprocess.run(cmd, capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=timeout,
-                           errors="replace", cwd=d)
-        rc, err = r.returncode, r.stderr
-    except subprocess.TimeoutExpired as e:
-        rc, err = "hang", (e.stderr or b"").decode(errors="replace") if isinstance(e.stderr, bytes) else (e.stderr or "")
+        _, err = proc.communicate(timeout=timeout)
+        rc = proc.returncode
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        _, err = proc.communicate()
+        rc = "hang"
+    finally:
+        with RUNNING_LOCK:
+            RUNNING.discard(proc)
     wall = time.monotonic() - t0
+    if STOP.is_set() and (rc == "hang" or (isinstance(rc, int) and rc < 0)):
+        shutil.rmtree(d, ignore_errors=True)
+        return None  # killed by the stop, not by itself: the case did not end
     verdict = "ok"
     why = ""
     if rc == "hang":
@@ -437,6 +462,50 @@ def outcome(r):
 COLUMNS = ["exit0", "exit2", "exit3", "exit1", "exit_other", "signal", "hang", "failed"]
 
 
+def print_report(results, seed, jobs, case_timeout, wall, names, cases_file, bin_, planned=None, cpu=None):
+    """The table of outcomes by command and exit code, and the failures; returns (counts, totals, failures)."""
+    counts = {}
+    for r in results:
+        c = counts.setdefault(r["command"], dict({"cases": 0}, **{k: 0 for k in COLUMNS}))
+        c["cases"] += 1
+        c[outcome(r)] += 1
+        if r["verdict"] != "ok":
+            c["failed"] += 1
+    failures = [r for r in results if r["verdict"] != "ok"]
+    slowest = max(results, key=lambda r: r["wall"]) if results else None
+    ended = f"{len(results)} cases" + (f" ended of {planned} planned (stopped early)" if planned not in (None, len(results))
+                                       else "")
+    print(f"fuzz_cli: {ended}, seed {seed}, {jobs} jobs, case timeout {case_timeout:g} s, "
+          f"{wall:.1f} s wall" + (f", {cpu[0]:.1f} s user + {cpu[1]:.1f} s sys CPU (the cases)" if cpu else "")
+          + f"; load average {os.getloadavg()[0]:.2f}"
+          + (f"; slowest case #{slowest['index']} ({slowest['command']}, {slowest['kind']}) {slowest['wall']:.2f} s"
+             if slowest else ""))
+    print(f"  {'command':18s} {'cases':>6s} " + " ".join(f"{k:>10s}" for k in COLUMNS))
+    totals = dict({"cases": 0}, **{k: 0 for k in COLUMNS})
+    for n, c in counts.items():
+        print(f"  {n:18s} {c['cases']:6d} " + " ".join(f"{c[k]:10d}" for k in COLUMNS))
+        for k in totals:
+            totals[k] += c[k]
+    print(f"  {'total':18s} {totals['cases']:6d} " + " ".join(f"{totals[k]:10d}" for k in COLUMNS))
+    print("  (failed = a signal, a hang, exit 1 or any other code, or an exit 2 that wrote to --out or did not "
+          "name the key)")
+    by = {}
+    for r in failures:
+        by.setdefault(r["verdict"], []).append(r)
+    me = os.path.relpath(__file__)
+    for v, rs in by.items():
+        print(f"  {v}: {len(rs)}")
+        for r in rs[:10]:
+            print(f"    case #{r['index']} [{r['command']} {r['kind']}] {r['why']}: {r['how']} {r['payload']!r}\n"
+                  f"      reproduce: python3 {me} --bin {bin_} "
+                  + (f"--cases-file {cases_file} " if cases_file else f"--seed {seed} --commands {','.join(names)} ")
+                  + f"--only {r['index']}\n      argv: {r['argv']}")
+            if r["config_text"]:
+                print("      config:\n" + "".join(f"        | {line}\n" for line in r["config_text"][:600].splitlines()))
+            print(f"      stderr: {r['stderr'].strip()[-300:]}")
+    return counts, totals, failures
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bin", default=os.environ.get("NETCATCH_BIN", str(REPO / "build" / "apps" / "netcatch")))
@@ -450,10 +519,26 @@ def main():
                     help="comma-separated case indices: rerun just these cases of the same --seed / --cases / "
                          "--commands (the reproducer the failure list prints)")
     ap.add_argument("--report", help="write every case and the counts as JSON here")
+    ap.add_argument("--jsonl", help="append each case's result as one JSON line here as it ends (default with "
+                                    "--report: the report's name with .jsonl), so a run cut short keeps what ended")
+    ap.add_argument("--progress-every", type=float, default=60.0,
+                    help="s between progress lines on stderr (counts so far, failures, time to go); 0 = none")
+    ap.add_argument("--summarize", metavar="JSONL",
+                    help="print the table and failures of the cases a (possibly unfinished) run's --jsonl holds, "
+                         "and exit (1 if any failed); runs nothing")
     ap.add_argument("--cases-file",
                     help="run exactly the cases listed in this JSON file ({\"cases\": [{index, command, kind, how, "
                          "payload}, ...]}, e.g. test/fuzz/regressions.json: earlier failures) instead of drawing them")
     a = ap.parse_args()
+    if a.summarize:
+        lines = [ln for ln in Path(a.summarize).read_text().splitlines() if ln.strip()]
+        head = json.loads(lines[0]) if lines else {}
+        results = sorted((json.loads(ln) for ln in lines[1:]), key=lambda r: r["index"])
+        last_t = max([r.get("t_end", 0.0) for r in results], default=0.0)
+        _, _, failures = print_report(results, head.get("seed"), head.get("jobs"), head.get("case_timeout", 0),
+                                      last_t, head.get("commands", []), head.get("cases_file"), head.get("bin"),
+                                      planned=head.get("planned"))
+        return 1 if failures else (3 if head.get("planned") != len(results) else 0)
     a.bin = str(Path(a.bin).resolve())
     if not Path(a.bin).is_file():
         raise SystemExit(f"fuzz_cli: {a.bin} not found (build netcatch or pass --bin)")
@@ -468,10 +553,24 @@ def main():
         if skipped:
             print(f"fuzz_cli: {a.bin} is built without render/: not fuzzed: {', '.join(skipped)}")
     only = {int(x) for x in a.only.split(",") if x.strip()}
+    jsonl_path = a.jsonl or (str(Path(a.report).with_suffix(".jsonl")) if a.report else None)
+
+    def stop(signum, _frame):
+        # Kill the running cases; the cases that ended are reported as usual (marked stopped early).
+        STOP.set()
+        with RUNNING_LOCK:
+            for proc in list(RUNNING):
+                proc.kill()
+        print(f"\nfuzz_cli: {signal.Signals(signum).name}: stopping, reporting the cases that ended", file=sys.stderr,
+              flush=True)
+
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, stop)
     t0 = time.monotonic()
     work = Path(tempfile.mkdtemp(prefix="netcatch-fuzz-"))
+    results = []
+    cases = []
     try:
-        cases = []
         if a.cases_file:
             # Fixed cases (a regression list): as recorded, no draws, no baselines needed (but the
             # replay folder, which envelope_replay cases copy).
@@ -494,63 +593,66 @@ def main():
                 c = (mutate_replay if COMMANDS[n].get("folder") else mutate)(rngs[n], keys[n], COMMANDS[n])
                 if (not only and i < a.cases) or i in only:
                     cases.append((i, n, c))
-        done = [0]
+        jsonl = open(jsonl_path, "w") if jsonl_path else None
+        if jsonl:
+            # First line: the run; then one line per case as it ends (--summarize reads it back).
+            jsonl.write(json.dumps({"seed": a.seed, "planned": len(cases), "jobs": a.jobs,
+                                    "case_timeout": a.case_timeout, "commands": names, "cases_file": a.cases_file,
+                                    "bin": a.bin, "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())})
+                        + "\n")
+            jsonl.flush()
+        lock = threading.Lock()
+        last_line = [time.monotonic()]
+        failed = [0]
 
         def one(item):
             i, n, c = item
             res = run_case(a.bin, n, COMMANDS[n], c, work, i, a.case_timeout)
-            done[0] += 1
-            if sys.stderr.isatty() and done[0] % 10 == 0:
-                print(f"\r  fuzz {done[0]}/{len(cases)}", end="", file=sys.stderr, flush=True)
-            return res
+            if res is None:
+                return
+            res["t_end"] = time.monotonic() - t0
+            with lock:
+                results.append(res)
+                failed[0] += res["verdict"] != "ok"
+                if jsonl:
+                    jsonl.write(json.dumps(res, default=str) + "\n")
+                    jsonl.flush()
+                k, now = len(results), time.monotonic()
+                if sys.stderr.isatty() and k % 10 == 0:
+                    print(f"\r  fuzz {k}/{len(cases)}, {failed[0]} failed", end="", file=sys.stderr, flush=True)
+                elif not sys.stderr.isatty() and a.progress_every > 0 and now - last_line[0] >= a.progress_every:
+                    last_line[0] = now
+                    el = now - t0
+                    ct = os.times()
+                    print(f"  fuzz {k}/{len(cases)} cases ended, {failed[0]} failed, {el:.0f} s wall, "
+                          f"{ct.children_user + ct.children_system:.0f} s CPU, about "
+                          f"{el / k * (len(cases) - k):.0f} s to go", file=sys.stderr, flush=True)
 
         # Threads only wait on the child processes: --jobs netcatch processes run at once.
         with ThreadPoolExecutor(max_workers=max(1, a.jobs)) as ex:
-            results = list(ex.map(one, cases))
+            list(ex.map(one, cases))
+        if jsonl:
+            jsonl.close()
     finally:
         shutil.rmtree(work, ignore_errors=True)
     if sys.stderr.isatty():
         print(file=sys.stderr)
     wall = time.monotonic() - t0
-    counts = {}
-    for r in results:
-        c = counts.setdefault(r["command"], dict({"cases": 0}, **{k: 0 for k in COLUMNS}))
-        c["cases"] += 1
-        c[outcome(r)] += 1
-        if r["verdict"] != "ok":
-            c["failed"] += 1
-    failures = [r for r in results if r["verdict"] != "ok"]
-    slowest = max(results, key=lambda r: r["wall"])
-    print(f"fuzz_cli: {len(results)} cases, seed {a.seed}, {a.jobs} jobs, case timeout {a.case_timeout:g} s, "
-          f"{wall:.1f} s wall; load average {os.getloadavg()[0]:.2f}; slowest case #{slowest['index']} "
-          f"({slowest['command']}, {slowest['kind']}) {slowest['wall']:.2f} s")
-    print(f"  {'command':18s} {'cases':>6s} " + " ".join(f"{k:>10s}" for k in COLUMNS))
-    totals = dict({"cases": 0}, **{k: 0 for k in COLUMNS})
-    for n, c in counts.items():
-        print(f"  {n:18s} {c['cases']:6d} " + " ".join(f"{c[k]:10d}" for k in COLUMNS))
-        for k in totals:
-            totals[k] += c[k]
-    print(f"  {'total':18s} {totals['cases']:6d} " + " ".join(f"{totals[k]:10d}" for k in COLUMNS))
-    print("  (failed = a signal, a hang, exit 1 or any other code, or an exit 2 that wrote to --out or did not "
-          "name the key)")
-    by = {}
-    for r in failures:
-        by.setdefault(r["verdict"], []).append(r)
-    me = os.path.relpath(__file__)
-    for v, rs in by.items():
-        print(f"  {v}: {len(rs)}")
-        for r in rs[:10]:
-            print(f"    case #{r['index']} [{r['command']} {r['kind']}] {r['why']}: {r['how']} {r['payload']!r}\n"
-                  f"      reproduce: python3 {me} --bin {a.bin} "
-                  + (f"--cases-file {a.cases_file} " if a.cases_file else f"--seed {a.seed} --commands {','.join(names)} ")
-                  + f"--only {r['index']}\n      argv: {r['argv']}")
-            if r["config_text"]:
-                print("      config:\n" + "".join(f"        | {line}\n" for line in r["config_text"][:600].splitlines()))
-            print(f"      stderr: {r['stderr'].strip()[-300:]}")
+    results.sort(key=lambda r: r["index"])
+    ct = os.times()
+    cpu = (ct.children_user, ct.children_system)
+    counts, totals, failures = print_report(results, a.seed, a.jobs, a.case_timeout, wall, names, a.cases_file, a.bin,
+                                            planned=len(cases), cpu=cpu)
+    if jsonl_path:
+        print(f"  each case's result: {jsonl_path} (python3 {os.path.relpath(__file__)} --summarize {jsonl_path})")
     if a.report:
-        Path(a.report).write_text(json.dumps({"seed": a.seed, "cases": a.cases, "wall_seconds": wall,
-                                              "counts": counts, "totals": totals, "failures": failures},
-                                             indent=1, default=str))
+        Path(a.report).write_text(json.dumps({"seed": a.seed, "cases": a.cases, "ended": len(results),
+                                              "planned": len(cases), "stopped_early": STOP.is_set(),
+                                              "wall_seconds": wall, "cpu_user_seconds": cpu[0],
+                                              "cpu_sys_seconds": cpu[1], "counts": counts, "totals": totals,
+                                              "failures": failures}, indent=1, default=str))
+    if STOP.is_set():
+        return 1 if failures else 3  # an incomplete run is not a pass
     return 1 if failures else 0
 
 

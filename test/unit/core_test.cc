@@ -6,6 +6,8 @@
 
 #include "netcatch/core/output.h"
 #include "netcatch/core/rng.h"
+#include "netcatch/net/envelope_validation.h"
+#include "netcatch/net/shot_cost.h"
 #include "test_util.h"
 #include "scratch.h"
 
@@ -112,6 +114,80 @@ TEST(ConfigSchema, ExplicitStepFloorNamesTheKeysThatSetIt) {
   for (const char* scenario : {"net_default", "net_air", "net_air_250g"}) {
     const std::string path = DataDir() + "/scenarios/" + scenario + ".yaml";
     EXPECT_NO_THROW(LoadConfig<NetShotConfig>(path, {"solver.method=explicit"})) << path;
+  }
+}
+
+// The explicit shot's cost estimate (net/shot_cost.h) against the integrator's own count: the
+// steps and the step DriveFixedSteps takes, for the auto step, a fixed step that does not divide
+// the output interval, and an output rate above the step's own rate.
+TEST(ShotCost, StepsAndStepAreTheIntegratorsOwn) {
+  for (const std::vector<std::string>& sets :
+       {std::vector<std::string>{"duration=0.02"}, {"duration=0.02", "solver.fixed_step=3e-5"},
+        {"duration=0.005", "output.rate_hz=40000"}, {"duration=0.01", "net.nodes_per_side=7", "output.rate_hz=300"},
+        {"duration=0.01", "solver.explicit_scheme=rk4"}}) {
+    const NetShotConfig c = test::Config(sets);
+    const ShotCost e = EstimateShotCost(c);
+    const NetShotResult r = SimulateNet(c);
+    ASSERT_TRUE(e.predictable);
+    EXPECT_EQ(e.nodes, r.model.num_nodes) << sets.back();
+    EXPECT_EQ(e.steps, double(r.stats.steps)) << sets.back();
+    EXPECT_NEAR(e.step, r.stats.fixed_step, 1e-15) << sets.back();
+    // The measured cost per node-step: 11 ns (4 RHS per step for RK4).
+    EXPECT_NEAR(e.cpu_seconds, e.nodes * e.steps * 11e-9 * (sets.back() == "solver.explicit_scheme=rk4" ? 4 : 1),
+                1e-12);
+  }
+  EXPECT_FALSE(EstimateShotCost(test::Config({"solver.method=adams"})).predictable);  // CVODE: no step count
+}
+
+// The --quiet limit names the factor that makes the shot large against the default shot, as the
+// command's user set it, and stays out of the way of shots below it, of solver.timeout and of CVODE.
+TEST(ShotCost, QuietLimitNamesTheLargestFactor) {
+  auto key_of = [](const std::vector<std::string>& sets, const ShotCostKeys& keys = {}) -> std::string {
+    try {
+      CheckQuietShotCost(test::Config(sets), keys);
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("above the --quiet limit of 60 s"), std::string::npos) << e.what();
+      return e.key();
+    }
+    return "";
+  };
+  EXPECT_EQ(key_of({"net.nodes_per_side=1000", "duration=0.01"}), "net.nodes_per_side");  // 24 ns/node-step
+  // (the default net flies 100 s, duration's bound, in ~6 s: duration is the factor of a larger net)
+  EXPECT_EQ(key_of({"duration=99", "net.nodes_per_side=60", "output.rate_hz=100"}), "duration");
+  EXPECT_EQ(key_of({"duration=10", "solver.fixed_step=1e-7"}), "solver.fixed_step");
+  // The auto step is named by the key that sets its stability limit (as the step's floor does).
+  EXPECT_EQ(key_of({"duration=20", "net.damping_ratio=100"}), "net.damping_ratio");
+  EXPECT_EQ(key_of({"duration=20", "net.corner_thread_length=1e-5"}), "net.corner_thread_length");
+  // Samples closer than the step force it down: a factor of the estimate, though never alone above
+  // the limit (the memory guard keeps rows x nodes <= 1.8e8, ~4 s of steps at one per row).
+  const ShotCost dense = EstimateShotCost(test::Config({"duration=0.01", "output.rate_hz=1e6"}));
+  EXPECT_EQ(dense.factor, "output.rate_hz");
+  EXPECT_EQ(dense.steps, 1e4);
+  const ShotCostKeys truth{"validation.window", "validation.table", "'t.json'", "validation.output_rate_hz"};
+  EXPECT_EQ(key_of({"duration=99", "net.nodes_per_side=60", "output.rate_hz=100"}, truth), "validation.window");
+  EXPECT_EQ(key_of({"net.nodes_per_side=1000", "duration=0.01"}, truth), "validation.table");
+  EXPECT_EQ(key_of({"duration=20", "net.damping_ratio=100"}, truth), "validation.table");
+  // Below the limit, bounded by solver.timeout, or not predictable: no error.
+  EXPECT_EQ(key_of({"duration=99"}), "");
+  EXPECT_EQ(key_of({"net.nodes_per_side=1000", "duration=0.01", "solver.timeout=5"}), "");
+  EXPECT_EQ(key_of({"net.nodes_per_side=1000", "duration=0.01", "solver.method=adams"}), "");
+  // The limit is the stated one: just below 60 s of CPU passes, just above does not.
+  const std::vector<std::string> big = {"net.nodes_per_side=60", "output.rate_hz=100"};
+  const double per_second = EstimateShotCost(test::Config({"duration=1", big[0], big[1]})).cpu_seconds;
+  ASSERT_GT(per_second, 61.0 / 100);
+  EXPECT_EQ(key_of({"duration=" + std::to_string(59.0 / per_second), big[0], big[1]}), "");
+  EXPECT_EQ(key_of({"duration=" + std::to_string(61.0 / per_second), big[0], big[1]}), "duration");
+}
+
+// A scored shot's output rate is bounded (shot_cost.h kMaxScoredShotRateHz): 1e6 Hz hung a replay.
+TEST(ConfigSchema, ScoredShotRateIsBounded) {
+  EXPECT_NO_THROW(ReadConfig<ValidationConfig>(YAML::Load("validation: {output_rate_hz: 10000}")));
+  try {
+    ReadConfig<ValidationConfig>(YAML::Load("validation: {output_rate_hz: 1e6}"));
+    ADD_FAILURE() << "validation.output_rate_hz = 1e6 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "validation.output_rate_hz");
+    EXPECT_NE(std::string(e.what()).find("must be <= 10000"), std::string::npos) << e.what();
   }
 }
 

@@ -92,6 +92,7 @@
 #include "netcatch/net/contact.h"
 #include "netcatch/net/envelope_table.h"
 #include "netcatch/net/shoot.h"
+#include "netcatch/net/shot_cost.h"
 
 namespace netcatch {
 
@@ -140,7 +141,8 @@ struct ValidationParams {
     v("window", window, Field{"s", "flight simulated per truth shot"}.Positive().AtMost(
         100, "the truth shot's duration (net duration's bound)"));
     v("calibration_fraction", calibration_fraction, Field{"-", "draws used to fit the calibrated variant"}.Range(0.05, 0.95));
-    v("output_rate_hz", output_rate_hz, Field{"Hz", "sampling of the truth shots"}.Positive());
+    v("output_rate_hz", output_rate_hz, Field{"Hz", "sampling of the truth shots"}.Positive().AtMost(
+        kMaxScoredShotRateHz, kMaxScoredShotRateWhy));  // (shot_cost.h: why)
     v("twin", twin, Field{"-", "shoot a perturbed twin of every draw (the truth's self-agreement)"});
     v("twin_speed_change", twin_speed_change, Field{"-", "twin: relative change of launch.speed"}.Range(-0.1, 0.1));
     v("twin_step_factor", twin_step_factor, Field{"-", "twin: integrator step (or tolerances) times this"}.Range(0.01, 1.0));

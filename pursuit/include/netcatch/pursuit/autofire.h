@@ -37,6 +37,7 @@
 #include "netcatch/net/contact.h"
 #include "netcatch/net/envelope.h"
 #include "netcatch/net/envelope_table.h"
+#include "netcatch/net/shot_cost.h"
 #include "netcatch/pursuit/interfaces.h"
 #include "netcatch/pursuit/target_motion.h"
 
@@ -101,7 +102,8 @@ struct ScorerParams {
         10, "a net flies 200 m in 10 s at 20 m/s, 25x the paper's 8 m shots"));
     v("mesh", mesh, Field{"-", "full_net: target mesh file (data folder or path)"});
     v("target_motion", target_motion, Field{"-", "full_net: target body in the shot"}.OneOf({"kinematic", "free"}));
-    v("rate_hz", rate_hz, Field{"Hz", "full_net: shot output rate"}.Positive());
+    v("rate_hz", rate_hz, Field{"Hz", "full_net: shot output rate"}.Positive().AtMost(
+        kMaxScoredShotRateHz, kMaxScoredShotRateWhy));  // (net/shot_cost.h: why)
     v.Section("contact", contact);
     v.Section("capture", capture);
   }
