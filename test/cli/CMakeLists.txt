@@ -7,6 +7,7 @@
 #   cli.golden            corners.csv against test/cli/golden/ (regenerate: NETCATCH_REGEN_GOLDEN=1,
 #                         see the top of test_cli.py)
 #   cli.ensemble          the explicit shot's ensemble golden through the opening (test_ensemble_cli.py)
+#   cli.cvode_golden      an Adams shot to 0.25 s within 5 x its chaos floor (test_cvode_golden_cli.py)
 #   cli.atomic            kill / disk-full / re-run tests of the --out folder (test_atomic_cli.py)
 #   cli.install_consumer  cmake --install into a temporary prefix, then build and run test/consumer
 #                         against it with find_package(netcatch)
@@ -45,8 +46,10 @@ set(NETCATCH_SANITIZE_CLI bad_config good_run timeout golden pursuit_bad shoot_b
 netcatch_cli_tests(test_cli.py bad_config good_run timeout golden)
 # The ensemble golden through the full opening (mean and spread of 128 launch twins to 0.3 s).
 netcatch_cli_tests(test_ensemble_cli.py ensemble)
+# The CVODE (Adams) golden through the opening, tolerance = 5 x the measured chaos floor (one shot, ~6 s CPU).
+netcatch_cli_tests(test_cvode_golden_cli.py cvode_golden)
 # NETCATCH_REGEN_GOLDEN=1 rewrites the goldens and checks nothing: reported as skipped, never passed.
-set_tests_properties(cli.golden cli.ensemble PROPERTIES SKIP_REGULAR_EXPRESSION "NETCATCH_REGEN_GOLDEN: regenerated")
+set_tests_properties(cli.golden cli.ensemble cli.cvode_golden PROPERTIES SKIP_REGULAR_EXPRESSION "NETCATCH_REGEN_GOLDEN: regenerated")
 
 # The consumer links the installed static libraries: a sanitizer build needs the sanitizer
 # runtime in the consumer too.

@@ -33,7 +33,9 @@ What it catches (planted, `--study` and the test itself, load ~10, 2026-12-24):
 A 1 % change of the launch or of the threads' stiffness fails it at every time of the opening; of the
 corner mass only at the edge of the tolerance. Cost: K shots of ~0.04 s plus a process each, ~10 s CPU.
 
-No CVODE golden through the opening (measured 2026-12-24, load ~9, release): an Adams shot to 0.25 s
+The CVODE golden through the opening is a single Adams shot within 5x its measured chaos floor
+(cli.cvode_golden, test_cvode_golden_cli.py: gross breakage only). Why not a CVODE ensemble like this
+one (measured 2026-12-24, load ~9, release): an Adams shot to 0.25 s
 costs 5.0 s CPU at rtol 1e-6 (8.7 s at 1e-7, 11.9 s at 1e-8), but no tolerance resolves the one
 trajectory: rtol 1e-6 against 1e-8 differs by 3.6e-4 / 2.4e-3 / 3.8e-3 m (max over the corners) at
 0.1 / 0.2 / 0.25 s and 1e-7 against 1e-8 by 4.8e-3 m at 0.25 s, as much as a 1e-9 launch twin at rtol
@@ -102,8 +104,8 @@ def rows_at(path, times):
     return out
 
 
-def shot(bin_, overrides, work):
-    """One `netcatch net` shot; its 64 quantities {name: value}."""
+def shot(bin_, overrides, work, times=TIMES):
+    """One `netcatch net` shot; its quantities {name: value} at `times` (64 at TIMES)."""
     cmd = [bin_, "net", "--quiet", "--out", str(work)]
     for s in overrides:
         cmd += ["--set", s]
@@ -111,11 +113,11 @@ def shot(bin_, overrides, work):
     if r.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)}: exit {r.returncode}\n{r.stderr}")
     q = {}
-    for t, row in rows_at(work / "corners.csv", TIMES).items():
+    for t, row in rows_at(work / "corners.csv", times).items():
         for c in range(4):
             for a in "xyz":
                 q[f"c{c}_{a}@{t:g}"] = row[f"c{c}_{a}"]
-    for t, row in rows_at(work / "opening.csv", TIMES).items():
+    for t, row in rows_at(work / "opening.csv", times).items():
         for name in OPENING:
             q[f"{name}@{t:g}"] = row[name]
     return q
