@@ -99,6 +99,10 @@ int RunBenchShoot(const BenchShootArgs& a) {
                 ThreadCpuSeconds() - cpu0);
   }
   const int reps = a.quick ? 1 : 5;
+  // --quick (the ctest smoke run, cli.bench): the shots of the first variant only (fcl/substep, the
+  // reference), one repetition; the query costs below still time every variant. At contact.frequency
+  // 20000 the other two variants' shots tripled the smoke run's cost and nothing reads them there.
+  const std::size_t shot_variants = a.quick ? 1 : variants.size();
   const std::vector<Case> cases = {{"free shot (no target)", false, {0, 0, 0}, false},
                                    {"far (culled)", true, {8.0, 40.0, -0.75}, false},
                                    {"near miss", true, {8.0, 1.2, -0.75}, false},
@@ -118,7 +122,7 @@ int RunBenchShoot(const BenchShootArgs& a) {
   };
   std::vector<std::vector<Row>> rows(variants.size(), std::vector<Row>(cases.size()));
   for (int r = 0; r < reps; ++r) {
-    for (std::size_t v = 0; v < variants.size(); ++v) {
+    for (std::size_t v = 0; v < shot_variants; ++v) {
       for (std::size_t c = 0; c < cases.size(); ++c) {
         if (!cases[c].has_target && v > 0) continue;  // one free shot per repetition
         ShootConfig cfg = configs[v];
@@ -150,7 +154,7 @@ int RunBenchShoot(const BenchShootArgs& a) {
   out["overrides"] = a.overrides;
   out["free_shot"] = {{"cpu_per_simulated_s", free_cpu}, {"wall_per_simulated_s", free_wall}};
   nlohmann::json jcases = nlohmann::json::array();
-  for (std::size_t v = 0; v < variants.size(); ++v) {
+  for (std::size_t v = 0; v < shot_variants; ++v) {
     std::printf("variant %s (%s)\n", variants[v].label.c_str(),
                 variants[v].sets.empty() ? "the scenario's keys" : [&] {
                   std::string s;

@@ -9,8 +9,8 @@ DIR/report.md holds the whole report, DIR/report.json the figures, and DIR/<sect
 own output folder (reproducible: each has its config.resolved.yaml and seed).
 
 Sections (README heading -> what runs; the full size is the README's, --quick a smoke size for CI):
-    envelope    "The flying envelope": envelope validate, seed 3, 2,000 draws (quick: 20)
-    loop        "Where the loop decides", the loop table: 4 batches of 100 trials (quick: 2)
+    envelope    "The flying envelope": envelope validate, seed 3, 2,000 draws (quick: 20, no twins)
+    loop        "Where the loop decides", the loop table: 4 batches of 100 trials (quick: 1)
     paper_field "The cooperative pursuit loop": paper_field, static vs time_of_flight, 100 trials (quick: 2)
     integrators "Integrators and performance": bench net (quick: --quick, 3 methods, 10 s limit)
 
@@ -93,7 +93,10 @@ def section_envelope(run, d, quick):
     draws = 20 if quick else 2000
     out = d / "validate"
     lines, fig = [], {}
-    if run.nc("envelope", "validate", "--set", "seed=3", "--set", f"validation.draws={draws}", "--quiet",
+    # quick: without the perturbed twins (the table does not show the truth's floor; a twin doubles
+    # every truth shot, and a contact shot at contact.frequency 20000 costs ~3x one at 5000).
+    twin = ["--set", "validation.twin=false"] if quick else []
+    if run.nc("envelope", "validate", "--set", "seed=3", "--set", f"validation.draws={draws}", *twin, "--quiet",
               "--out", out) != 0:
         return lines, fig
     s = json.loads((out / "summary.json").read_text())
@@ -137,7 +140,9 @@ def batch(run, out, scenario, sets, trials, jobs):
 
 
 def section_loop(run, d, quick, jobs):
-    trials = 2 if quick else 100
+    # quick: one trial per batch (the table's layout and figures as each batch wrote them; a trial of
+    # pursuit_default / paper_field fires full-net contact shots, the smoke run's largest cost).
+    trials = 1 if quick else 100
     rows, fig = [], {}
     for k, (label, scen, sets) in enumerate(LOOP_ROWS):
         s = batch(run, d / f"batch{k}", scen, sets, trials, jobs)

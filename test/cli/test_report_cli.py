@@ -66,7 +66,7 @@ def test_report_quick(tmp_path):
     assert len(rows) == 4 and rows[0][0] == "pursuit_default, tof 0.4, default table"
     for k, row in enumerate(rows):
         b = json.loads((out / "loop" / f"batch{k}" / "summary.json").read_text())
-        assert b["trials"] == 2
+        assert b["trials"] == 1
         assert float(row[1].split()[0]) == pytest.approx(b["capture_rate"], abs=5e-3)
         assert float(row[2]) == pytest.approx(b["mean_shots_fired"], abs=5e-3)
     cfg = (out / "loop" / "batch3" / "config.resolved.yaml").read_text()

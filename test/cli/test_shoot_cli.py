@@ -7,8 +7,8 @@ Run by ctest (test/cli/CMakeLists.txt), one ctest per group of functions test_<g
                      stats.json; the resolved config reproduces the run; the shot ends at its
                      verdict unless --full-window, which gives the same verdict; shot.png drawn
                      (not with --no-plots); the pierce warning (a thread reaching the target's
-                     surface, contact.h "Limits") is printed exactly when stats.json counts a pierce,
-                     and a stiff contact (contact.frequency 20000) does not pierce
+                     surface, contact.h "Limits") is printed exactly when stats.json counts a pierce:
+                     not on the default shot (contact.frequency 20000), on the same shot at 5000
 
 By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_shoot_cli.py -q
 """
@@ -26,7 +26,7 @@ FILES = ("config.resolved.yaml", "corners.csv", "nodes.npz", "stats.json", "targ
          "verdict.json")
 TARGET_COLS = ["t", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"]
 CONTACT_COLS = ["t", "num_contacts", "max_penetration", "fx", "fy", "fz", "tx", "ty", "tz"]
-HIT = ["--set", "target.position=[8.0, 0.02, -0.79]"]  # the default stops at the verdict
+HIT_POSITION = [8.0, 0.02, -0.79]  # shoot_default.yaml's target: on the net centre's path at 8 m
 
 
 def shoot(*args, timeout=300):
@@ -122,7 +122,7 @@ def test_shoot_good_default_files(default_runs):
     assert v["first_contact_time"] > 0.3 and t_j - 0.005 < v["window_end"] <= t_j + 1e-12
     assert t_j - 1e-12 <= rows[-1][0] < t_j + 0.005
     assert head == TARGET_COLS and len(rows) == round(rows[-1][0] * 200) + 1
-    assert rows[0][1:4] == [8.0, 0.02, -0.79]  # shoot_default.yaml's target, kinematic and hovering
+    assert rows[0][1:4] == HIT_POSITION  # shoot_default.yaml's target, kinematic and hovering
     head, crows = read_csv(a / "contacts.csv")
     assert head == CONTACT_COLS and len(crows) == len(rows)
     assert "--full-window" in ra.stdout  # the summary says how to get the whole window
@@ -148,13 +148,15 @@ def test_shoot_good_reproducible_from_resolved_config(default_runs, tmp_path):
         assert (again / f).read_bytes() == (a / f).read_bytes(), f
 
 
-def test_shoot_good_centred_hit_captured(tmp_path):
-    out = tmp_path / "hit"
-    r = shoot(*HIT, "--out", out)
-    assert r.returncode == 0, r.stderr
+def test_shoot_good_centred_hit_captured(default_runs):
+    # HIT_POSITION is shoot_default.yaml's own target (the net centre's path at 8 m), so the default run
+    # is the centred hit: its shot is shared (a contact shot at the default 20000 rad/s costs ~3x a 5000
+    # one).
+    ra, _, out, _ = default_runs
+    assert read_csv(out / "target.csv")[1][0][1:4] == HIT_POSITION
     v = json.loads((out / "verdict.json").read_text())
     assert v["outcome"] == "captured" and v["contact_held"], v
-    assert "captured" in r.stdout
+    assert "captured" in ra.stdout
     _, rows = read_csv(out / "contacts.csv")
     assert rows[-1][0] < 0.6, "capture.stop_at_verdict ends the shot at the verdict"
     first = next(r for r in rows if r[1] > 0)
@@ -162,30 +164,19 @@ def test_shoot_good_centred_hit_captured(tmp_path):
 
 
 def test_shoot_good_pierce_warning(default_runs, tmp_path):
-    # At the default contact (20000 rad/s) the default capture stays inside the skin: no pierce, no
-    # warning. Near the rim a 1e-9 change of the corner speed can flip a capture (issue 11: at the old
-    # target 4 cm off the net centre's path, 5 of 6 such runs captured), so the verdict is the majority
-    # of the nominal run and two 1e-9 twins, each of which must stay inside the skin. At 5000 rad/s (the
+    # The warning is printed exactly when stats.json counts a pierce: at the default contact (20000
+    # rad/s) the default capture stays inside the skin (no pierce, no warning); at 5000 rad/s (the
     # default until 2026-12-24) the weights' pull pushes the threads to the Mavic's surface (issue 9:
-    # README "What it does to captures") and the warning says so: it is printed exactly when
-    # stats.json counts a pierce.
-    ra, rb, a, _ = default_runs
+    # README "What it does to captures") and the warning says so. That the default contact does not
+    # pierce centred captures beyond this one shot (its 1e-9 twins, both nets, 5 and 8 m: the verdict
+    # near the rim is chaotic) is ShootValidation.StiffContactDoesNotPierceCentredCaptures' to guard;
+    # this test guards the CLI's report of it (two twin shots here were the same physics again).
+    ra, rb, a, b = default_runs
     skin = 0.0005 + 0.005  # net.thread_radius + contact.thickness of shoot_default.yaml, m
-    for r in (ra, rb):
+    for r, d in ((ra, a), (rb, b)):
         assert "reached the target's surface" not in r.stderr, r.stderr
-    runs = [a]
-    for k, corner_speed in enumerate(("22.000000022", "21.999999978")):
-        twin = tmp_path / f"twin{k}"
-        r = shoot("--set", f"launch.corner_speed={corner_speed}", "--out", twin, "--quiet", "--no-plots")
-        assert r.returncode == 0, r.stderr
-        assert "reached the target's surface" not in r.stderr
-        runs.append(twin)
-    outcomes = []
-    for d in runs:
         c = json.loads((d / "stats.json").read_text())["contact"]
         assert c["pierced_queries"] == 0 and 0 < c["max_penetration"] < skin, (d, c)
-        outcomes.append(json.loads((d / "verdict.json").read_text())["outcome"])
-    assert outcomes.count("captured") >= 2, outcomes
     soft = tmp_path / "soft"
     r = shoot("--set", "contact.frequency=5000", "--out", soft, "--quiet", "--no-plots")
     assert r.returncode == 0, r.stderr
@@ -195,14 +186,17 @@ def test_shoot_good_pierce_warning(default_runs, tmp_path):
 
 
 def test_shoot_good_full_window_same_verdict(default_runs, tmp_path):
-    """--full-window runs the whole duration (1 s, 201 outputs at 200 Hz) and its verdict is the one
-    the default shot, stopped at the verdict, gave: nothing after the judgement enters it."""
+    """--full-window runs the whole duration (here 0.7 s, 141 outputs at 200 Hz) and its verdict is the
+    one the default shot (duration 1 s), stopped at the verdict (window end ~0.54 s), gave: nothing after
+    the judgement enters it. (0.7 s, not the default 1 s: 0.16 s of the held net past the verdict show
+    it as well, and the contact after it is the shot's dearest part at the default 20000 rad/s.)"""
     _, _, a, _ = default_runs
     out = tmp_path / "full"
-    r = shoot("--full-window", "--no-plots", "--out", out, "--quiet")
+    r = shoot("--full-window", "--set", "duration=0.7", "--no-plots", "--out", out, "--quiet")
     assert r.returncode == 0, r.stderr
     _, rows = read_csv(out / "target.csv")
-    assert len(rows) == 201 and rows[-1][0] == pytest.approx(1.0)
+    assert len(rows) == 141 and rows[-1][0] == pytest.approx(0.7)
+    assert json.loads((a / "verdict.json").read_text())["window_end"] < 0.7 - 0.1
     full = json.loads((out / "verdict.json").read_text())
     stopped = json.loads((a / "verdict.json").read_text())
     for k in ("outcome", "first_contact_time", "contact_held", "enclosure_depth", "contact_time", "window_end"):

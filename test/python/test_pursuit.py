@@ -50,14 +50,19 @@ def test_batch_summary():
 
 
 def test_gil_released_during_batch():
+    # The loop itself, scored by the envelope: the GIL is released around the batch whatever scores it,
+    # and paper_sim's full-net scorer (a contact shot per fired shot, ~3x dearer at the default
+    # contact.frequency 20000) made this the costliest Python test: 8 trials took 61 s wall against
+    # 3.5 s for these 16 (same run, load ~7; 0.1 s is the least the assertion below needs).
     box = {}
-    worker = threading.Thread(target=lambda: box.update(b=netcatch.batch("paper_sim", {"duration": 30.0}, trials=8, jobs=1)))
+    ov = {"duration": 30.0, "scorer.kind": "envelope"}
+    worker = threading.Thread(target=lambda: box.update(b=netcatch.batch("paper_sim", ov, trials=16, jobs=1)))
     n = 0
     start = time.perf_counter()
     worker.start()
     while worker.is_alive():
         n += 1
     secs = time.perf_counter() - start
-    assert box["b"]["trials"] == 8
+    assert box["b"]["trials"] == 16 and box["b"]["scorer"] == "envelope"
     assert secs > 0.1, "the batch must be long enough to tell"
     assert n > 10000, "this thread must keep running while the batch runs"

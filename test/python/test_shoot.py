@@ -19,9 +19,29 @@ import netcatch
 HIT = {"target.position": [8.0, 0.02, -0.79], "capture.stop_at_verdict": True}
 
 
+def shoot_in_a_thread(**kw):
+    """netcatch.shoot(**kw) on a worker thread while this thread counts: the result, the number of
+    counts and the seconds it took (the GIL test's evidence)."""
+    box = {}
+    worker = threading.Thread(target=lambda: box.update(r=netcatch.shoot(**kw)))
+    n = 0
+    start = time.perf_counter()
+    worker.start()
+    while worker.is_alive():
+        n += 1
+    return box["r"], n, time.perf_counter() - start
+
+
 @pytest.fixture(scope="module")
-def hit():
-    return netcatch.shoot(overrides=HIT)
+def hit_in_a_thread():
+    # One centred contact shot serves every test below (at the default contact.frequency 20000 a
+    # contact shot costs ~3x one at 5000): it runs on a worker thread, so the GIL test reads it too.
+    return shoot_in_a_thread(overrides=HIT)
+
+
+@pytest.fixture(scope="module")
+def hit(hit_in_a_thread):
+    return hit_in_a_thread[0]
 
 
 def test_centred_hit_is_captured(hit):
@@ -98,14 +118,8 @@ def test_verdict_equals_cli(hit, tmp_path):
     assert json.loads((out / "verdict.json").read_text()) == hit["verdict"]
 
 
-def test_gil_released_during_shoot():
-    box = {}
-    worker = threading.Thread(target=lambda: box.update(r=netcatch.shoot(overrides=HIT)))
-    n = 0
-    start = time.perf_counter()
-    worker.start()
-    while worker.is_alive():
-        n += 1
-    assert box["r"]["verdict"]["outcome"] == "captured"
-    assert time.perf_counter() - start > 0.1, "the shot must be long enough to tell"
+def test_gil_released_during_shoot(hit_in_a_thread):
+    r, n, secs = hit_in_a_thread
+    assert r["verdict"]["outcome"] == "captured"
+    assert secs > 0.1, "the shot must be long enough to tell"
     assert n > 10000, "this thread must keep running while the shot runs"
