@@ -23,6 +23,7 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/NetcatchDeps.cmake)
+include(cmake/NetcatchPch.cmake)
 
 # Flags for our own targets only (never for third-party code).
 add_library(netcatch_warnings INTERFACE)

@@ -15,6 +15,7 @@ if(TARGET netcatch_render)
   target_link_libraries(netcatch PRIVATE netcatch_vision_bridge)
 endif()
 install(TARGETS netcatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+netcatch_precompile(netcatch)
 
 # The generator of the shipped vehicle meshes (data/meshes/*.obj): netcatch_make_meshes data/meshes
 add_executable(netcatch_make_meshes make_meshes.cc)

@@ -241,12 +241,12 @@ ASAN_EXCLUDE='^(cli\.bench|cli\.vision_bench|cli\.vision_loop_bench|cli\.install
 asan_rc=0
 asan_summary="skipped (NETCATCH_SKIP_ASAN=1)"
 if [[ "${NETCATCH_SKIP_ASAN:-0}" != 1 ]]; then
-  phase "configure $ASAN_DIR (ASan + UBSan, -O1 -g1, python and benchmarks off)"
+  phase "configure $ASAN_DIR (ASan + UBSan, -O1 -g1, precompiled headers, python and benchmarks off)"
   check_generator "$ASAN_DIR"
   cmake -S . -B "$ASAN_DIR" -G Ninja \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-    -DNETCATCH_SANITIZE=ON \
+    -DNETCATCH_SANITIZE=ON -DNETCATCH_PCH=ON \
     -DNETCATCH_BUILD_TESTS=ON -DNETCATCH_UNIT_TESTS=ON -DNETCATCH_BUILD_PYTHON=OFF -DNETCATCH_BUILD_BENCH=OFF \
     -DPython_EXECUTABLE="$PYTHON" || asan_rc=$?
   phase_done

@@ -38,6 +38,7 @@ pybind11_add_module(netcatch_python MODULE
   shoot_py.cc
   py_config.cc)
 target_link_options(netcatch_python PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+netcatch_precompile(netcatch_python <pybind11/pybind11.h> <pybind11/numpy.h>)
 set(NETCATCH_PYTHON_PACKAGE_DIR "${CMAKE_CURRENT_BINARY_DIR}/netcatch")
 set_target_properties(netcatch_python PROPERTIES
   OUTPUT_NAME _core

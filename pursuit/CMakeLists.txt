@@ -23,6 +23,7 @@ add_library(netcatch_pursuit
   src/stream.cc
 )
 add_library(netcatch::pursuit ALIAS netcatch_pursuit)
+netcatch_precompile(netcatch_pursuit)
 set_target_properties(netcatch_pursuit PROPERTIES EXPORT_NAME pursuit OUTPUT_NAME netcatch_pursuit)
 target_include_directories(netcatch_pursuit PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
