@@ -39,6 +39,24 @@ inline void PrintWarnings(const char* cmd, const std::vector<std::string>& warni
   for (const std::string& w : warnings) std::cerr << "netcatch " << cmd << ": warning: " << w << "\n";
 }
 
+/// The one wording of the pierce warning (net/contact.h "Limits"): where a thread or node of the net
+/// reaches the target's surface the contact penalty pushes no harder and the net can pass through
+/// the target, so a verdict there may be a contact artefact. `which` names the shots ("a thread or
+/// node of the net reached the target's surface in 12 contact queries", "3 of 60 points' shots had a
+/// thread or node reach the target's surface"), `detail` what to look at (the deepest penetration,
+/// the per-shot column); `frequency` the shots' contact.frequency (rad/s; <= 0: not one value, the
+/// key is then `frequency_key`'s). Used by shoot, shoot map, envelope validate and batch.
+inline std::string PierceWarning(const std::string& which, const std::string& detail, bool several,
+                                 double frequency, const std::string& frequency_key = "contact.frequency") {
+  char now[64] = "";
+  if (frequency > 0) std::snprintf(now, sizeof now, " (now %g rad/s)", frequency);
+  return which + " (" + detail + "): there the penalty pushes no harder and the net can pass through the target, so " +
+         (several ? "those verdicts may be contact artefacts" : "the verdict may be a contact artefact") +
+         "; compare with a larger " + frequency_key + now +
+         " (net/contact.h \"Limits\"; at the default 20000 rad/s none of the centred shots of README \"What it does "
+         "to captures\" pierces)";
+}
+
 /// A progress bar on stderr, drawn only when stderr is a terminal and not quiet. Without a terminal
 /// (logs, CI) a run that is still going after 10 s prints a line with its progress and the time it
 /// will still take (extrapolated) every 10 % or 30 s, so a long run never looks like a hang.

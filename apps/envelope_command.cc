@@ -123,11 +123,13 @@ int RunEnvelopeValidate(const EnvelopeValidateArgs& a) {
     return 2;
   }
   bar.Done();
-  if (r.truth_pierced > 0)  // as netcatch shoot warns: such a verdict may be a slip through the mesh
-    std::fprintf(stderr,
-                 "netcatch envelope validate: warning: %d of %zu truth shots had a thread's axis reach the target's "
-                 "surface (a net can pass through it; draws.csv pierced_queries): raise contact.frequency (now %g rad/s)\n",
-                 r.truth_pierced, r.draws.size(), cfg.contact.frequency);
+  if (r.truth_pierced > 0) {
+    char which[160], detail[120];
+    std::snprintf(which, sizeof which, "%d of %zu truth shots had a thread or node reach the target's surface",
+                  r.truth_pierced, r.draws.size());
+    std::snprintf(detail, sizeof detail, "deepest %.2f mm; draws.csv pierced_queries", 1e3 * r.truth_max_penetration);
+    PrintWarnings("envelope validate", {PierceWarning(which, detail, true, cfg.contact.frequency)});
+  }
   if (!a.quiet) {
     std::printf("  truth (full net + contact): %d captured, %d grazed, %d missed of %zu (%d runs not complete); %.1f s\n",
                 r.truth_captured, r.truth_grazed, r.truth_missed, r.draws.size(), r.failed, r.wall_seconds);

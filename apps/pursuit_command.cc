@@ -178,12 +178,13 @@ int RunBatchCommand(const BatchCommandArgs& a) {
         if (l.cfg.output.decision_states) WriteDecisionLog(dir, b.decision_header, b.decisions, b.decision_paths);
       }))
     return 2;
-  if (b.shots_pierced > 0)
-    std::fprintf(stderr,
-                 "netcatch batch: warning: %d of %d scored shots had a thread reach the target's surface, where the net "
-                 "can pass through it (summary.json shots.pierced; each run's shots[].pierced_queries): those verdicts "
-                 "may be contact artefacts; compare with a larger contact.frequency\n",
-                 b.shots_pierced, b.shots_scored);
+  if (b.shots_pierced > 0) {
+    char which[160];
+    std::snprintf(which, sizeof which, "%d of %d scored shots had a thread or node reach the target's surface",
+                  b.shots_pierced, b.shots_scored);
+    PrintWarnings("batch", {PierceWarning(which, "summary.json shots.pierced; each run's shots[].pierced_queries", true,
+                                          0, "contact.frequency of the scorer's net (fire.net_scenario)")});
+  }
   if (!a.quiet) {
     std::printf("  capture rate %d/%d = %.1f %% (95 %% Wilson CI %.1f-%.1f %%), scorer %s%s\n", b.captures, b.valid,
                 100 * b.capture_rate, 100 * b.ci_low, 100 * b.ci_high, b.scorer.c_str(),

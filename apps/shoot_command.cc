@@ -102,16 +102,14 @@ int RunShootCommand(const ShootCommandArgs& a) {
   }
   bar.Done();
   if (r.pierced_queries > 0) {
-    char w[600];
-    std::snprintf(w, sizeof w,
-                  "a thread or node of the net reached the target's surface in %ld contact queries (deepest "
-                  "penetration %.2f mm; a thread's contact radius, net.thread_radius + contact.thickness, is %.2f mm): "
-                  "there the penalty pushes no harder and the net can pass through the target, so the verdict may be "
-                  "a contact artefact; compare with a larger contact.frequency (now %g rad/s; at the default 20000 "
-                  "none of the centred shots of README \"What it does to captures\" pierces) (contact.h \"Limits\")",
-                  r.pierced_queries, 1e3 * r.max_penetration, 1e3 * (cfg.net.thread_radius + cfg.contact.thickness),
-                  cfg.contact.frequency);
-    PrintWarnings("shoot", {w});
+    char which[160], detail[200];
+    std::snprintf(which, sizeof which,
+                  "a thread or node of the net reached the target's surface in %ld contact queries", r.pierced_queries);
+    std::snprintf(detail, sizeof detail,
+                  "deepest penetration %.2f mm; a thread's contact radius, net.thread_radius + contact.thickness, "
+                  "is %.2f mm",
+                  1e3 * r.max_penetration, 1e3 * (cfg.net.thread_radius + cfg.contact.thickness));
+    PrintWarnings("shoot", {PierceWarning(which, detail, false, cfg.contact.frequency)});
   }
   // The picture is drawn into the staged folder, so it appears with the rest or not at all.
   bool plotted = false;
@@ -198,13 +196,11 @@ int RunShootMapCommand(const ShootMapArgs& a) {
       deepest = std::max(deepest, c.max_penetration);
     }
     if (pierced > 0) {
-      char w[400];
-      std::snprintf(w, sizeof w,
-                    "%d of %zu points' shots had a thread or node reach the target's surface (deepest %.2f mm; "
-                    "map.csv pierced_queries): the net can pass through the target there, so those verdicts may be "
-                    "contact artefacts; compare with a larger contact.frequency (now %g rad/s)",
-                    pierced, r.cells.size(), 1e3 * deepest, cfg.contact.frequency);
-      PrintWarnings("shoot map", {w});
+      char which[160], detail[120];
+      std::snprintf(which, sizeof which,
+                    "%d of %zu points' shots had a thread or node reach the target's surface", pierced, r.cells.size());
+      std::snprintf(detail, sizeof detail, "deepest %.2f mm; map.csv pierced_queries", 1e3 * deepest);
+      PrintWarnings("shoot map", {PierceWarning(which, detail, true, cfg.contact.frequency)});
     }
   }
   bool plotted = false;
