@@ -462,7 +462,8 @@ def outcome(r):
 COLUMNS = ["exit0", "exit2", "exit3", "exit1", "exit_other", "signal", "hang", "failed"]
 
 
-def print_report(results, seed, jobs, case_timeout, wall, names, cases_file, bin_, planned=None, cpu=None):
+def print_report(results, seed, jobs, case_timeout, wall, names, cases_file, bin_, planned=None, cpu=None,
+                 short="stopped early"):
     """The table of outcomes by command and exit code, and the failures; returns (counts, totals, failures)."""
     counts = {}
     for r in results:
@@ -473,7 +474,7 @@ def print_report(results, seed, jobs, case_timeout, wall, names, cases_file, bin
             c["failed"] += 1
     failures = [r for r in results if r["verdict"] != "ok"]
     slowest = max(results, key=lambda r: r["wall"]) if results else None
-    ended = f"{len(results)} cases" + (f" ended of {planned} planned (stopped early)" if planned not in (None, len(results))
+    ended = f"{len(results)} cases" + (f" ended of {planned} planned ({short})" if planned not in (None, len(results))
                                        else "")
     print(f"fuzz_cli: {ended}, seed {seed}, {jobs} jobs, case timeout {case_timeout:g} s, "
           f"{wall:.1f} s wall" + (f", {cpu[0]:.1f} s user + {cpu[1]:.1f} s sys CPU (the cases)" if cpu else "")
@@ -537,7 +538,7 @@ def main():
         last_t = max([r.get("t_end", 0.0) for r in results], default=0.0)
         _, _, failures = print_report(results, head.get("seed"), head.get("jobs"), head.get("case_timeout", 0),
                                       last_t, head.get("commands", []), head.get("cases_file"), head.get("bin"),
-                                      planned=head.get("planned"))
+                                      planned=head.get("planned"), short="still running, or stopped")
         return 1 if failures else (3 if head.get("planned") != len(results) else 0)
     a.bin = str(Path(a.bin).resolve())
     if not Path(a.bin).is_file():
