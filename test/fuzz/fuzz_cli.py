@@ -15,7 +15,10 @@ or --draw. Each case must end with
 
 and never with a crash (a signal, exit 1 = internal error, any other code) or a hang (no exit
 within --case-timeout s). Mutations start from a cheap baseline per command (a short shot, a
-one-node table, two validation draws, ...) so a valid mutation also finishes fast.
+one-node table, two validation draws, ...) so a valid mutation also finishes fast; `shoot` runs with
+--no-plots (its shot.png is apps/plot_net.py, no input handling of netcatch's: ~1.5 s of a valid case's
+~2 s; 125 shoot cases 35.6 -> 15.0 s wall, 28 -> 12 s CPU, at contact.frequency 20000, load 7.5).
+`envelope validate` has no --no-plots: its envelope.png is drawn on every valid case.
 
     python3 test/fuzz/fuzz_cli.py --bin build/apps/netcatch --cases 10000 --seed 1 --jobs 2
 
@@ -66,7 +69,7 @@ COMMANDS = {
     "net": dict(argv=["net"], config="scenarios/net_default.yaml", out="dir",
                 base=["duration=0.01", "output.rate_hz=200"], extra=["--quiet"]),
     "shoot": dict(argv=["shoot"], config="scenarios/shoot_default.yaml", out="dir",
-                  base=["duration=0.01", "output.rate_hz=200"], extra=["--quiet"]),
+                  base=["duration=0.01", "output.rate_hz=200"], extra=["--quiet", "--no-plots"]),
     "envelope_build": dict(argv=["envelope", "build"], config="scenarios/envelope_default.yaml", out="file",
                            base=["table.shooter_vx=[0]", "table.shooter_vy=[0]", "table.shooter_vz=[0]",
                                  "duration=0.3"], extra=["--quiet"]),
