@@ -15,7 +15,10 @@ or --draw. Each case must end with
 
 and never with a crash (a signal, exit 1 = internal error, any other code) or a hang (no exit
 within --case-timeout s). Mutations start from a cheap baseline per command (a short shot, a
-one-node table, two validation draws, ...) so a valid mutation also finishes fast.
+one-node table, two validation draws, ...) so a valid mutation also finishes fast; `shoot` runs with
+--no-plots (its shot.png is apps/plot_net.py, no input handling of netcatch's: ~1.5 s of a valid case's
+~2 s; 125 shoot cases 35.6 -> 15.0 s wall, 28 -> 12 s CPU, at contact.frequency 20000, load 7.5).
+`envelope validate` has no --no-plots: its envelope.png is drawn on every valid case.
 
     python3 test/fuzz/fuzz_cli.py --bin build/apps/netcatch --cases 10000 --seed 1 --jobs 2
 
@@ -66,7 +69,7 @@ COMMANDS = {
     "net": dict(argv=["net"], config="scenarios/net_default.yaml", out="dir",
                 base=["duration=0.01", "output.rate_hz=200"], extra=["--quiet"]),
     "shoot": dict(argv=["shoot"], config="scenarios/shoot_default.yaml", out="dir",
-                  base=["duration=0.01", "output.rate_hz=200"], extra=["--quiet"]),
+                  base=["duration=0.01", "output.rate_hz=200"], extra=["--quiet", "--no-plots"]),
     "envelope_build": dict(argv=["envelope", "build"], config="scenarios/envelope_default.yaml", out="file",
                            base=["table.shooter_vx=[0]", "table.shooter_vy=[0]", "table.shooter_vz=[0]",
                                  "duration=0.3"], extra=["--quiet"]),
@@ -462,7 +465,8 @@ def outcome(r):
 COLUMNS = ["exit0", "exit2", "exit3", "exit1", "exit_other", "signal", "hang", "failed"]
 
 
-def print_report(results, seed, jobs, case_timeout, wall, names, cases_file, bin_, planned=None, cpu=None):
+def print_report(results, seed, jobs, case_timeout, wall, names, cases_file, bin_, planned=None, cpu=None,
+                 short="stopped early"):
     """The table of outcomes by command and exit code, and the failures; returns (counts, totals, failures)."""
     counts = {}
     for r in results:
@@ -473,7 +477,7 @@ def print_report(results, seed, jobs, case_timeout, wall, names, cases_file, bin
             c["failed"] += 1
     failures = [r for r in results if r["verdict"] != "ok"]
     slowest = max(results, key=lambda r: r["wall"]) if results else None
-    ended = f"{len(results)} cases" + (f" ended of {planned} planned (stopped early)" if planned not in (None, len(results))
+    ended = f"{len(results)} cases" + (f" ended of {planned} planned ({short})" if planned not in (None, len(results))
                                        else "")
     print(f"fuzz_cli: {ended}, seed {seed}, {jobs} jobs, case timeout {case_timeout:g} s, "
           f"{wall:.1f} s wall" + (f", {cpu[0]:.1f} s user + {cpu[1]:.1f} s sys CPU (the cases)" if cpu else "")
@@ -537,7 +541,7 @@ def main():
         last_t = max([r.get("t_end", 0.0) for r in results], default=0.0)
         _, _, failures = print_report(results, head.get("seed"), head.get("jobs"), head.get("case_timeout", 0),
                                       last_t, head.get("commands", []), head.get("cases_file"), head.get("bin"),
-                                      planned=head.get("planned"))
+                                      planned=head.get("planned"), short="still running, or stopped")
         return 1 if failures else (3 if head.get("planned") != len(results) else 0)
     a.bin = str(Path(a.bin).resolve())
     if not Path(a.bin).is_file():
