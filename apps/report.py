@@ -26,6 +26,7 @@ import argparse
 import json
 import os
 import platform
+import re
 import resource
 import shlex
 import subprocess
@@ -119,8 +120,15 @@ def section_envelope(run, d, quick):
     return lines, fig
 
 
+def table_capture_fraction(name="default"):
+    """The capture fraction the shipped table data/envelope/<name>.json decides with (its stored config)."""
+    cfg = json.loads((REPO / "data" / "envelope" / f"{name}.json").read_text())["config"]
+    m = re.search(r"^\s*capture_fraction:\s*(\S+)\s*$", cfg, re.M)
+    return float(m.group(1)) if m else float("nan")
+
+
 LOOP_ROWS = [
-    ("pursuit_default, tof 0.4, default table", "pursuit_default", []),
+    (f"pursuit_default, tof {table_capture_fraction():g}, default table", "pursuit_default", []),
     ("pursuit_default, rim 0.2 m, loop table", "pursuit_default",
      ["fire.table=envelope/loop.json", "fire.test=rim"]),
     ("paper_field, rim 0.2 m, loop table", "paper_field", ["fire.table=envelope/loop.json", "fire.test=rim"]),

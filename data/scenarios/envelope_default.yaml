@@ -14,7 +14,11 @@ table:
   wind_x: [0]                   # m/s, along the heading (no effect: the default net has no air drag)
   mount_pitch_deg: 45           # deg, paper: the net gun is fixed 45 deg downwards
   open_fraction: 0.5            # -
-  capture_fraction: 0.4         # -, time-of-flight test: the corner quad scaled by this about its
+  capture_fraction: 0.5         # -, time-of-flight test: the corner quad scaled by this about its
                                 #    centroid. Calibrated on `netcatch envelope validate` (seed 1, 2000
-                                #    draws): accuracy 0.878 at 1.0, 0.966 at 0.5, 0.969 at 0.4, 0.9695 at
-                                #    0.3; 0.4 keeps false fires at 1 % with fewer missed opportunities
+                                #    box draws, contact.frequency 20000; summary.json capture_fraction_scan,
+                                #    accuracy on all draws): 0.896 at 1.0, 0.942 at 0.8, 0.9655 at 0.6,
+                                #    0.9645 at 0.5, 0.9555 at 0.4, 0.951 at 0.3. 0.6 and 0.5 differ by 2 of
+                                #    2000 draws; 0.5 keeps false fires below 1 % (0.65 % vs 1.6 %), and the
+                                #    training half alone (tof_refit) picks it too. At the former contact
+                                #    (5000) the same scan chose 0.4 (0.969 at 0.4, 0.966 at 0.5).

@@ -17,6 +17,6 @@ table:
   axis_pitch_deg: [25, 45, 65]  # deg below the horizontal: the loop's 29..62 (mount 45 +- the tilt)
   mount_pitch_deg: 45           # deg, the gun's mount (gun.pitch_deg)
   open_fraction: 0.5
-  capture_fraction: 0.4         # -, the tof test (as the default table)
+  capture_fraction: 0.5         # -, the tof test (as the default table)
   rim_angles: 16                # rays of the stored rim
   rim_margin: 0.2               # m, the target's half-extent in the net plane (Mavic-class 0.32 x 0.24 m)

@@ -52,9 +52,9 @@ def test_report_quick(tmp_path):
 
     # envelope: the three README variants, each figure as the command's summary.json has it
     rows = md_table(md, "The flying envelope")
-    assert [r[0] for r in rows] == ["static (the paper's A \\ B)", "time of flight, corner quadrilateral",
-                                    "time of flight, capture fraction 0.4"]
     s = json.loads((out / "envelope" / "validate" / "summary.json").read_text())
+    assert [r[0] for r in rows] == ["static (the paper's A \\ B)", "time of flight, corner quadrilateral",
+                                    f"time of flight, capture fraction {s['variants']['tof']['capture_fraction']:g}"]
     assert s["draws"] == 20
     for row, key in zip(rows, ("static", "tof_corners", "tof")):
         v = s["variants"][key]
@@ -63,7 +63,9 @@ def test_report_quick(tmp_path):
 
     # loop: the four README rows; captured-trial rates and shots per trial from each batch
     rows = md_table(md, "Where the loop decides")
-    assert len(rows) == 4 and rows[0][0] == "pursuit_default, tof 0.4, default table"
+    # row 1 names the fraction the default table decides with (as envelope validate reports it)
+    kappa = s["variants"]["tof"]["capture_fraction"]
+    assert len(rows) == 4 and rows[0][0] == f"pursuit_default, tof {kappa:g}, default table"
     for k, row in enumerate(rows):
         b = json.loads((out / "loop" / f"batch{k}" / "summary.json").read_text())
         assert b["trials"] == 1
