@@ -32,6 +32,8 @@ using Bv = fcl::OBBRSSd;
 // Triangles FCL may report per primitive. A thread (at most a few decimetres) against a vehicle
 // mesh of ~1k triangles overlaps far fewer; if the cap is hit the nearest may be missed.
 constexpr int kMaxTrianglesPerPrimitive = 256;
+// Largest clearance (m) a thread probed untouched but not proven clear keeps (SdfThread).
+constexpr double kUntouchedTrust = 1e-4;
 // Samples along a thread for the centroid of its penetration profile (see contact.h).
 constexpr int kThreadSamples = 17;
 // A contact counts as pierced (ContactResult::pierced) when d >= R - this: the exact narrow phase
@@ -432,9 +434,26 @@ struct NetTargetContact::Impl {
       SetClearance(j, a_T, b_T, pr.clearance);
       return false;
     }
-    clearance[j] = -1;
     const double depth = R - pr.phi;
-    if (depth <= 0) return false;
+    if (depth <= 0) {
+      // Untouched, but not proven clear: the bound could not close every interval, yet the probe's
+      // minimum (the deepest profile sample, refined) stays above R. The thread keeps the clearance
+      // that minimum gives, (phi - R) / K, capped at kUntouchedTrust = 0.1 mm. While neither end
+      // moves that far, phi_h at each point of the axis stays above its value at the old point
+      // minus K x the move, so every profile sample stays >= R, the deepest one included. What the
+      // skip can hide is a dip between samples that the probe would have refined once the deepest
+      // sample moved next to it: the cap bounds that delay to 0.1 mm of motion relative to the
+      // target (0.1 ms at 1 m/s, 1/50 of an output step), and the extra depth at first sight to
+      // K x 0.1 mm = 0.17 mm (3 % of the 5.5 mm skin). Measured on the held centred capture
+      // (sdf/multirate, 20000 rad/s, to its verdict): such threads, lying 0.1-6 mm off the
+      // surface, took 72 % of the field samples; the skip cuts the shot's samples by 44 %. Without
+      // the cap (up to 3.5 mm of motion unseen) or with a 0.5 mm cap, the sdf/substep centred capture
+      // and its 1e-9 launch twins grazed on 2 of 4 (a lightly resting net loses its last contacts at
+      // an output time); 0.1 and 0.25 mm kept all 4 captured, as without the skip (issue-11 notes).
+      SetClearance(j, a_T, b_T, std::min((pr.phi - R) / MeshSdf::kLipschitz, kUntouchedTrust));
+      return false;
+    }
+    clearance[j] = -1;
     const Vector3d d_T = b_T - a_T;
     const Vector3d s_min = a_T + pr.t * d_T;
     double phi_n;

@@ -590,3 +590,62 @@ TEST(Contact, SubsetOfNearPrimitivesEqualsWholeNet) {
 
 }  // namespace
 }  // namespace netcatch
+
+namespace netcatch {
+namespace {
+
+// Issue 11: the sdf narrow phase keeps a thread it found untouched (its probe's smallest phi_h above
+// R) unprobed while neither end moves by min((phi - R) / K, 0.1 mm) (contact.cc SdfThread). The
+// draped net is lowered from 30 mm above (14 mm above the rotor discs) in 500 calls of 0.065 mm
+// (a substep's travel at 14 m/s) to 0 mm, so contacts start and spread as in a capture's
+// substeps. A persistent contact (with the skip) and a fresh one per call (no history, every
+// thread probed) must find the same contacts: the skip keeps every profile sample above R, so a
+// contact it sees late is a dip between samples, measured none here; the total forces the same
+// and the skip saving samples. Planted bugs: the clearance 3x too large and uncapped, 319 contacts
+// seen late, up to 0.40 mm deep, a force 40 % off; the 0.1 mm cap applied whatever phi, 17 late,
+// 0.06 mm deep, 0.24 % off.
+TEST(Contact, SdfSkipOfUntouchedThreadsSeesContactsInTime) {
+  ContactParams p = Params(true);
+  p.narrow_phase = "sdf";
+  const TriangleMesh mesh = Mavic();
+  Draped d = MakeDraped();
+  NetTargetContact persistent(d.net, mesh, p);
+  const Vector3d down = d.target.R_WT * Vector3d(0.00002, -0.00001, -0.00006);  // m per call
+  const Vector3d lift = d.target.R_WT * Vector3d(0, 0, 0.03);
+  long samples_persistent = 0, samples_fresh = 0;
+  int late = 0, matched = 0;
+  double late_depth = 0, force_err = 0;
+  for (int k = 0; k < 500; ++k) {
+    std::vector<double> r = d.r;
+    for (int i = 0; i < d.net.num_nodes; ++i)
+      for (int x = 0; x < 3; ++x) r[3 * i + x] += lift[x] + k * down[x];
+    NetTargetContact fresh(d.net, mesh, p);
+    std::vector<double> fa(r.size(), 0.0), fb(r.size(), 0.0);
+    const ContactResult a = persistent.Compute(r.data(), d.v.data(), d.target, fa.data());
+    const ContactResult b = fresh.Compute(r.data(), d.v.data(), d.target, fb.data());
+    samples_persistent += a.field_samples;
+    samples_fresh += b.field_samples;
+    for (const NetContact& cb : fresh.contacts()) {
+      bool found = false;
+      for (const NetContact& ca : persistent.contacts())
+        if (ca.kind == cb.kind && ca.index == cb.index) found = true;
+      if (found) {
+        ++matched;
+      } else {
+        ++late;
+        late_depth = std::max(late_depth, cb.depth);
+      }
+    }
+    if (b.num_contacts > 0) force_err = std::max(force_err, (a.force_W - b.force_W).norm() / b.force_W.norm());
+  }
+  std::printf("[ sdf skip ] %d contacts matched, %d seen late (deepest %.4f mm), largest force difference %.3f %%, "
+              "field samples %ld / %ld\n",
+              matched, late, 1e3 * late_depth, 100 * force_err, samples_persistent, samples_fresh);
+  EXPECT_GT(matched, 10000);
+  EXPECT_EQ(late, 0);
+  EXPECT_LT(force_err, 1e-9);
+  EXPECT_LT(samples_persistent, samples_fresh);
+}
+
+}  // namespace
+}  // namespace netcatch

@@ -56,8 +56,8 @@
 // between 17 samples by phi_h's Lipschitz constant (an interval whose bound clears R is not
 // refined; one that does not is bisected, the minimum refined by golden section); its normal is
 // phi_h's normalised gradient there, its contact point the centroid of the sampled penetration
-// profile as above. A primitive proven clear by the bound keeps that clearance / K (K the
-// Lipschitz constant) until an end point moves that far relative to the target: no sample.
+// profile as above. A primitive proven clear keeps clearance / K (K: Lipschitz; a thread probed untouched,
+// at most 0.1 mm, contact.cc SdfThread) until an end point moves that far relative to the target.
 // Thin parts: the 4 mm rotor discs and 12 mm arms stay inside on their mid-planes at h = 1 mm
 // (mesh_sdf_test throws threads and knots at them at 26 m/s: they bounce like the exact path's).
 // `fcl` stays the exact reference.
