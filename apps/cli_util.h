@@ -19,6 +19,7 @@
 
 #include "netcatch/core/config.h"
 #include "netcatch/core/output.h"
+#include "netcatch/net/contact.h"
 #include "netcatch/net/shot_cost.h"
 
 namespace netcatch::apps {
@@ -48,13 +49,13 @@ inline void PrintWarnings(const char* cmd, const std::vector<std::string>& warni
 /// key is then `frequency_key`'s). Used by shoot, shoot map, envelope validate and batch.
 inline std::string PierceWarning(const std::string& which, const std::string& detail, bool several,
                                  double frequency, const std::string& frequency_key = "contact.frequency") {
-  char now[64] = "";
+  char now[64] = "", dflt[32];
   if (frequency > 0) std::snprintf(now, sizeof now, " (now %g rad/s)", frequency);
+  std::snprintf(dflt, sizeof dflt, "%g", ContactParams{}.frequency);
   return which + " (" + detail + "): there the penalty pushes no harder and the net can pass through the target, so " +
          (several ? "those verdicts may be contact artefacts" : "the verdict may be a contact artefact") +
-         "; compare with a larger " + frequency_key + now +
-         " (net/contact.h \"Limits\"; at the default 20000 rad/s none of the centred shots of README \"What it does "
-         "to captures\" pierces)";
+         "; compare with a larger " + frequency_key + now + " (net/contact.h \"Limits\"; at the default " + dflt +
+         " rad/s none of the centred shots of README \"What it does to captures\" pierces)";
 }
 
 /// A progress bar on stderr, drawn only when stderr is a terminal and not quiet. Without a terminal

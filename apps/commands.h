@@ -67,6 +67,7 @@ struct EnvelopeValidateArgs {
   std::string out;                     // empty = print only
   std::vector<std::string> from_runs;  // loop decision logs (validation.from_runs)
   bool quiet = false;
+  bool no_plots = false;               // no envelope.png
 };
 int RunEnvelopeValidate(const EnvelopeValidateArgs& a);
 

@@ -179,7 +179,7 @@ int RunEnvelopeValidate(const EnvelopeValidateArgs& a) {
   // The outputs, the picture included, go to a temporary folder moved to --out whole.
   if (!a.out.empty() && !WriteStaged("envelope validate", a.out, [&](const std::string& dir) {
     WriteValidationFiles(dir, cfg, table, r);  // (complete before the picture reads them)
-    RunPlotScript("plot_envelope.py", dir, "envelope.png", a.quiet, a.out);
+    if (!a.no_plots) RunPlotScript("plot_envelope.py", dir, "envelope.png", a.quiet, a.out);
   }))
     return 2;
   if (!a.out.empty() && !a.quiet)

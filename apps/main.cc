@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
                       "output.decision_states: true (each folder scored and reported apart too)")
       ->expected(1, -1);
   cevalid->add_flag("--quiet", evalid.quiet, "print only errors");
+  cevalid->add_flag("--no-plots", evalid.no_plots, "do not draw envelope.png");
   netcatch::apps::EnvelopeReplayArgs erep;
   auto* cerep = cenv->add_subcommand("replay", "rerun one draw of an `envelope validate --out` folder (exit 3 if "
                                                "its verdict differs from draws.csv)");

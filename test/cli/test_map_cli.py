@@ -313,8 +313,9 @@ def validation(tmp_path_factory):
     # default 20000.
     out = tmp_path_factory.mktemp("replay") / "val"
     r = nc("envelope", "validate", "--set", "validation.draws=3", "--set", "validation.distribution=boundary",
-           "--set", "seed=7", "--set", "validation.bootstrap=0", "--quiet", "--out", out)
+           "--set", "seed=7", "--set", "validation.bootstrap=0", "--quiet", "--no-plots", "--out", out)
     assert r.returncode == 0, r.stderr
+    assert (out / "summary.json").is_file() and not (out / "envelope.png").exists(), "--no-plots: no picture"
     return out
 
 
@@ -343,7 +344,7 @@ def test_replay_finds_a_loop_state_in_its_run_folder(tmp_path):
     val = tmp_path / "val"
     r = nc("envelope", "validate", "--from-runs", runs, "--set", "validation.draws=2", "--set",
            "validation.bootstrap=0", "--set", "validation.table=envelope/loop.json",
-           "--set", "validation.min_coverage=0", "--quiet", "--out", val)  # (a short trial's early states)
+           "--set", "validation.min_coverage=0", "--quiet", "--no-plots", "--out", val)  # (a short trial's early states)
     assert r.returncode == 0, r.stderr
     _, rows = read_rows(val / "draws.csv")
     assert len(rows) == 2 and all(r["source"] == "0" for r in rows), rows

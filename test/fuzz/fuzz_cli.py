@@ -18,7 +18,8 @@ within --case-timeout s). Mutations start from a cheap baseline per command (a s
 one-node table, two validation draws, ...) so a valid mutation also finishes fast; `shoot` runs with
 --no-plots (its shot.png is apps/plot_net.py, no input handling of netcatch's: ~1.5 s of a valid case's
 ~2 s; 125 shoot cases 35.6 -> 15.0 s wall, 28 -> 12 s CPU, at contact.frequency 20000, load 7.5).
-`envelope validate` has no --no-plots: its envelope.png is drawn on every valid case.
+`envelope validate` runs with --no-plots too (its envelope.png, apps/plot_envelope.py, is ~1.5 s of CPU
+of a valid case's ~2 s).
 
     python3 test/fuzz/fuzz_cli.py --bin build/apps/netcatch --cases 10000 --seed 1 --jobs 2
 
@@ -74,7 +75,7 @@ COMMANDS = {
                            base=["table.shooter_vx=[0]", "table.shooter_vy=[0]", "table.shooter_vz=[0]",
                                  "duration=0.3"], extra=["--quiet"]),
     "envelope_validate": dict(argv=["envelope", "validate"], config="scenarios/envelope_validate.yaml", out="dir",
-                              base=["validation.draws=2", "validation.window=0.3"], extra=["--quiet"]),
+                              base=["validation.draws=2", "validation.window=0.3"], extra=["--quiet", "--no-plots"]),
     "run": dict(argv=["run"], config="scenarios/pursuit_default.yaml", out="dir",
                 base=["duration=0.5"], extra=["--quiet", "--no-plots"]),
     "batch": dict(argv=["batch"], config="scenarios/pursuit_default.yaml", out="dir",

@@ -76,7 +76,8 @@ def test_the_draws_are_the_same_on_every_engine(tmp_path, client):
     outs = {}
     if CLI:
         outs["cli"] = tmp_path / "cli"
-        r = subprocess.run([CLI, "envelope", "validate", *sets(VALIDATE), "--out", str(outs["cli"]), "--quiet"],
+        r = subprocess.run([CLI, "envelope", "validate", *sets(VALIDATE), "--out", str(outs["cli"]), "--quiet",
+                            "--no-plots"],
                            capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "Agg"})
         assert r.returncode == 0, r.stderr
     summaries, engines = {}, {}

@@ -380,7 +380,8 @@ def test_net_snapshots_draw_every_thread(net_dir, tmp_path):
 
 def test_envelope_slice_draws_the_slice_of_the_draw(out, tmp_path):
     d = out / "envelope_validate"
-    cli("envelope", "validate", "--set", "validation.draws=16", "--set", "validation.jobs=2", "--out", d, "--quiet")
+    cli("envelope", "validate", "--set", "validation.draws=16", "--set", "validation.jobs=2", "--out", d, "--quiet",
+        "--no-plots")  # (the picture under test is netcatch.plots'; the CLI's own is test_robust_cli's)
     header, rows = read_csv(d / "draws.csv")  # independent: csv module
     col = {h: j for j, h in enumerate(header)}
     sl = [r for r in rows if abs(float(r[col["y_S"]])) < 0.5]

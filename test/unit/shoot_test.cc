@@ -437,12 +437,17 @@ TEST(Shoot, FreeStepsLetNoContactStartUnseen) {
 
 // Linear momentum of net + free target with g = 0 and no thrust: the contact forces are equal and
 // opposite and applied in the same step, so the total is conserved to round-off through impact.
+// The shot ends 58 ms after first contact (0.392 s), past the impact impulse (~13 ms, NearShot
+// below), with the target at 1.7 m/s: the whole 0.6 s cost 3.4x more (the held contact is the
+// dear part: 62 s under the sanitizers) and tested the same law.
+constexpr double kMomentumShotEnd = 0.45;
 TEST(Shoot, FreeTargetConservesMomentum) {
   ShootConfig cfg = Shot(0.05, -0.2, "free");  // without gravity the net's centre stays at z ~ 0
   cfg.gravity = {0, 0, 0};
-  cfg.duration = 0.6;
+  cfg.duration = kMomentumShotEnd;
   const ShotResult r = SimulateShot(cfg, Mavic());
   ASSERT_GE(r.verdict.first_contact_time, 0.0) << "the shot must hit";
+  EXPECT_LT(r.verdict.first_contact_time, kMomentumShotEnd - 0.03) << "the impact must lie inside the shot";
   const NetModel& m = r.net.model;
   const int N = m.num_nodes;
   auto net_momentum = [&](const double* v) {
@@ -520,7 +525,7 @@ TEST(Shoot, MultirateMatchesRk4ThroughAnImpact) {
   // Momentum (the FreeTargetConservesMomentum shot).
   ShootConfig m = Shot(0.05, -0.2, "free");
   m.gravity = {0, 0, 0};
-  m.duration = 0.6;
+  m.duration = kMomentumShotEnd;
   m.contact.stepping = "multirate";
   m.contact.narrow_phase = "sdf";
   const ShotResult r = SimulateShot(m, Mavic());

@@ -43,9 +43,9 @@ RunStatus IntegrateFixedStep(NetDynamics& dyn, const std::string& scheme, double
 /// The explicit step's floor, s (issue 13): NetShotConfig::Validate refuses a solver.fixed_step
 /// below it, and parameters whose auto step (the stability limit below) falls below it, naming the
 /// keys. 1e-8 s is 1e8 steps per simulated second, ~400 s of CPU for the default 365-node net
-/// (~11 ns per node-step) and 2,300x below its auto step (2.3e-5 s): only values no net has (a
-/// damping ratio of 50000, a 1e-9 m corner thread) reach it, and they made shots of 0.01 s run for
-/// hours to eternity.
+/// (~11 ns per node-step) and 6,700x below its auto step (6.7e-5 s, stats.json solver.fixed_step):
+/// only values no net has (a damping ratio of 50000, a 1e-9 m corner thread) reach it, and they made
+/// shots of 0.01 s run for hours to eternity.
 inline constexpr double kMinExplicitStep = 1e-8;
 
 /// The "auto" fixed step of a scheme for this model: the linear stability limit of the damped net,
