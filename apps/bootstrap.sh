@@ -169,13 +169,13 @@ check_generator() {
 # NETCATCH_RELEASE_UNIT_TESTS=1 asks for them (test/unit/CMakeLists.txt, NETCATCH_UNIT_TESTS).
 RELEASE_UNIT=OFF
 if [[ "${NETCATCH_SKIP_ASAN:-0}" == 1 || "${NETCATCH_RELEASE_UNIT_TESTS:-0}" == 1 ]]; then RELEASE_UNIT=ON; fi
-phase "configure $BUILD_DIR (Ninja, Release, tests + python + bench; unit tests $RELEASE_UNIT)"
+phase "configure $BUILD_DIR (Ninja, Release, precompiled headers, tests + python + bench; unit tests $RELEASE_UNIT)"
 check_generator "$BUILD_DIR"
 cmake -S . -B "$BUILD_DIR" -G Ninja \
   -DCMAKE_BUILD_TYPE=Release \
   -DNETCATCH_BUILD_TESTS=ON -DNETCATCH_BUILD_PYTHON=ON -DNETCATCH_BUILD_BENCH=ON \
   -DNETCATCH_UNIT_TESTS="$RELEASE_UNIT" \
-  -DNETCATCH_SANITIZE=OFF \
+  -DNETCATCH_SANITIZE=OFF -DNETCATCH_PCH=ON \
   -DPython_EXECUTABLE="$PYTHON" -Dpybind11_DIR="$PYBIND11_DIR"
 phase_done
 

@@ -1,5 +1,5 @@
-# Precompiled headers (NETCATCH_PCH, default OFF; `bootstrap.sh test` turns them on in its
-# sanitizer tree): for the cold build CI pays on every clean clone.
+# Precompiled headers (NETCATCH_PCH, default OFF; `bootstrap.sh` turns them on in its release and
+# sanitizer trees): for the cold build CI pays on every clean clone.
 #
 # Measured (2026-12-24, -fsyntax-only of the headers alone): nlohmann/json.hpp 2.5 s of CPU,
 # Eigen/Geometry 1.9 s, gtest 1.9 s, yaml-cpp 1.1 s, the standard headers ~1 s together; a
@@ -11,11 +11,11 @@
 #   precompiled header costs ~10 s of CPU to build (six in the sanitizer tree), so the sanitizer
 #   tree's ~130 sources save ~200 s of CPU, ~100 s of CI's wall time at -j2.
 #
-# Why not in the release tree: with GCC 12, code of the standard library inlined from a precompiled
-# header loses its system-header status for the optimiser's warnings, so -Warray-bounds (active
-# from -O2 on) reports libstdc++'s known false positive in std::string (core/src/skill.cc's
-# push_back of a literal) and -Werror stops the build; the sanitizer tree compiles at -O1 / -O0,
-# where that warning does not run. The release tree keeps every warning exactly as a developer's.
+# Both of `bootstrap.sh`'s trees use them (a developer's tree does not, unless asked). With GCC 12,
+# code of the standard library inlined from a precompiled header loses its system-header status for
+# the optimiser's warnings, so -Warray-bounds (active from -O2 on) can report libstdc++'s known
+# false positive in std::string; it did in one place (core/src/skill.cc, a push_back of a temporary
+# string, now an emplace_back), and -Werror stops such a build, so it cannot pass unseen.
 #
 # Only third-party and standard headers are precompiled, never ours: a change to a netcatch header
 # rebuilds exactly what it rebuilt before. The headers are force-included ahead of each source file

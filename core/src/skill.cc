@@ -173,7 +173,9 @@ std::vector<std::string> SkillShortfalls(const BinarySkill& k, const SkillRequir
   std::vector<std::string> out;
   char buf[200];
   if (!std::isfinite(k.recall)) {
-    out.push_back("recall undefined (no capturable case in the draw)");
+    // (emplace_back, not push_back of a temporary: GCC 12 at -O2+ reports libstdc++'s false
+    // -Warray-bounds in the temporary's move when std::string comes from a precompiled header.)
+    out.emplace_back("recall undefined (no capturable case in the draw)");
   } else if (!(k.recall_ci.lo > r.recall_lo)) {
     std::snprintf(buf, sizeof buf, "recall %.3f: lower 95 %% bound %.3f not above %.3f", k.recall, k.recall_ci.lo,
                   r.recall_lo);
