@@ -301,30 +301,6 @@ MeshSdf::MeshSdf(const TriangleMesh& mesh, double cell, double band) : h_(cell),
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-double MeshSdf::Distance(const Vector3d& p, Vector3d* gradient) const {
-  const double x = (p[0] - origin_[0]) * inv_h_, y = (p[1] - origin_[1]) * inv_h_, z = (p[2] - origin_[2]) * inv_h_;
-  if (!(x >= 0 && y >= 0 && z >= 0 && x < nx_ - 1 && y < ny_ - 1 && z < nz_ - 1)) {
-    if (gradient) gradient->setZero();
-    return band_;
-  }
-  const int i = static_cast<int>(x), j = static_cast<int>(y), k = static_cast<int>(z);
-  const double fx = x - i, fy = y - j, fz = z - k;
-  const std::size_t sy = static_cast<std::size_t>(nx_), sz = sy * static_cast<std::size_t>(ny_);
-  const float* c = phi_.data() + (k * sz + j * sy + i);
-  const double c000 = c[0], c100 = c[1], c010 = c[sy], c110 = c[sy + 1];
-  const double c001 = c[sz], c101 = c[sz + 1], c011 = c[sz + sy], c111 = c[sz + sy + 1];
-  const double dx00 = c100 - c000, dx10 = c110 - c010, dx01 = c101 - c001, dx11 = c111 - c011;
-  const double c00 = c000 + fx * dx00, c10 = c010 + fx * dx10, c01 = c001 + fx * dx01, c11 = c011 + fx * dx11;
-  const double c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-  if (gradient) {
-    const double gx0 = dx00 + fy * (dx10 - dx00), gx1 = dx01 + fy * (dx11 - dx01);
-    (*gradient)[0] = (gx0 + fz * (gx1 - gx0)) * inv_h_;
-    (*gradient)[1] = ((c10 - c00) + fz * ((c11 - c01) - (c10 - c00))) * inv_h_;
-    (*gradient)[2] = (c1 - c0) * inv_h_;
-  }
-  return c0 + fz * (c1 - c0);
-}
-
 double MeshSdf::ShellSigned(int s, const Vector3d& p) const {
   double best = std::numeric_limits<double>::infinity();
   int sign = 1;

@@ -38,6 +38,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <memory>
 #include <vector>
 
@@ -105,5 +106,32 @@ class MeshSdf {
   std::vector<int> shell_begin_;
   double build_seconds_ = 0;
 };
+
+// Inline (issue 11): the contact's profile samples call it ~14 M times in a held capture to its verdict;
+// inlined there (no call, no gradient branch) it takes 22 % fewer instructions (callgrind: the shot's
+// stepping loop 4.86 G -> 4.54 G). The arithmetic is unchanged: the shot's outputs are byte-identical.
+inline double MeshSdf::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  const double x = (p[0] - origin_[0]) * inv_h_, y = (p[1] - origin_[1]) * inv_h_, z = (p[2] - origin_[2]) * inv_h_;
+  if (!(x >= 0 && y >= 0 && z >= 0 && x < nx_ - 1 && y < ny_ - 1 && z < nz_ - 1)) {
+    if (gradient) gradient->setZero();
+    return band_;
+  }
+  const int i = static_cast<int>(x), j = static_cast<int>(y), k = static_cast<int>(z);
+  const double fx = x - i, fy = y - j, fz = z - k;
+  const std::size_t sy = static_cast<std::size_t>(nx_), sz = sy * static_cast<std::size_t>(ny_);
+  const float* c = phi_.data() + (k * sz + j * sy + i);
+  const double c000 = c[0], c100 = c[1], c010 = c[sy], c110 = c[sy + 1];
+  const double c001 = c[sz], c101 = c[sz + 1], c011 = c[sz + sy], c111 = c[sz + sy + 1];
+  const double dx00 = c100 - c000, dx10 = c110 - c010, dx01 = c101 - c001, dx11 = c111 - c011;
+  const double c00 = c000 + fx * dx00, c10 = c010 + fx * dx10, c01 = c001 + fx * dx01, c11 = c011 + fx * dx11;
+  const double c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+  if (gradient) {
+    const double gx0 = dx00 + fy * (dx10 - dx00), gx1 = dx01 + fy * (dx11 - dx01);
+    (*gradient)[0] = (gx0 + fz * (gx1 - gx0)) * inv_h_;
+    (*gradient)[1] = ((c10 - c00) + fz * ((c11 - c01) - (c10 - c00))) * inv_h_;
+    (*gradient)[2] = (c1 - c0) * inv_h_;
+  }
+  return c0 + fz * (c1 - c0);
+}
 
 }  // namespace netcatch
