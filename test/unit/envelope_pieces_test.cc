@@ -142,6 +142,7 @@ TEST(EnvelopePieces, DrawsShotApartAndScoredAreTheValidation) {
   cfg.validation.distribution = "boundary";
   cfg.validation.draws = 2;
   cfg.validation.twin = true;
+  cfg.validation.twin_step_factor = 1.0;  // the twin at the same step: half the cost of the default's
   cfg.validation.jobs = 2;  // the whole path's threads, in the sanitizer tree too
   const EnvelopeTable table = EnvelopeTable::Load(ResolveDataPath(cfg.validation.table));
   ValidationResult whole = ValidateEnvelope(cfg, table);

@@ -597,13 +597,15 @@ TEST(Batch, ATrialThatThrowsIsRecordedAndTheOthersRun) {
 // A CVODE failure inside a full-net scoring shot (BDF-KLU allowed 5 steps per output interval: it
 // gives up with CV_TOO_MUCH_WORK in the first 5 ms) is the trial's status, integrator_failure with
 // CVODE's flag, not a miss hidden in the verdict text; the batch records it per trial and counts
-// none of those trials. The same trial with the explicit solver completes.
+// none of those trials. The same trial with the explicit solver completes. The scoring shots fly
+// 0.3 s: the working one need only complete (at 0.6 s its contact with the target took 70 % of the
+// test's CPU: 2.2 -> 1.0 s in release, ~50 s under the sanitizers before).
 TEST(Batch, ACvodeFailureInAScoringShotIsTheTrialsStatus) {
   const auto dir = std::filesystem::temp_directory_path() / "netcatch_batch_cvode_fault";
   std::filesystem::create_directories(dir);
   auto net_yaml = [&](const std::string& name, const std::string& solver) {
     const std::string path = (dir / name).string();
-    std::ofstream(path) << "duration: 0.6\nsolver:\n" << solver;
+    std::ofstream(path) << "duration: 0.3\nsolver:\n" << solver;
     return path;
   };
   auto env_for = [&](const std::string& yaml) {
