@@ -276,6 +276,25 @@ def test_warnings_target_out_of_reach(tmp_path):
     assert r.returncode == 0 and len(warnings_of(r)) == 1, r.stderr
 
 
+def test_warnings_a_pierced_map_point_is_counted_and_named(tmp_path):
+    # The map's pierce plumbing with a count that is not zero: at the former contact frequency 5000
+    # rad/s the centred 8 m shot's threads reach the target's surface (the depth then equals the
+    # skin R: the penalty pushes no harder, net/contact.h "Limits"); at the default it does not.
+    point = ("--range", "8", "--offset", "0", "--height", "0", "--no-plots", "--quiet")
+    r = nc("shoot", "map", *point, "--set", "contact.frequency=5000", "--out", tmp_path / "soft")
+    assert r.returncode == 0, r.stderr
+    _, rows = read_rows(tmp_path / "soft" / "map.csv")
+    assert len(rows) == 1 and int(rows[0]["pierced_queries"]) > 0, rows
+    skin = 0.0005 + 0.005  # net.thread_radius + contact.thickness of shoot_default.yaml, m: a pierce is d >= R
+    assert float(rows[0]["max_penetration_m"]) >= skin - 1e-9, rows
+    w = warnings_of(r)
+    assert len(w) == 1 and "1 of 1 points' shots had a thread" in w[0] and "now 5000 rad/s" in w[0], r.stderr
+    assert "at the default 20000 rad/s" in w[0], w  # ContactParams' default, printed (not a literal)
+    r = nc("shoot", "map", *point, "--out", tmp_path / "stiff")
+    _, rows = read_rows(tmp_path / "stiff" / "map.csv")
+    assert r.returncode == 0 and int(rows[0]["pierced_queries"]) == 0 and warnings_of(r) == [], r.stderr
+
+
 def test_warnings_static_fire_test_differs_from_the_headline(tmp_path):
     """Issue 14, D6: paper_field arms auto-fire with fire.test = static, the paper's test, while the
     README's headline capture rate uses time_of_flight: one warning naming fire.test, in `run` and
