@@ -54,7 +54,8 @@ modes:
   takeoff_height: 16.0         # m
 fire:
   test: static                  # the paper's envelope test; time_of_flight (the calibrated table, issue 3)
-                                #   captures 88 % of 100 trials vs 33 % with static (full-net verdicts)
+                                #   captures 95 % of 100 trials vs 35 % with static (full-net verdicts,
+                                #   contact.frequency 20000, capture fraction 0.5; README)
   dwell: 0.5
   after_miss: end
 scorer:
