@@ -26,13 +26,14 @@ import argparse
 import json
 import os
 import platform
-import re
 import resource
 import shlex
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+import yaml
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -122,9 +123,8 @@ def section_envelope(run, d, quick):
 
 def table_capture_fraction(name="default"):
     """The capture fraction the shipped table data/envelope/<name>.json decides with (its stored config)."""
-    cfg = json.loads((REPO / "data" / "envelope" / f"{name}.json").read_text())["config"]
-    m = re.search(r"^\s*capture_fraction:\s*(\S+)\s*$", cfg, re.M)
-    return float(m.group(1)) if m else float("nan")
+    cfg = yaml.safe_load(json.loads((REPO / "data" / "envelope" / f"{name}.json").read_text())["config"])
+    return float(cfg["table"]["capture_fraction"])
 
 
 LOOP_ROWS = [

@@ -507,12 +507,6 @@ TEST(Contact, Timing) {
   EXPECT_EQ(rf.narrow_phase_tests, 0);
 }
 
-}  // namespace
-}  // namespace netcatch
-
-namespace netcatch {
-namespace {
-
 // Issue 11: the sdf narrow phase against the exact one. The draped grid 3.5 mm above the rotor
 // discs' tops (contacts on the disc faces, over their rims and on the motors' tops; no thread
 // crosses the surface): the same contacts, each depth within 0.25 h (the field's measured
@@ -560,12 +554,6 @@ TEST(Contact, SdfMatchesExactOnDrapedNet) {
   }
 }
 
-}  // namespace
-}  // namespace netcatch
-
-namespace netcatch {
-namespace {
-
 // Issue 11: the subset query of the multirate stepping on the primitives NearPrimitives lists
 // gives the whole-net query's forces bit for bit (both narrow phases), and the lists hold every
 // contacting primitive.
@@ -587,12 +575,6 @@ TEST(Contact, SubsetOfNearPrimitivesEqualsWholeNet) {
     EXPECT_LT(threads.size() + nodes.size(), static_cast<std::size_t>(d.net.num_threads() + d.net.num_nodes)) << np;
   }
 }
-
-}  // namespace
-}  // namespace netcatch
-
-namespace netcatch {
-namespace {
 
 // Issue 11: the sdf narrow phase keeps a thread it found untouched (its probe's smallest phi_h above
 // R) unprobed while neither end moves by min((phi - R) / K, 0.1 mm) (contact.cc SdfThread). The
