@@ -14,6 +14,7 @@ add_library(netcatch_net
   src/shoot_map.cc
   src/warnings.cc
   src/contact.cc
+  src/contact_oscillator.cc
   src/mesh_sdf.cc
   src/capture.cc
   src/shoot.cc

@@ -119,6 +119,8 @@ target_link_libraries(fast_kernels_test PRIVATE SUNDIALS::nvecserial)
 netcatch_gtest(integrators_test validation integrators_test.cc SANITIZE "Convergence.*:AllMethods/Agreement.*")
 netcatch_gtest(mesh_test unit mesh_test.cc)
 netcatch_gtest(contact_test unit contact_test.cc)
+# Issue 11: the normal contact over a step in closed form (contact_oscillator.h) against RK4.
+netcatch_gtest(contact_oscillator_test unit contact_oscillator_test.cc)
 # Issue 11: the target mesh's signed distance field against FCL, the winding number and thin parts.
 netcatch_gtest(mesh_sdf_test unit mesh_sdf_test.cc WHOLE)  # one Mavic field for all its tests
 target_link_libraries(mesh_sdf_test PRIVATE fcl)
