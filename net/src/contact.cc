@@ -119,6 +119,7 @@ struct SegmentProbe {
 // The geometry of one contacting primitive (body frame), whichever narrow phase found it.
 struct Geometry {
   double t = 0;      // contact point along a thread, [0, 1] (0 for a node)
+  double t_deep = 0; // the axis point the depth is measured at (nearest the surface), [0, 1]
   double depth = 0;  // m, penetration d = R - phi (> 0)
   Vector3d s_T, q_T, n_T;  // application point on the axis, surface point, normal (mesh into net)
   int triangle = -1;       // nearest triangle (exact geometry), -1 from the field
@@ -384,6 +385,7 @@ struct NetTargetContact::Impl {
     }
     if (wsum > 0) t = wt / wsum;
     g->t = t;
+    g->t_deep = cl.t;
     g->triangle = tris[m];
     g->depth = depth;
     g->s_T = a_T + t * d_T;
@@ -460,6 +462,7 @@ struct NetTargetContact::Impl {
     const Vector3d n_T = FieldNormal(s_min, &phi_n);
     ++res.field_samples;
     g->t = pr.centroid;
+    g->t_deep = pr.t;
     g->depth = depth;
     g->s_T = a_T + g->t * d_T;
     g->q_T = s_min - pr.phi * n_T + (g->s_T - s_min);
@@ -857,6 +860,7 @@ ContactResult NetTargetContact::ComputeImpl(const double* r, const double* v, co
     ct.node_i = i0;
     ct.node_j = i1;
     ct.t = g.t;
+    ct.t_deep = g.t_deep;
     ct.mass = 1.0 / ((1 - g.t) * (1 - g.t) * net.inv_mass[i0] + g.t * g.t * net.inv_mass[i1]);
     const Vector3d v_net =
         (1 - g.t) * Eigen::Map<const Vector3d>(v + 3 * i0) + g.t * Eigen::Map<const Vector3d>(v + 3 * i1);

@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "netcatch/core/output.h"
+#include "netcatch/net/contact_oscillator.h"
 #include "netcatch/net/fixed_step.h"
 #include "netcatch/net/mesh_sdf.h"
 #include "netcatch/net/net_dynamics.h"
@@ -57,6 +58,13 @@ void TargetPathAt(const std::vector<TargetPathSample>& path, double t, Vector3d&
 }
 
 namespace {
+
+// contact.stepping analytic: the largest relative travel of a contact point over a step taken in
+// closed form, as a fraction of the contact radius R (shoot.h).
+constexpr double kMaxTravelOfRadius = 0.25;
+// ... and the smallest mobility of a contact's depth point, times the contact's effective mass (1
+// when the depth is measured at the contact point itself): below it the step is substepped.
+constexpr double kMinMobilityRatio = 0.25;
 
 // The broad phase of a free step (shoot.h "Free steps") in one pass over the nodes in SoA form:
 // the box of the positions x, y, z (lo[3], hi[3]) and the largest squared speed |v_i+ - u|^2 of a
@@ -220,6 +228,12 @@ class ContactCoupling {
   void Skip() {
     last_ = ContactResult{};
     ++skipped_;
+  }
+  // A depth reached between two queries (the analytic stepping's peak inside a step), counted as
+  // the queries' (max_penetration; a depth >= the primitive's radius as one pierced query).
+  void NotePenetration(double depth, double radius) {
+    max_penetration_ = std::max(max_penetration_, depth);
+    if (depth >= radius - 1e-9) ++pierced_queries_;
   }
   // Notes the first contact (time and approach axis: the net's mean velocity relative to the
   // target's, from AoS velocities v).
@@ -684,10 +698,204 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     // Multirate (contact.stepping: multirate, shoot.h): one step of the whole net with its
     // internal forces at the step's start, the contact substeps only for the nodes of the
     // primitives that can touch within the step.
-    const bool multirate = cfg.contact.stepping == "multirate";
+    const bool analytic = cfg.contact.stepping == "analytic";
+    const bool multirate = cfg.contact.stepping == "multirate" || analytic;
     std::vector<int> near_threads, near_nodes, active;
     std::vector<char> is_active(N, 0);
     std::vector<double> a_int;  // per active node: internal + gravity acceleration (AoS)
+    // Analytic (contact.stepping: analytic, shoot.h): a step that starts with contacts takes them in
+    // closed form (contact_oscillator.h) from one query at its start; a contact new at the step's end
+    // (a second query) is added from where its linear path crossed the surface and the step redone
+    // once; one still new after that rolls the step back to the multirate substeps.
+    std::vector<NetContact> held;        // the contacts taken over the step (depth: at its start)
+    std::vector<double> load_i, load_j;  // per held contact: its nodes' aligned loads (mass splitting)
+    std::vector<char> held_thread(m.num_threads(), 0), held_node(N, 0);
+    std::vector<double> start_rv;        // per active node: r, v at the step's start (6 each)
+    auto weights = [](const NetContact& ct, double* wi, double* wj) {
+      *wi = ct.node_j >= 0 ? 1 - ct.t : 1.0;
+      *wj = ct.node_j >= 0 ? ct.t : 0.0;
+    };
+    auto is_held = [&](const NetContact& ct) -> char& {
+      return ct.kind == NetContact::Kind::kThread ? held_thread[ct.index] : held_node[ct.index];
+    };
+    // The step of the active nodes and the target from the step's start with the contacts in `held`.
+    const double max_travel = kMaxTravelOfRadius * cc.contact().contact_radius();
+    auto closed_form_step = [&](double hh, const RigidPose& pose0, const RigidPose& pose1) -> bool {
+      // Mass splitting (after Tonge, Benevolenskiy, Voroshilov, SIGGRAPH 2012), weighted by the
+      // normals' alignment: contact c sees node i through the load L_ic = sum over the held contacts
+      // c' on node i of w_ic' max(0, n_c . n_c') (w the force's weight on the node), i.e. node i moves
+      // along n_c by L_ic / m_i per unit impulse when its contacts push alike: k equal contacts on
+      // one node act as its k parallel springs (frequency w sqrt(k)), contacts pushing across each
+      // other (a corner) do not share the mass, a lone contact keeps its effective mass.
+      const std::size_t C = held.size();
+      load_i.assign(C, 0.0);
+      load_j.assign(C, 0.0);
+      for (std::size_t c = 0; c < C; ++c)
+        for (std::size_t e = 0; e < C; ++e) {
+          const NetContact &a = held[c], &o = held[e];
+          double wi, wj;
+          weights(o, &wi, &wj);
+          const double align = std::max(0.0, a.normal_W.dot(o.normal_W));
+          if (o.node_i == a.node_i) load_i[c] += wi * align;
+          if (o.node_j >= 0 && o.node_j == a.node_i) load_i[c] += wj * align;
+          if (a.node_j >= 0 && o.node_i == a.node_j) load_j[c] += wi * align;
+          if (a.node_j >= 0 && o.node_j >= 0 && o.node_j == a.node_j) load_j[c] += wj * align;
+        }
+      // The depth is measured at the axis point nearest the surface (t_deep), the force applied at
+      // the contact point (t: the centroid of the penetration profile) with weights (wi, wj): the
+      // depth's own coordinate x then obeys x'' = -mu f_n + b with the mobility
+      // mu = (1 - t_deep) wi / m_i + t_deep wj / m_j (m_eff = 1 / mu when t_deep = t; with the loads
+      // above). Returns mu for held contact c, its weights, and the velocities after the kick of the
+      // depth point and of the contact point.
+      auto motion = [&](std::size_t c, double* wi, double* wj, Vector3d* v_pt, Vector3d* v_cp) {
+        const NetContact& ct = held[c];
+        const int i = ct.node_i, j = ct.node_j;
+        weights(ct, wi, wj);
+        const double di = j >= 0 ? 1 - ct.t_deep : 1.0, dj = j >= 0 ? ct.t_deep : 0.0;
+        for (int d = 0; d < 3; ++d) {
+          (*v_pt)[d] = di * X[(3 + d) * N + i] + (j >= 0 ? dj * X[(3 + d) * N + j] : 0.0);
+          (*v_cp)[d] = *wi * X[(3 + d) * N + i] + (j >= 0 ? *wj * X[(3 + d) * N + j] : 0.0);
+        }
+        return di * load_i[c] * im[i] + (j >= 0 ? dj * load_j[c] * im[j] : 0.0);
+      };
+      // The closed form holds each contact's normal and the surface's plane over the step: a contact
+      // point moving farther than R / 4 (kMaxTravelOfRadius) relative to the target (a thread whipping round the
+      // target) or one whose force hardly moves the point its depth is measured at (a thread pressed
+      // at one end, deepest at the other: no one-coordinate oscillator) has the step substepped.
+      for (std::size_t c = 0; c < C; ++c) {
+        double wi, wj;
+        Vector3d v_pt, v_cp;
+        const double mu_x = motion(c, &wi, &wj, &v_pt, &v_cp);
+        const Vector3d arm0 = held[c].point_W - pose0.p_WT;
+        if (!(mu_x * held[c].mass >= kMinMobilityRatio) ||
+            (v_cp - pose0.v_WT - pose0.w_WT.cross(arm0)).norm() * hh > max_travel)
+          return false;
+      }
+      // Every active node's step without contact, as the whole net's symplectic Euler step moved it:
+      // the kick of its internal forces, then the drift (the multirate step's structure, whose
+      // contact substeps the closed form below replaces: the contact alone over the step). (Holding
+      // the internal forces over the step instead, r + h v + h^2 a / 2, is not symplectic: the
+      // threads' fast modes, run at h w ~ 2, grow.)
+      for (int i : active)
+        for (int d = 0; d < 3; ++d) {
+          r[3 * i + d] = X[d * N + i];
+          v[3 * i + d] = X[(3 + d) * N + i];
+        }
+      const double w = cfg.contact.frequency, zeta = cfg.contact.damping_ratio;
+      const double mu = cfg.contact.friction_coefficient, vs = cfg.contact.friction_velocity;
+      Vector3d J_T = Vector3d::Zero(), L_T = Vector3d::Zero();  // impulse and angular impulse on the target
+      for (std::size_t c = 0; c < C; ++c) {
+        const NetContact& ct = held[c];
+        const int i = ct.node_i, j = ct.node_j;
+        double wi, wj;
+        Vector3d v_pt, v_cp;  // the depth point's, the contact point's
+        const double mu_x = motion(c, &wi, &wj, &v_pt, &v_cp);
+        const double ratio = mu_x * ct.mass;  // (frequency / w)^2: f_n = m_eff (w^2 x + 2 zeta w x')
+        const Vector3d& n = ct.normal_W;
+        // Relative to the target's material point there, over the step only the contact and the
+        // target's own acceleration change the depth point's velocity.
+        const Vector3d arm0 = ct.point_W - pose0.p_WT;
+        const Vector3d arm1 = pose1.R_WT * (pose0.R_WT.transpose() * arm0);
+        const Vector3d vT0 = pose0.v_WT + pose0.w_WT.cross(arm0), vT1 = pose1.v_WT + pose1.w_WT.cross(arm1);
+        const Vector3d aT = (vT1 - vT0) / hh;
+        const NormalContactStep osc = IntegrateNormalContact(ct.depth, -(v_pt - vT0).dot(n), aT.dot(n),
+                                                             w * std::sqrt(ratio), zeta * std::sqrt(ratio), hh);
+        const double Jn = osc.impulse / mu_x;
+        const double M = 1 / (wi * load_i[c] * im[i] + (j >= 0 ? wj * load_j[c] * im[j] : 0.0));  // the contact point's share
+        cc.NotePenetration(osc.peak, ct.kind == NetContact::Kind::kThread ? cc.contact().contact_radius()
+                                                                          : cc.contact().node_radius(ct.index));
+        // Friction: the regularised Coulomb law on the mean normal force, from the slip the step
+        // would end with without it, and never more than stops that slip (an impulse cannot
+        // reverse it: the explicit law's chatter at h w ~ 1).
+        const Vector3d v_rel1 = v_cp - vT1;
+        const Vector3d v_t = v_rel1 - v_rel1.dot(n) * n;
+        const double slip = v_t.norm();
+        Vector3d Jt = Vector3d::Zero();
+        if (slip > 0) Jt = -std::min(mu * Jn * slip / std::sqrt(slip * slip + vs * vs), M * slip) / slip * v_t;
+        const Vector3d J = Jn * n + Jt;
+        // The node displacements: the normal one of the closed form, friction's as a force held over the step.
+        const Vector3d D = osc.displacement / mu_x * n + 0.5 * hh * Jt;
+        for (int d = 0; d < 3; ++d) {
+          v[3 * i + d] += wi * J[d] * im[i];
+          r[3 * i + d] += wi * D[d] * im[i];
+          if (j >= 0) {
+            v[3 * j + d] += wj * J[d] * im[j];
+            r[3 * j + d] += wj * D[d] * im[j];
+          }
+        }
+        J_T -= J;
+        L_T -= arm0.cross(J);
+      }
+      body.Step(t, hh, J_T / hh, L_T / hh);
+      out.target_impulse += J_T;
+      t += hh;
+      return true;
+    };
+    auto analytic_step = [&](double hh, const RigidPose& pose0) {  // r, v: the step's start (AoS)
+      const ContactResult& c0 = cc.ComputeSubset(r.data(), v.data(), pose0, near_threads, near_nodes, active);
+      if (c0.num_contacts == 0) return false;  // a contact may start: the substeps see it
+      cc.NoteFirstContact(t, v.data(), pose0);   // (one that began in the last substep's drift)
+      held = cc.contact().contacts();
+      for (const NetContact& ct : held) is_held(ct) = 1;
+      const double t0 = t;
+      const Vector3d impulse0 = out.target_impulse;
+      start_rv.resize(6 * active.size());
+      for (std::size_t q = 0; q < active.size(); ++q)
+        for (int d = 0; d < 3; ++d) {
+          start_rv[6 * q + d] = r[3 * active[q] + d];
+          start_rv[6 * q + 3 + d] = v[3 * active[q] + d];
+        }
+      auto restore = [&] {
+        for (std::size_t q = 0; q < active.size(); ++q)
+          for (int d = 0; d < 3; ++d) {
+            r[3 * active[q] + d] = start_rv[6 * q + d];
+            v[3 * active[q] + d] = start_rv[6 * q + 3 + d];
+          }
+        body.mutable_pose() = pose0;
+        out.target_impulse = impulse0;
+        t = t0;
+      };
+      // The target's contact-free motion over the step: the acceleration of its material points.
+      const RigidPose pose1 = body.Advanced(t, hh, Vector3d::Zero(), Vector3d::Zero());
+      bool accepted = false;
+      for (int attempt = 0; attempt < 2 && !accepted; ++attempt) {
+        if (!closed_form_step(hh, pose0, pose1)) break;
+        // A contact that started inside the step shows at its end (the next step's start).
+        const ContactResult& c1 = cc.ComputeSubset(r.data(), v.data(), body.pose(), near_threads, near_nodes, active);
+        accepted = true;
+        const std::size_t num_held = held.size();
+        for (const NetContact& ct : cc.contact().contacts()) {
+          if (c1.num_contacts == 0 || is_held(ct)) continue;
+          accepted = false;
+          if (attempt > 0) break;
+          // Its depth at the step's start on the straight path its point took relative to the
+          // target's (exact on a face): the closed form then finds the touch-down inside the step.
+          const double di = ct.node_j >= 0 ? 1 - ct.t_deep : 1.0, dj = ct.node_j >= 0 ? ct.t_deep : 0.0;
+          const int qi = static_cast<int>(std::find(active.begin(), active.end(), ct.node_i) - active.begin());
+          Vector3d moved;  // how far the depth's point moved over the step
+          for (int d = 0; d < 3; ++d) {
+            moved[d] = di * (r[3 * ct.node_i + d] - start_rv[6 * qi + d]);
+            if (ct.node_j >= 0) {
+              const int qj = static_cast<int>(std::find(active.begin(), active.end(), ct.node_j) - active.begin());
+              moved[d] += dj * (r[3 * ct.node_j + d] - start_rv[6 * qj + d]);
+            }
+          }
+          const Vector3d arm = ct.point_W - moved - pose0.p_WT;
+          const Vector3d target_moved = body.pose().p_WT + body.pose().R_WT * (pose0.R_WT.transpose() * arm) -
+                                        (pose0.p_WT + arm);
+          held.push_back(ct);
+          held.back().depth = ct.depth + (moved - target_moved).dot(ct.normal_W);
+        }
+        for (std::size_t k = num_held; k < held.size(); ++k) is_held(held[k]) = 1;
+        if (!accepted) {
+          restore();
+          if (attempt == 0) ++out.analytic_redone;
+        }
+      }
+      for (const NetContact& ct : held) is_held(ct) = 0;
+      if (!accepted) ++out.analytic_rollbacks;
+      return accepted;
+    };
     auto multirate_step = [&](double hh, long sub) {  // Fp: the net's forces at the step's start
       const RigidPose pose0 = body.pose();
       to_aos(r.data(), v.data());  // the state at the step's start
@@ -724,14 +932,15 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       // The active nodes restart from the step's start: the kick of the internal forces first
       // (as the whole net's step), then `sub` substeps of the contact alone.
       a_int.resize(3 * active.size());
-      for (std::size_t q = 0; q < active.size(); ++q) {
-        const int i = active[q];
-        for (int d = 0; d < 3; ++d) {
-          a_int[3 * q + d] = Fp[d][i] * im[i] + m.gravity[d];
-          v[3 * i + d] += hh * a_int[3 * q + d];
-        }
+      for (std::size_t q = 0; q < active.size(); ++q)
+        for (int d = 0; d < 3; ++d) a_int[3 * q + d] = Fp[d][active[q]] * im[active[q]] + m.gravity[d];
+      if (analytic && analytic_step(hh, pose0)) {
+        ++out.analytic_steps;
+        sub = 0;
       }
-      const double hs = hh / static_cast<double>(sub);
+      for (std::size_t q = 0; q < active.size() && sub > 0; ++q)
+        for (int d = 0; d < 3; ++d) v[3 * active[q] + d] += hh * a_int[3 * q + d];
+      const double hs = hh / static_cast<double>(std::max(sub, 1L));
       for (long k = 0; k < sub; ++k) {
         const RigidPose& pose = body.pose();
         const ContactResult& c = cc.ComputeSubset(r.data(), v.data(), pose, near_threads, near_nodes, active);

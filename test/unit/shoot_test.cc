@@ -441,25 +441,36 @@ TEST(Shoot, FreeStepsLetNoContactStartUnseen) {
 // below), with the target at 1.7 m/s: the whole 0.6 s cost 3.4x more (the held contact is the
 // dear part: 62 s under the sanitizers) and tested the same law.
 constexpr double kMomentumShotEnd = 0.45;
-TEST(Shoot, FreeTargetConservesMomentum) {
+struct MomentumRun {
+  ShotResult r;
+  Vector3d p0, p1;  // N s, net + target at launch (target at rest) and at the shot's end
+};
+MomentumRun MomentumShot(const std::string& stepping, const std::string& narrow_phase) {
   ShootConfig cfg = Shot(0.05, -0.2, "free");  // without gravity the net's centre stays at z ~ 0
   cfg.gravity = {0, 0, 0};
   cfg.duration = kMomentumShotEnd;
-  const ShotResult r = SimulateShot(cfg, Mavic());
-  ASSERT_GE(r.verdict.first_contact_time, 0.0) << "the shot must hit";
-  EXPECT_LT(r.verdict.first_contact_time, kMomentumShotEnd - 0.03) << "the impact must lie inside the shot";
-  const NetModel& m = r.net.model;
-  const int N = m.num_nodes;
+  cfg.contact.stepping = stepping;
+  cfg.contact.narrow_phase = narrow_phase;
+  MomentumRun run{SimulateShot(cfg, Mavic()), Vector3d::Zero(), Vector3d::Zero()};
+  const NetModel& m = run.r.net.model;
   auto net_momentum = [&](const double* v) {
     Vector3d p = Vector3d::Zero();
-    for (int i = 0; i < N; ++i) p += m.mass[i] * Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+    for (int i = 0; i < m.num_nodes; ++i) p += m.mass[i] * Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
     return p;
   };
   const std::vector<double> s0 = FoldedLaunchState(m, cfg.net, cfg.launch);
-  const Vector3d p0 = net_momentum(s0.data() + 3 * N);  // target at rest
-  const Vector3d p1 = net_momentum(r.final_state.data() + 3 * N) + cfg.target.mass * r.target.v.back();
+  run.p0 = net_momentum(s0.data() + 3 * m.num_nodes);
+  run.p1 = net_momentum(run.r.final_state.data() + 3 * m.num_nodes) + cfg.target.mass * run.r.target.v.back();
+  return run;
+}
+
+TEST(Shoot, FreeTargetConservesMomentum) {
+  const MomentumRun run = MomentumShot("substep", "fcl");
+  const ShotResult& r = run.r;
+  ASSERT_GE(r.verdict.first_contact_time, 0.0) << "the shot must hit";
+  EXPECT_LT(r.verdict.first_contact_time, kMomentumShotEnd - 0.03) << "the impact must lie inside the shot";
   EXPECT_GT(r.target.v.back().norm(), 0.5);  // the impact moved the target
-  EXPECT_LE((p1 - p0).norm(), 1e-9 * p0.norm()) << "momentum change " << (p1 - p0).transpose();
+  EXPECT_LE((run.p1 - run.p0).norm(), 1e-9 * run.p0.norm()) << "momentum change " << (run.p1 - run.p0).transpose();
 }
 
 // The coupled system converges. A free target 0.4 m ahead of the muzzle (contact at 12 ms, so
@@ -495,10 +506,10 @@ TEST(Shoot, CouplingConverges) {
   EXPECT_LT(e_fine, 0.05 * ref.norm());
 }
 
-// Issue 11: contact.stepping multirate (shoot.h) against the RK4 reference through an impact (the
-// near shot above): the target's velocity 13 ms after first contact within the 5 % the whole-net
-// substeps are held to (measured: substep -3.2 %, multirate -3.3 %), the same first contact; and
-// the momentum of net + free target conserved to round-off as with the whole-net substeps.
+// Issue 11: contact.stepping multirate and analytic (shoot.h) against the RK4 reference through an
+// impact (the near shot above): the target's velocity 13 ms after first contact within the 5 % the
+// whole-net substeps are held to (measured: substep -3.2 %, multirate -3.3 %), the same first
+// contact; and the momentum of net + free target conserved to round-off as with the whole-net substeps.
 TEST(Shoot, MultirateMatchesRk4ThroughAnImpact) {
   ShootConfig cfg = NearShot();
   // RK4 at h w = 0.05: within 0.4 % of RK4 at 0.0125 (CouplingConverges), a quarter of its cost.
@@ -506,45 +517,45 @@ TEST(Shoot, MultirateMatchesRk4ThroughAnImpact) {
   const Vector3d sub = TargetVelocity(cfg, "symplectic-euler", 0.1);
   for (const char* np : {"fcl", "sdf"}) {
     cfg.contact.narrow_phase = np;
-    cfg.contact.stepping = "multirate";
     cfg.solver.explicit_scheme = "symplectic-euler";
-    const ShotResult r = SimulateShot(cfg, Mavic());
-    ASSERT_TRUE(r.net.status.ok()) << r.net.status.message;
-    EXPECT_NEAR(r.verdict.first_contact_time, 0.01173, 5e-5);
-    const Vector3d mr = r.target.v.back();
-    std::printf("[ multirate ] %s: target velocity %.5f m/s (rk4 %.5f, substep %.5f): %+.2f %% (substep %+.2f %%); "
-                "%ld substeps, %.1f active nodes per step, max penetration %.2f mm\n",
-                np, mr.norm(), ref.norm(), sub.norm(), 100 * (mr.norm() - ref.norm()) / ref.norm(),
-                100 * (sub.norm() - ref.norm()) / ref.norm(), r.near_substeps,
-                static_cast<double>(r.multirate_active) / std::max(1.0, static_cast<double>(r.multirate_steps)),
-                1e3 * r.max_penetration);
-    EXPECT_LT((mr - ref).norm(), 0.05 * ref.norm()) << np;
-    EXPECT_LT(r.max_penetration, cfg.contact.thickness) << np;
-    EXPECT_GT(r.multirate_active, 0) << np;
+    // Issue 11, item 4: the analytic stepping (held contacts in closed form over the step) through
+    // the same impact, held to the same bound (measured: fcl +0.75 %, sdf -1.68 %), in fewer queries.
+    long multirate_queries = 0;
+    for (const char* stepping : {"multirate", "analytic"}) {
+      cfg.contact.stepping = stepping;
+      const ShotResult r = SimulateShot(cfg, Mavic());
+      ASSERT_TRUE(r.net.status.ok()) << r.net.status.message;
+      EXPECT_NEAR(r.verdict.first_contact_time, 0.01173, 5e-5);
+      const Vector3d mr = r.target.v.back();
+      std::printf("[ %s ] %s: target velocity %.5f m/s (rk4 %.5f, substep %.5f): %+.2f %% (substep %+.2f %%); "
+                  "%ld substeps, %.1f active nodes per step, %ld analytic steps (%ld redone), %ld rolled back, "
+                  "%ld queries, max penetration %.2f mm\n",
+                  stepping, np, mr.norm(), ref.norm(), sub.norm(), 100 * (mr.norm() - ref.norm()) / ref.norm(),
+                  100 * (sub.norm() - ref.norm()) / ref.norm(), r.near_substeps,
+                  static_cast<double>(r.multirate_active) / std::max(1.0, static_cast<double>(r.multirate_steps)),
+                  r.analytic_steps, r.analytic_redone, r.analytic_rollbacks, r.contact_queries, 1e3 * r.max_penetration);
+      EXPECT_LT((mr - ref).norm(), 0.05 * ref.norm()) << stepping << " " << np;
+      EXPECT_LT(r.max_penetration, cfg.contact.thickness) << stepping << " " << np;
+      EXPECT_GT(r.multirate_active, 0) << stepping << " " << np;
+      if (multirate_queries == 0) {
+        multirate_queries = r.contact_queries;
+      } else {
+        EXPECT_GT(r.analytic_steps, 0) << np;
+        EXPECT_LT(r.contact_queries, multirate_queries) << np;
+      }
+    }
   }
   // Momentum (the FreeTargetConservesMomentum shot).
-  ShootConfig m = Shot(0.05, -0.2, "free");
-  m.gravity = {0, 0, 0};
-  m.duration = kMomentumShotEnd;
-  m.contact.stepping = "multirate";
-  m.contact.narrow_phase = "sdf";
-  const ShotResult r = SimulateShot(m, Mavic());
-  ASSERT_GE(r.verdict.first_contact_time, 0.0);
-  const NetModel& net = r.net.model;
-  auto momentum = [&](const double* v) {
-    Vector3d p = Vector3d::Zero();
-    for (int i = 0; i < net.num_nodes; ++i) p += net.mass[i] * Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-    return p;
-  };
-  const std::vector<double> s0 = FoldedLaunchState(net, m.net, m.launch);
-  const Vector3d p0 = momentum(s0.data() + 3 * net.num_nodes);
-  const Vector3d p1 = momentum(r.final_state.data() + 3 * net.num_nodes) + m.target.mass * r.target.v.back();
-  EXPECT_GT(r.target.v.back().norm(), 0.5);
-  EXPECT_LE((p1 - p0).norm(), 1e-9 * p0.norm()) << (p1 - p0).transpose();
+  const MomentumRun run = MomentumShot("multirate", "sdf");
+  ASSERT_GE(run.r.verdict.first_contact_time, 0.0);
+  EXPECT_GT(run.r.target.v.back().norm(), 0.5);
+  EXPECT_LE((run.p1 - run.p0).norm(), 1e-9 * run.p0.norm()) << (run.p1 - run.p0).transpose();
 }
 
-// Issue 11: the multirate stepping gives the verdicts of the whole-net substeps on the centred and
-// edge shots, first contact at the same output step.
+// Issue 11: the multirate and analytic steppings give the verdicts of the whole-net substeps on the
+// centred and edge shots, first contact at the same output step. (Measured on the centred capture:
+// analytic in 8,854 contact queries against multirate's 33,045, max penetration 2.31 mm against the
+// whole net's 1.76 mm.)
 TEST(Shoot, MultirateVerdictsMatchSubsteps) {
   // Centred (on the net centre's path, as CentredHitIsCaptured) and the edge graze (EdgeOrCorner...).
   for (const auto& [y, z] : {std::pair{0.02, -0.79}, std::pair{0.75, -0.2}}) {
@@ -552,19 +563,42 @@ TEST(Shoot, MultirateVerdictsMatchSubsteps) {
     cfg.capture.stop_at_verdict = true;
     cfg.contact.narrow_phase = "sdf";
     const ShotResult whole = SimulateShot(cfg, Mavic());
-    cfg.contact.stepping = "multirate";
-    const ShotResult multi = SimulateShot(cfg, Mavic());
-    ASSERT_TRUE(whole.net.status.ok() && multi.net.status.ok());
-    EXPECT_EQ(multi.verdict.outcome, whole.verdict.outcome) << y << " " << z;
-    EXPECT_NEAR(multi.verdict.first_contact_time, whole.verdict.first_contact_time, 1.0 / cfg.output.rate_hz);
-    std::printf("[ multirate ] (%.2f, %.2f): %s / %s, first contact %.4f / %.4f s, impulse %.3f / %.3f N s, "
-                "%.1f active nodes per step, contact queries %ld / %ld\n",
-                y, z, OutcomeName(multi.verdict.outcome), OutcomeName(whole.verdict.outcome),
-                multi.verdict.first_contact_time, whole.verdict.first_contact_time, multi.target_impulse.norm(),
-                whole.target_impulse.norm(),
-                static_cast<double>(multi.multirate_active) / std::max(1.0, static_cast<double>(multi.multirate_steps)),
-                multi.contact_queries, whole.contact_queries);
+    ASSERT_TRUE(whole.net.status.ok());
+    for (const char* stepping : {"multirate", "analytic"}) {
+      cfg.contact.stepping = stepping;
+      const ShotResult multi = SimulateShot(cfg, Mavic());
+      ASSERT_TRUE(multi.net.status.ok());
+      EXPECT_EQ(multi.verdict.outcome, whole.verdict.outcome) << stepping << " " << y << " " << z;
+      EXPECT_NEAR(multi.verdict.first_contact_time, whole.verdict.first_contact_time, 1.0 / cfg.output.rate_hz);
+      std::printf("[ %s ] (%.2f, %.2f): %s / %s, first contact %.4f / %.4f s, impulse %.3f / %.3f N s, "
+                  "max penetration %.2f / %.2f mm, %.1f active nodes per step, %ld analytic steps (%ld redone), "
+                  "%ld rolled back, contact queries %ld / %ld\n",
+                  stepping, y, z, OutcomeName(multi.verdict.outcome), OutcomeName(whole.verdict.outcome),
+                  multi.verdict.first_contact_time, whole.verdict.first_contact_time, multi.target_impulse.norm(),
+                  whole.target_impulse.norm(), 1e3 * multi.max_penetration, 1e3 * whole.max_penetration,
+                  static_cast<double>(multi.multirate_active) / std::max(1.0, static_cast<double>(multi.multirate_steps)),
+                  multi.analytic_steps, multi.analytic_redone, multi.analytic_rollbacks, multi.contact_queries,
+                  whole.contact_queries);
+    }
   }
+}
+
+// Issue 11, item 4: contact.stepping analytic (shoot.h): a step that starts with contacts and in
+// which none starts takes them in closed form (contact_oscillator.h) from one query. Momentum of
+// net + free target conserved to round-off (the target takes the opposite of every contact
+// impulse, normal and friction), and the closed form actually ran (steps taken analytically).
+TEST(Shoot, AnalyticSteppingConservesMomentum) {
+  const MomentumRun run = MomentumShot("analytic", "sdf");
+  const ShotResult& r = run.r;
+  ASSERT_TRUE(r.net.status.ok()) << r.net.status.message;
+  ASSERT_GE(r.verdict.first_contact_time, 0.0);
+  std::printf("[ analytic ] momentum shot: %ld analytic steps (%ld redone), %ld rolled back, %ld substeps, %ld queries, "
+              "target %.4f m/s, |dp| / |p0| %.2e\n",
+              r.analytic_steps, r.analytic_redone, r.analytic_rollbacks, r.near_substeps, r.contact_queries,
+              r.target.v.back().norm(), (run.p1 - run.p0).norm() / run.p0.norm());
+  EXPECT_GT(r.analytic_steps, 100);
+  EXPECT_GT(r.target.v.back().norm(), 0.5);
+  EXPECT_LE((run.p1 - run.p0).norm(), 1e-9 * run.p0.norm()) << (run.p1 - run.p0).transpose();
 }
 
 TEST(Shoot, BadInputNamesTheKey) {

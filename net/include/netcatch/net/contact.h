@@ -112,7 +112,7 @@ struct ContactParams {
   double sdf_cell = 0.001;            // m, grid cell h of the sdf narrow phase (2 mm: the near
                                       // shot's impulse 1.7 % off the exact path, 1 mm: 0.56 %)
   std::string stepping = "substep";   // symplectic Euler near the target: substep (the whole net
-                                      // at h w <= step_fraction) | multirate (shoot.h)
+                                      // at h w <= step_fraction) | multirate | analytic (shoot.h)
 
   template <class V>
   void Visit(V& v) {
@@ -134,8 +134,8 @@ struct ContactParams {
     v("narrow_phase", narrow_phase, Field{"-", "fcl (exact closest points) | sdf (signed distance grid)"}.OneOf({"fcl", "sdf"}));
     v("sdf_cell", sdf_cell, Field{"m", "grid cell of the sdf narrow phase"}.Range(2.5e-4, 4e-3));
     v("stepping", stepping,
-      Field{"-", "symplectic Euler near the target: substep (whole net) | multirate (contact nodes only)"}.OneOf(
-          {"substep", "multirate"}));
+      Field{"-", "symplectic Euler near the target: substep (whole net) | multirate (contact nodes only) | "
+                 "analytic (held contacts in closed form over the step)"}.OneOf({"substep", "multirate", "analytic"}));
   }
 };
 
@@ -156,6 +156,7 @@ struct NetContact {
   int node_i = -1;          // node receiving (1 - t) f (the node itself for kNode)
   int node_j = -1;          // node receiving t f (-1 for kNode)
   double t = 0;             // position of the contact point along the thread, [0, 1]
+  double t_deep = 0;        // position of the axis point the depth is measured at (nearest the surface), [0, 1]
   int triangle = -1;        // nearest mesh triangle
   double depth = 0;         // m, penetration d = R - phi (> 0)
   double mass = 0;          // kg, m_eff carried by the contact point

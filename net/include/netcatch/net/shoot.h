@@ -38,6 +38,29 @@
 //              contact force on node and target for the same substep). (Multiple time stepping
 //              in the impulse form of r-RESPA, Tuckerman, Berne and Martyna, J. Chem. Phys. 97,
 //              1992: the slow force's kick once per step, the fast force substepped.)
+//              contact.stepping: analytic (issue 11, item 4; symplectic Euler only) is multirate
+//              with one query per step for HELD contacts: a step whose first query (at its start,
+//              on the near primitives) finds contacts takes them over the whole step in closed
+//              form (contact_oscillator.h): after the kick of the internal forces (as multirate),
+//              each contact's depth, measured at the axis point nearest the surface along the
+//              contact's normal (both fixed over the step), follows the exact solution of the
+//              penalty law's one-sided damped oscillator under the contact and the target's
+//              contact-free acceleration (the limit of multirate's substeps); its mobility is the
+//              depth point's response to the force at the contact point, a node's mass split
+//              between its contacts by their weights and the alignment of their normals (mass
+//              splitting after Tonge, Benevolenskiy and Voroshilov, SIGGRAPH 2012: k equal contacts
+//              on a node are its k parallel springs, contacts across each other do not share it).
+//              Friction is the regularised Coulomb law on the step's mean normal force, capped so
+//              that it cannot reverse the slip. The target takes the opposite impulses and their
+//              moments: momentum exact. A second query at the step's end sees whether a primitive
+//              not touching at the start touches now: then a contact started inside the step; it
+//              joins the step's contacts with the depth at the step's start that the straight path
+//              of its point relative to the target gives (negative: the closed form finds its
+//              touch-down), and the step is redone once; one still new after that, a contact point
+//              moving more than R / 4 relative to the target over the step (the plane and normal
+//              would not hold) or one whose force hardly moves its depth's point redoes the step
+//              with the multirate substeps (as a step with no contact at its start). Not seen: a
+//              contact that starts and ends inside one step of a primitive untouched at both ends.
 //   CVODE      the state is [r; v] (6N) for a kinematic target, [r; v; p; v_T; q; w] (6N + 13)
 //              for a free one (q a unit quaternion, renormalised where it is read). The Newton
 //              matrix is the net's analytic Jacobian without the contact terms: a modified Newton
@@ -184,6 +207,10 @@ struct ShotResult {
   long near_substeps = 0;      // explicit substeps taken near the target (contact.step_fraction)
   long multirate_steps = 0;    // contact.stepping multirate: steps that substepped some nodes
   long multirate_active = 0;   // ... and their active nodes summed over those steps
+  long analytic_steps = 0;     // contact.stepping analytic: steps whose contacts were taken in closed form
+  long analytic_redone = 0;    // ... of which redone in closed form with the contacts that started inside
+  long analytic_rollbacks = 0; // steps tried in closed form and redone with the substeps (a contact
+                               // started inside even after the redo)
   double contact_seconds = 0;  // wall time inside the contact query
   Eigen::Vector3d target_impulse = Eigen::Vector3d::Zero();  // N s, world: the contact force on the
                                // target integrated as the explicit scheme applies it (symplectic
