@@ -21,6 +21,7 @@
 #                     bytes and draws.csv as the CLI serially, on 1 and on 2 workers; failures, bad input
 #                     (test_envelope_engine.py; needs dask[distributed])
 #   python.studies    apps/study_speed_noise.py and apps/study_net_design.py at their CI size
+#                     and apps/study_fire_error.py (issue 10) on one paper_field trial
 #                     (test_studies.py): tables and pictures written, contents checked
 #   python.pip_install  (label packaging, by hand: `ctest --test-dir build -L packaging`) `pip install .`
 #                     and `pip install -e .` into fresh venvs with scikit-build-core, then the installed
