@@ -86,6 +86,7 @@
 #include "netcatch/net/bullet_net.h"
 
 #include "netcatch/net/net_dynamics.h"
+#include "netcatch/net/state_bound.h"
 
 #include <BulletSoftBody/btSoftBody.h>
 
@@ -220,7 +221,7 @@ bool Finite(const btSoftBody& b) {
   for (int n = 0, nn = b.m_nodes.size(); n < nn; ++n) {
     const btSoftBody::Node& node = b.m_nodes[n];
     for (int d = 0; d < 3; ++d)
-      if (!std::isfinite(node.m_x[d]) || !std::isfinite(node.m_v[d])) return false;
+      if (!(std::fabs(node.m_x[d]) <= kStateBound) || !(std::fabs(node.m_v[d]) <= kStateBound)) return false;
   }
   return true;
 }

@@ -6,6 +6,9 @@
 #include <complex>
 #include <cstring>
 #include <limits>
+#include <string>
+
+#include "netcatch/net/state_bound.h"
 
 namespace netcatch {
 
@@ -78,15 +81,6 @@ __attribute__((target_clones("avx2", "default"))) void SymplecticEulerSoA(int n,
   }
 }
 
-namespace {
-
-bool Finite(const std::vector<double>& s) {
-  for (double x : s)
-    if (!std::isfinite(x)) return false;
-  return true;
-}
-}  // namespace
-
 RunStatus DriveFixedSteps(const std::vector<double>& times, double h_max, const FixedStepper& stepper,
                           const StateRecorder& record, long* steps, double* h_used) {
   RunStatus st;
@@ -95,8 +89,8 @@ RunStatus DriveFixedSteps(const std::vector<double>& times, double h_max, const 
   st.t_reached = times.front();
   auto non_finite = [&](double t, double h) {
     st.code = RunStatus::Code::kNonFinite;
-    st.message = "non-finite state after step " + std::to_string(*steps) + " at t = " + std::to_string(t) +
-                 " s (h = " + std::to_string(h) + " s; above the stability limit?)";
+    st.message = std::string(kStateBoundFailure) + " after step " + std::to_string(*steps) + " at t = " + std::to_string(t) + " s (h = " + std::to_string(h) +
+                 " s; above the stability limit?)";
     return st;
   };
   if (!record(times.front(), stepper.state())) {
@@ -154,7 +148,7 @@ RunStatus IntegrateFixedStep(NetDynamics& dyn, const std::string& scheme, double
       for (int d = 0; d < 3; ++d) SymplecticEulerSoA(N, h, g[d], Fp[d], im, &X[d * N], &X[(3 + d) * N]);
       return true;
     };
-    stepper.finite = [&] { return Finite(X); };
+    stepper.finite = [&] { return StateBounded(X.data(), X.size()); };
     stepper.state = [&]() -> const double* {
       for (int n = 0; n < N; ++n)
         for (int d = 0; d < 3; ++d) {
@@ -188,7 +182,7 @@ RunStatus IntegrateFixedStep(NetDynamics& dyn, const std::string& scheme, double
     }
     return true;  // checked once per output interval: a blow-up does not recover
   };
-  stepper.finite = [&] { return Finite(s); };
+  stepper.finite = [&] { return StateBounded(s.data(), s.size()); };
   stepper.state = [&]() -> const double* { return s.data(); };
   return DriveFixedSteps(times, h_max, stepper, record, steps, h_used);
 }

@@ -10,6 +10,7 @@
 #include "netcatch/net/fixed_step.h"
 #include "netcatch/net/net_dynamics.h"
 #include "netcatch/net/opening.h"
+#include "netcatch/net/state_bound.h"
 
 namespace netcatch {
 
@@ -70,16 +71,6 @@ std::vector<double> OutputTimes(double duration, double rate_hz) {
   return t;
 }
 
-namespace {
-
-bool FiniteState(const double* y, std::int64_t n) {
-  for (std::int64_t i = 0; i < n; ++i)
-    if (!std::isfinite(y[i])) return false;
-  return true;
-}
-
-}  // namespace
-
 RunStatus DriveCvode(CvodeIntegrator& cv, std::int64_t n, const std::vector<double>& times,
                      const CvodeSampler& sample) {
   RunStatus status;
@@ -94,9 +85,9 @@ RunStatus DriveCvode(CvodeIntegrator& cv, std::int64_t n, const std::vector<doub
       status.message = cv.LastError(flag);
       break;
     }
-    if (!FiniteState(cv.state(), n)) {
+    if (!StateBounded(cv.state(), static_cast<std::size_t>(n))) {
       status.code = RunStatus::Code::kNonFinite;
-      status.message = "non-finite state at t = " + std::to_string(t) + " s";
+      status.message = std::string(kStateBoundFailure) + " at t = " + std::to_string(t) + " s";
       break;
     }
     if (!sample(k, times[k], cv.state())) {

@@ -16,6 +16,7 @@
 #include "netcatch/net/fixed_step.h"
 #include "netcatch/net/mesh_sdf.h"
 #include "netcatch/net/net_dynamics.h"
+#include "netcatch/net/state_bound.h"
 
 namespace netcatch {
 
@@ -358,11 +359,6 @@ class ShotOde final : public OdeSystem {
   int n3_;
 };
 
-bool FiniteArray(const double* y, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(y[i])) return false;
-  return true;
-}
 
 }  // namespace
 
@@ -773,7 +769,7 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       out.near_substeps += sub;
       return true;
     };
-    stepper.finite = [&] { return FiniteArray(X.data(), X.size()) && body.pose().p_WT.allFinite(); };
+    stepper.finite = [&] { return StateBounded(X.data(), X.size()) && StateBounded(body.pose().p_WT.data(), 3); };
     stepper.state = [&]() -> const double* {
       to_aos(s.data(), s.data() + n3);
       return s.data();
@@ -839,7 +835,7 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
         out.near_substeps += sub;
         return true;
       };
-      stepper.finite = [&] { return FiniteArray(y.data(), y.size()); };
+      stepper.finite = [&] { return StateBounded(y.data(), y.size()); };
       stepper.state = [&]() -> const double* { return y.data(); };
       std::size_t k = 0;
       StateRecorder rec = [&](double tr, const double* yy) {

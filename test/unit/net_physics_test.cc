@@ -3,9 +3,12 @@
 // momentum and of energy.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "netcatch/net/fixed_step.h"
+#include "netcatch/net/state_bound.h"
 #include "test_util.h"
 
 namespace netcatch {
@@ -442,6 +445,32 @@ TEST(RunStatusTest, UnstableExplicitStepIsNonFinite) {
   EXPECT_FALSE(r.trajectory.t.empty());
   EXPECT_LT(r.trajectory.t.size(), 201u);
   for (double x : r.trajectory.positions) ASSERT_TRUE(std::isfinite(x));
+}
+
+// The same unstable step over a shorter run: the net grows to ~2e29 m by t = 0.05 s without
+// overflowing, which a finiteness check alone reported as "complete" (issue 13). The drivers'
+// bound (state_bound.h) ends it with non_finite at the first output time past 1e6 m or m/s, and
+// every recorded state stays within the bound.
+TEST(RunStatusTest, FinitelyDivergedExplicitRunIsNonFinite) {
+  const NetShotConfig cfg = test::Config({"net.nodes_per_side=7", "solver.method=explicit",
+                                          "solver.fixed_step=1e-3", "duration=0.05"});
+  const NetShotResult r = SimulateNet(cfg);
+  EXPECT_EQ(r.status.code, RunStatus::Code::kNonFinite) << r.status.message;
+  EXPECT_NE(r.status.message.find("diverged"), std::string::npos) << r.status.message;
+  EXPECT_LT(r.status.t_reached, 0.05);
+  ASSERT_FALSE(r.trajectory.t.empty());
+  for (double x : r.trajectory.positions) ASSERT_LE(std::fabs(x), kStateBound);
+}
+
+TEST(RunStatusTest, StateBoundedRejectsNonFiniteAndHugeEntries) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double ok[] = {0.0, -kStateBound, kStateBound, 29.5};
+  EXPECT_TRUE(StateBounded(ok, 4));
+  for (double bad : {std::nan(""), inf, -inf, 1.000001 * kStateBound, -2 * kStateBound}) {
+    const double y[] = {1.0, bad, 2.0};
+    EXPECT_FALSE(StateBounded(y, 3)) << bad;
+  }
+  EXPECT_TRUE(StateBounded(ok, 0));
 }
 
 }  // namespace

@@ -29,7 +29,7 @@ void SymplecticEulerSoA(int n, double h, double g, const double* f, const double
 /// The fixed-step driver shared by the explicit schemes and the Bullet backend: records at
 /// times.front(), then per output interval takes equal substeps of at most h_max that end exactly on
 /// the output time, and records the state at each output time. Ends with status non_finite (saying
-/// where) or timeout (record returned false); *steps and *h_used receive the step count and the
+/// where) when stepper.finite() reports a blown-up state (state_bound.h: non-finite or diverged), or timeout (record returned false); *steps and *h_used receive the step count and the
 /// last step.
 RunStatus DriveFixedSteps(const std::vector<double>& times, double h_max, const FixedStepper& stepper,
                           const StateRecorder& record, long* steps, double* h_used);

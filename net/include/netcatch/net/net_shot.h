@@ -65,7 +65,7 @@ using CvodeSampler = std::function<bool(std::size_t k, double t, const double* y
 /// The one CVODE advance-and-record loop (free flight and shots at a target): from times.front()
 /// (already recorded by the caller) advances `cv` to each later output time and hands the state
 /// to `sample`. Stops at the first CVODE failure (status integrator_failure with CVODE's flag and
-/// message), at a non-finite state (any of its n entries; non_finite, saying when) or when `sample` returns false
+/// message), at a blown-up state (any of its n entries non-finite or beyond state_bound.h's 1e6 m or m/s; non_finite, saying when) or when `sample` returns false
 /// (timeout). status.t_reached is the time CVODE reached.
 RunStatus DriveCvode(CvodeIntegrator& cv, std::int64_t n, const std::vector<double>& times,
                      const CvodeSampler& sample);

@@ -1,0 +1,32 @@
+// netcatch/net/state_bound.h — the one test of "this net state has blown up", shared by every
+// integrator's driver (fixed_step.cc's explicit schemes and Bullet, net_shot.cc's CVODE loop,
+// shoot.cc's contact steppers).
+//
+// A state blows up when an entry is not finite, or when it is finite but absurd: an unstable step
+// or a wrong force sign can grow the net exponentially for a whole shot without overflowing (a
+// planted force-sign bug grew it to 1e67 m with status "complete", closing21.md), so finiteness
+// alone lets such a run report success. Every entry of our net states is a position (m, world
+// frame) or a velocity (m/s); a real shot stays within ~100 m and ~100 m/s (a 1 s shot at the
+// launcher's 30 m/s spans ~30 m), so kStateBound = 1e6 is four orders of magnitude above any
+// physical state and far below where a divergence overflows.
+// (duration <= 100 s keeps even a 100 s free fall at 4.9e4 m.) Inputs that put a real state past it
+// (a launch at 1e6 m/s) end the same way: the thread and contact laws mean nothing there.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+
+namespace netcatch {
+
+inline constexpr double kStateBound = 1e6;  // m or m/s: a state entry beyond it has diverged
+/// How the drivers' messages (status non_finite) name the failed test.
+inline constexpr char kStateBoundFailure[] = "non-finite or diverged state (an entry beyond 1e6 m or m/s)";
+
+/// True when every entry of y[0..n) is finite and |y[i]| <= kStateBound (NaN fails both).
+inline bool StateBounded(const double* y, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(std::fabs(y[i]) <= kStateBound)) return false;
+  return true;
+}
+
+}  // namespace netcatch
