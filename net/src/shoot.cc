@@ -827,11 +827,19 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       t += hh;
       return true;
     };
+    // The end query of an accepted closed-form step is the next step's start query (the same state;
+    // a primitive outside this step's near lists cannot touch at its end): kept for it.
+    std::vector<NetContact> next_held;
+    bool have_next = false, reuse_next = false;
     auto analytic_step = [&](double hh, const RigidPose& pose0) {  // r, v: the step's start (AoS)
-      const ContactResult& c0 = cc.ComputeSubset(r.data(), v.data(), pose0, near_threads, near_nodes, active);
-      if (c0.num_contacts == 0) return false;  // a contact may start: the substeps see it
+      if (reuse_next) {
+        held = next_held;  // cc.last() is still that query's result (no query since)
+      } else {
+        const ContactResult& c0 = cc.ComputeSubset(r.data(), v.data(), pose0, near_threads, near_nodes, active);
+        if (c0.num_contacts == 0) return false;  // a contact may start: the substeps see it
+        held = cc.contact().contacts();
+      }
       cc.NoteFirstContact(t, v.data(), pose0);   // (one that began in the last substep's drift)
-      held = cc.contact().contacts();
       for (const NetContact& ct : held) is_held(ct) = 1;
       const double t0 = t;
       const Vector3d impulse0 = out.target_impulse;
@@ -890,6 +898,8 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       }
       for (const NetContact& ct : held) is_held(ct) = 0;
       if (!accepted) ++out.analytic_rollbacks;
+      have_next = accepted && cc.last().num_contacts > 0;
+      if (have_next) next_held = cc.contact().contacts();
       return accepted;
     };
     auto multirate_step = [&](double hh, long sub) {  // Fp: the net's forces at the step's start
@@ -963,6 +973,8 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       ++out.multirate_steps;
     };
     stepper.step = [&](double hh) {
+      reuse_next = have_next;  // only the step right after an accepted closed-form step
+      have_next = false;
       dyn.ForcesSoA(Xc, Fp);  // at the step's start: the free step's, or the first substep's
       if (!free_step_may_touch(hh)) {
         substep(hh, false, true);
