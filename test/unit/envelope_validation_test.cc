@@ -2,7 +2,7 @@
 // to the shooter, each shot with the full net + contact verdict (the truth), and the envelope's
 // decisions through the shipped table, judged by skill (recall, Matthews correlation with 95 %
 // intervals) against the no-skill rules; see TofHasSkillTheNoSkillRulesLack.
-// NETCATCH_VALIDATION_DRAWS overrides the number of draws (the `long` ctest runs 1,000).
+// NETCATCH_VALIDATION_DRAWS overrides the number of draws (the `long` ctest runs 500).
 #include <gtest/gtest.h>
 
 #include <algorithm>
