@@ -23,7 +23,7 @@
 #   NETCATCH_SKIP_ASAN=1     `test` without the sanitizer tree (the unit tests then run in the release tree)
 #   NETCATCH_RELEASE_UNIT_TESTS=1  build and run the unit tests in the release tree too
 #   NETCATCH_LONG=auto|1|0   the long validation sweeps (label long): when the phases before took at most
-#                            NETCATCH_LONG_IF_BEFORE s (default 1500; auto, the default), always, never
+#                            NETCATCH_LONG_IF_BEFORE s (default 1560; auto, the default), always, never
 #   NETCATCH_ASAN_LABELS     ctest labels of the sanitizer run (default 'unit|sanitize'; e.g. 'unit|regression|validation')
 # `test` prints the wall and CPU time of every phase in its summary (the CI budget: <= 30 min on 2 cores).
 # Relative paths are relative to the repository root.
@@ -41,7 +41,7 @@ MODE="$1"
 [[ "$MODE" == run || "$MODE" == test ]] || usage
 # The long sweeps' switch of `test` (section 4b), checked before any work is done.
 LONG_MODE="${NETCATCH_LONG:-auto}"
-LONG_IF_BEFORE="${NETCATCH_LONG_IF_BEFORE:-1500}"
+LONG_IF_BEFORE="${NETCATCH_LONG_IF_BEFORE:-1560}"
 [[ "$LONG_MODE" =~ ^(0|1|auto)$ ]] ||
   { echo "bootstrap: NETCATCH_LONG=$LONG_MODE: expected 0, 1 or auto" >&2; exit 2; }
 [[ "$LONG_IF_BEFORE" =~ ^[0-9]+$ ]] ||
@@ -289,8 +289,9 @@ fi
 # The long validation sweeps (label long: the 500-target boundary draw of the envelope's skill,
 # ~415 s of CPU, ~210 s of wall on 2 cores) run last, and by default only when they fit CI's budget:
 # NETCATCH_LONG=auto (the default) runs them when the phases before took at most
-# NETCATCH_LONG_IF_BEFORE seconds of wall time (default 1500 = 25 min: on a machine that slow they
-# end by ~29 min, on the 2-core machine of 2026-12-24 by ~28), NETCATCH_LONG=1 always, =0 never.
+# NETCATCH_LONG_IF_BEFORE seconds of wall time (default 1560 = 26 min: on a machine that slow they
+# end by ~30 min; the 2-core machine of 2026-12-24 takes ~1,490 s before them and ~1,700 s in all),
+# NETCATCH_LONG=1 always, =0 never.
 # They judge the envelope on more draws; every check that guards correctness runs above, always.
 long_rc=0
 long_summary="skipped (NETCATCH_LONG=0)"

@@ -373,7 +373,6 @@ class ShotOde final : public OdeSystem {
   int n3_;
 };
 
-
 }  // namespace
 
 namespace {
