@@ -51,15 +51,15 @@ struct BuildPlan {
   EnvelopeBuildConfig cfg;
 };
 
-// Node data <-> a picklable tuple (corners, rim, t_open, t_close, support_A, support_B).
+// Node data <-> a picklable tuple (corners, rim, t_open, t_close, support_A, support_B, sheet).
 py::tuple NodeTuple(const EnvelopeTable::Node& n) {
   return py::make_tuple(Array(n.corners.data(), n.corners.size()), Array(n.rim.data(), n.rim.size()), n.t_open,
                         n.t_close, Array(n.support_A.data(), n.support_A.size()),
-                        Array(n.support_B.data(), n.support_B.size()));
+                        Array(n.support_B.data(), n.support_B.size()), Array(n.sheet.data(), n.sheet.size()));
 }
 EnvelopeTable::Node NodeFrom(const py::handle& h) {
   const auto t = py::reinterpret_borrow<py::tuple>(h);
-  if (t.size() != 6) throw py::value_error("an envelope node is a tuple of 6 (EnvelopeBuildPlan.node's)");
+  if (t.size() != 7) throw py::value_error("an envelope node is a tuple of 7 (EnvelopeBuildPlan.node's)");
   EnvelopeTable::Node n;
   n.corners = Vector(t[0]);
   n.rim = Vector(t[1]);
@@ -70,6 +70,7 @@ EnvelopeTable::Node NodeFrom(const py::handle& h) {
     throw py::value_error("an envelope node's supports hold 26 values each");
   std::copy(a.begin(), a.end(), n.support_A.begin());
   std::copy(b.begin(), b.end(), n.support_B.begin());
+  n.sheet = Vector(t[6]);
   return n;
 }
 
@@ -86,11 +87,12 @@ py::tuple OutcomeTuple(const ValidationDraw& d) {
   return py::make_tuple(d.status, static_cast<int>(d.truth), d.first_contact_time, d.has_twin, d.twin_status,
                         static_cast<int>(d.twin_truth), d.fire_static, Array(d.tof.data(), d.tof.size()), d.tof_table,
                         Array(d.rim.data(), d.rim.size()), d.late_cross_time, d.late_gauge, d.max_penetration,
-                        d.pierced_queries);
+                        d.pierced_queries, Array(d.sheet.data(), d.sheet.size()), d.rim_cross.time, d.rim_cross.rho,
+                        d.rim_cross.rim, d.rim_cross.sheet, d.t_open, d.t_close);
 }
 void SetOutcome(const py::handle& h, ValidationDraw& d) {
   const auto t = py::reinterpret_borrow<py::tuple>(h);
-  if (t.size() != 14) throw py::value_error("a draw's outcome is a tuple of 14 (ValidationPlan.shoot's)");
+  if (t.size() != 21) throw py::value_error("a draw's outcome is a tuple of 21 (ValidationPlan.shoot's)");
   d.status = t[0].cast<std::string>();
   d.truth = static_cast<CaptureVerdict::Outcome>(t[1].cast<int>());
   d.first_contact_time = t[2].cast<double>();
@@ -105,6 +107,13 @@ void SetOutcome(const py::handle& h, ValidationDraw& d) {
   d.late_gauge = t[11].cast<double>();
   d.max_penetration = t[12].cast<double>();
   d.pierced_queries = t[13].cast<long>();
+  d.sheet = Vector(t[14]);
+  d.rim_cross.time = t[15].cast<double>();
+  d.rim_cross.rho = t[16].cast<double>();
+  d.rim_cross.rim = t[17].cast<double>();
+  d.rim_cross.sheet = t[18].cast<double>();
+  d.t_open = t[19].cast<double>();
+  d.t_close = t[20].cast<double>();
 }
 
 void RequireScored(const ValidationPlan& v) {
@@ -175,7 +184,7 @@ void BindEnvelope(py::module_& m) {
              }
              return NodeTuple(n);
            },
-           py::arg("i"), "The full-net shot of grid node i: (corners, rim, t_open, t_close, support_A, support_B).")
+           py::arg("i"), "The full-net shot of grid node i: (corners, rim, t_open, t_close, support_A, support_B, sheet).")
       .def("assemble",
            [](const BuildPlan& b, const py::sequence& nodes) {
              std::vector<EnvelopeTable::Node> v;

@@ -100,6 +100,52 @@ void RimRadii(const QuadFrame& f, const std::vector<Vector3d>& pts, int rays, do
   }
 }
 
+// The knot sheet's reach along `rays` directions from the frame's centre (envelope_table.h: the
+// sheet): every mesh cell (knots (a, b), (a+1, b), (a+1, b+1), (a, b+1)) projected on the plane
+// covers the stretch [r_lo, r_hi] of a ray between its outline's crossings (exact for a convex
+// cell, its hull along the ray for a folded one); the reach is the end of the covered stretch
+// that starts at the centre (0 when no cell covers the centre).
+void SheetRadii(const QuadFrame& f, const double* x, int ns, int rays, double* out) {
+  std::vector<Eigen::Vector2d> p(static_cast<std::size_t>(ns) * ns);
+  for (int i = 0; i < ns * ns; ++i) {
+    const Vector3d d = Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - f.c;
+    p[i] = {d.dot(f.e0), d.dot(f.e1)};
+  }
+  std::vector<std::pair<double, double>> iv;
+  iv.reserve(static_cast<std::size_t>(ns) * ns);
+  for (int j = 0; j < rays; ++j) {
+    const double th = 2 * std::numbers::pi * j / rays;
+    const Eigen::Vector2d d(std::cos(th), std::sin(th));
+    iv.clear();
+    for (int a = 0; a + 1 < ns; ++a)
+      for (int b = 0; b + 1 < ns; ++b) {
+        const int q[4] = {a * ns + b, (a + 1) * ns + b, (a + 1) * ns + b + 1, a * ns + b + 1};
+        double lo = INFINITY, hi = -INFINITY;
+        for (int k = 0; k < 4; ++k) {
+          const Eigen::Vector2d s0 = p[q[k]], e = p[q[(k + 1) % 4]] - p[q[k]];
+          const double den = d.x() * e.y() - d.y() * e.x();
+          if (std::abs(den) < 1e-15) continue;
+          const double r = (s0.x() * e.y() - s0.y() * e.x()) / den, s = (s0.x() * d.y() - s0.y() * d.x()) / den;
+          if (s >= 0 && s <= 1) {
+            lo = std::min(lo, r);
+            hi = std::max(hi, r);
+          }
+        }
+        if (hi > lo && hi > 0) iv.push_back({lo, hi});
+      }
+    std::sort(iv.begin(), iv.end());
+    double reach = 0;
+    bool started = false;
+    for (const auto& [lo, hi] : iv) {
+      if (lo > reach + 1e-9) break;  // a gap (or, first, a centre no cell covers)
+      if (!started && lo > 1e-9) break;
+      started = true;
+      reach = std::max(reach, hi);
+    }
+    out[j] = reach;
+  }
+}
+
 double QuadArea(const std::array<Vector3d, 4>& c) { return 0.5 * (c[2] - c[0]).cross(c[3] - c[1]).norm(); }
 
 }  // namespace
@@ -209,12 +255,22 @@ EnvelopeTable::Node EnvelopeTable::BuildNode(const EnvelopeBuildConfig& cfg, int
     const Vector3d o(shot.launch.muzzle_position[0], shot.launch.muzzle_position[1], shot.launch.muzzle_position[2]);
     std::vector<Vector3d> pts(edge.size());
     std::vector<double> radii(rays);
+    const int ns = r.model.ns;
+    std::vector<double> knots(3 * static_cast<std::size_t>(ns) * ns);
     for (std::size_t k = 0; k < track.c.size(); ++k) {
       const double* x = r.trajectory.at(k);
       for (std::size_t i = 0; i < edge.size(); ++i)
         pts[i] = R_WS.transpose() * (Vector3d(x[3 * edge[i]], x[3 * edge[i] + 1], x[3 * edge[i] + 2]) - o);
-      RimRadii(FrameOf(track.c[k]), pts, rays, radii.data());
+      const QuadFrame fr = FrameOf(track.c[k]);
+      RimRadii(fr, pts, rays, radii.data());
       out.rim.insert(out.rim.end(), radii.begin(), radii.end());
+      // The sheet: every knot in S.
+      for (int i = 0; i < ns * ns; ++i) {
+        const Vector3d p = R_WS.transpose() * (Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - o);
+        for (int d = 0; d < 3; ++d) knots[3 * i + d] = p[d];
+      }
+      SheetRadii(fr, knots.data(), ns, rays, radii.data());
+      out.sheet.insert(out.sheet.end(), radii.begin(), radii.end());
     }
   }
   // t_open / t_close as in EnvelopeModel; the supports of A (corners over [0, t_close]) and B
@@ -256,18 +312,22 @@ EnvelopeTable EnvelopeTable::Assemble(const EnvelopeBuildConfig& cfg, const std:
                                 std::to_string(total));
   for (std::size_t i = 0; i < total; ++i) {
     const Node& n = nodes[i];
-    if (n.corners.size() != ns * 12 || n.rim.size() != ns * static_cast<std::size_t>(t.rim_angles_))
+    if (n.corners.size() != ns * 12 || n.rim.size() != ns * static_cast<std::size_t>(t.rim_angles_) ||
+        n.sheet.size() != n.rim.size())
       throw std::invalid_argument("envelope table: node " + std::to_string(i) + " holds " +
-                                  std::to_string(n.corners.size()) + " corner and " + std::to_string(n.rim.size()) +
-                                  " rim values, expected " + std::to_string(ns * 12) + " and " +
+                                  std::to_string(n.corners.size()) + " corner, " + std::to_string(n.rim.size()) +
+                                  " rim and " + std::to_string(n.sheet.size()) + " sheet values, expected " +
+                                  std::to_string(ns * 12) + ", " + std::to_string(ns * t.rim_angles_) + " and " +
                                   std::to_string(ns * t.rim_angles_));
     t.corners_.insert(t.corners_.end(), n.corners.begin(), n.corners.end());
     t.rim_.insert(t.rim_.end(), n.rim.begin(), n.rim.end());
+    t.sheet_.insert(t.sheet_.end(), n.sheet.begin(), n.sheet.end());
     t.t_open_.push_back(n.t_open);
     t.t_close_.push_back(n.t_close);
     t.support_A_.insert(t.support_A_.end(), n.support_A.begin(), n.support_A.end());
     t.support_B_.insert(t.support_B_.end(), n.support_B.begin(), n.support_B.end());
   }
+  t.has_sheet_ = t.rim_angles_ > 0;
   t.ComputePlanes();
   return t;
 }
@@ -332,6 +392,7 @@ void EnvelopeTable::Write(const std::string& path) const {
     if (rim_angles_ > 0) {
       const std::size_t rn = times_.size() * rim_angles_;
       nd["rim"] = std::vector<double>(rim_.begin() + i * rn, rim_.begin() + (i + 1) * rn);
+      if (has_sheet_) nd["sheet"] = std::vector<double>(sheet_.begin() + i * rn, sheet_.begin() + (i + 1) * rn);
     }
     nodes.push_back(nd);
   }
@@ -383,11 +444,21 @@ EnvelopeTable EnvelopeTable::Load(const std::string& path, const EnvelopeBuildCo
         if (rim.size() != t.times_.size() * t.rim_angles_)
           throw ConfigError("envelope.table", path, "a well-formed table (rim array size)");
         t.rim_.insert(t.rim_.end(), rim.begin(), rim.end());
+        // (tables written before the sheet existed have none: the sheet test is then refused)
+        if (nd.contains("sheet")) {
+          const auto sh = nd.at("sheet").get<std::vector<double>>();
+          if (sh.size() != rim.size())
+            throw ConfigError("envelope.table", path, "a well-formed table (sheet array size)");
+          t.sheet_.insert(t.sheet_.end(), sh.begin(), sh.end());
+        }
       }
     }
     std::size_t total = 1;
     for (const auto& ax : t.axes_) total *= ax.size();
     if (total != t.t_open_.size()) throw ConfigError("envelope.table", path, "a well-formed table (node count)");
+    t.has_sheet_ = t.rim_angles_ > 0 && !t.sheet_.empty();
+    if (t.has_sheet_ && t.sheet_.size() != t.rim_.size())
+      throw ConfigError("envelope.table", path, "a well-formed table (a sheet on every node or on none)");
     t.ComputePlanes();
   } catch (const nlohmann::json::exception& e) {
     throw ConfigError("envelope.table", path, std::string("a well-formed envelope table: ") + e.what());
@@ -615,16 +686,16 @@ double EnvelopeTable::CaptureTimeOfFlight(const LaunchConditions& c, const Vecto
   return InsideQuad(qt, p0 + v * t) ? t : -1.0;
 }
 
-double EnvelopeTable::CaptureRim(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v,
-                                 double margin) const {
-  if (rim_angles_ <= 0) return -1;
+RimCrossing EnvelopeTable::RimCrossingAt(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v) const {
+  RimCrossing out;
+  if (rim_angles_ <= 0) return out;
   const Weights w = Interpolate(c);
   double to = 0;
   for (int m = 0; m < w.n; ++m) to += w.w[m] * t_open_[w.node[m]];
   const double dt = times_[1] - times_[0];
   const std::size_t ns = times_.size();
   const std::size_t ko = std::min(ns - 1, static_cast<std::size_t>(std::lround(to / dt))), ke = ns - 1;
-  if (ke <= ko) return -1;
+  if (ke <= ko) return out;
   auto dist = [&](std::size_t k) {
     const Vector3d x = p0 + v * times_[k];
     double s = 0;
@@ -637,7 +708,7 @@ double EnvelopeTable::CaptureRim(const LaunchConditions& c, const Vector3d& p0, 
   // From t_open to the end of the flight (past t_close: the knot sheet, not the corners, says
   // where it still catches); the net overtakes the target once.
   double da = dist(ko);
-  if (da <= 0 || dist(ke) > 0) return -1;
+  if (da <= 0 || dist(ke) > 0) return out;
   std::size_t a = ko, b = ke;
   while (b - a > 1) {
     const std::size_t mid = (a + b) / 2;
@@ -662,13 +733,35 @@ double EnvelopeTable::CaptureRim(const LaunchConditions& c, const Vector3d& p0, 
   const double x = th / (2 * std::numbers::pi) * rim_angles_;
   const int j0 = std::min(rim_angles_ - 1, static_cast<int>(x)), j1 = (j0 + 1) % rim_angles_;
   const double g = x - j0;
-  double r = 0;
-  for (int m = 0; m < w.n; ++m) {
-    const double* ra = rim_.data() + (w.node[m] * ns + a) * rim_angles_;
-    const double* rb = rim_.data() + (w.node[m] * ns + b) * rim_angles_;
-    r += w.w[m] * ((1 - f) * ((1 - g) * ra[j0] + g * ra[j1]) + f * ((1 - g) * rb[j0] + g * rb[j1]));
-  }
-  return rho + margin <= r ? t : -1.0;
+  // The radius along the target's direction: linear in the angle between rays and in time between
+  // samples, multilinear over the grid's nodes.
+  auto radius = [&](const std::vector<double>& radii) {
+    double r = 0;
+    for (int m = 0; m < w.n; ++m) {
+      const double* ra = radii.data() + (w.node[m] * ns + a) * rim_angles_;
+      const double* rb = radii.data() + (w.node[m] * ns + b) * rim_angles_;
+      r += w.w[m] * ((1 - f) * ((1 - g) * ra[j0] + g * ra[j1]) + f * ((1 - g) * rb[j0] + g * rb[j1]));
+    }
+    return r;
+  };
+  out.time = t;
+  out.rho = rho;
+  out.rim = radius(rim_);
+  if (has_sheet_) out.sheet = radius(sheet_);
+  return out;
+}
+
+double EnvelopeTable::CaptureRim(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v,
+                                 double margin) const {
+  const RimCrossing x = RimCrossingAt(c, p0, v);
+  return x.time >= 0 && x.rho + margin <= x.rim ? x.time : -1.0;
+}
+
+double EnvelopeTable::CaptureSheet(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v,
+                                   double margin) const {
+  if (!has_sheet_) return -1;
+  const RimCrossing x = RimCrossingAt(c, p0, v);
+  return x.time >= 0 && x.rho + margin <= x.sheet ? x.time : -1.0;
 }
 
 CornerTrack EnvelopeTable::TrackAt(const LaunchConditions& c) const {

@@ -167,6 +167,19 @@ nlohmann::json ValidationResult::Summary() const {
     }
     j["rim_margin_scan"] = rs;
   }
+  if (!draws.empty() && !draws.front().sheet.empty() && draws.front().sheet.size() == rim_margins.size()) {
+    nlohmann::json rs = nlohmann::json::array();
+    for (std::size_t k = 0; k < rim_margins.size(); ++k) {
+      int tp = 0, fp = 0, fn = 0, tn = 0;
+      for (const auto& d : draws) {
+        const bool t = d.captured(), f = d.sheet[k] >= 0;
+        (f ? (t ? tp : fp) : (t ? fn : tn))++;
+      }
+      const BinarySkill s = ScoreSkill(tp, fp, fn, tn);
+      rs.push_back({{"sheet_margin", rim_margins[k]}, {"precision", s.precision}, {"recall", s.recall}, {"mcc", s.mcc}});
+    }
+    j["sheet_margin_scan"] = rs;
+  }
   nlohmann::json byt = nlohmann::json::array();
   for (const auto& [t, f] : fraction_by_time) byt.push_back({{"t", t}, {"capture_fraction", f}});
   j["capture_fraction_by_time"] = byt;
@@ -395,7 +408,8 @@ const std::vector<std::string>& DrawColumns() {
       "draw", "x_S", "y_S", "z_S", "vx_S", "vy_S", "vz_S", "yaw", "shooter_vx", "shooter_vy", "shooter_vz", "wind_x",
       "axis_pitch_deg", "truth", "first_contact_time", "fire_static", "fire_tof_corners", "fire_tof",
       "fire_tof_refit", "calibration", "twin_truth", "cross_time", "cross_radius", "late_cross_time", "late_gauge",
-      "source", "trial", "pursuer", "t_run", "path_end", "max_penetration", "pierced_queries"};
+      "source", "trial", "pursuer", "t_run", "path_end", "max_penetration", "pierced_queries", "t_open", "t_close",
+      "rim_cross_time", "rim_rho", "rim_radius", "sheet_radius", "fire_rim", "fire_sheet"};
   return c;
 }
 
@@ -418,7 +432,9 @@ void WriteDrawsCsv(const std::string& path, const ValidationResult& r) {
              yes(d.tof[k_cal] >= 0), yes(d.calibration), d.has_twin ? static_cast<double>(d.twin_truth) : NAN,
              d.cross_time, d.cross_radius, d.late_cross_time, d.late_gauge, ls ? ls->source : NAN,
              ls ? ls->trial : NAN, ls ? ls->pursuer : NAN, ls ? ls->t : NAN, ls ? ls->path_end : NAN,
-             d.max_penetration, static_cast<double>(d.pierced_queries)});
+             d.max_penetration, static_cast<double>(d.pierced_queries), d.t_open, d.t_close, d.rim_cross.time,
+             d.rim_cross.rho, d.rim_cross.rim, d.rim_cross.sheet, d.rim.empty() ? NAN : yes(d.rim[0] >= 0),
+             d.sheet.empty() ? NAN : yes(d.sheet[0] >= 0)});
   }
   csv.Close();
 }
@@ -787,11 +803,16 @@ void ShootValidationDraw(const ValidationConfig& cfg, const EnvelopeTable& table
   for (double f : res.fractions) d.tof.push_back(table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S, f));
   d.tof_table = table.CaptureTimeOfFlight(d.conditions, d.p_S, d.v_S);
   d.rim.clear();
+  d.sheet.clear();
   if (table.has_rim())
     for (double m : res.rim_margins) d.rim.push_back(table.CaptureRim(d.conditions, d.p_S, d.v_S, m));
+  if (table.has_sheet())
+    for (double m : res.rim_margins) d.sheet.push_back(table.CaptureSheet(d.conditions, d.p_S, d.v_S, m));
+  d.rim_cross = table.RimCrossingAt(d.conditions, d.p_S, d.v_S);
   {
     const auto [t_open, t_close] = table.OpenCloseAt(d.conditions);
-    (void)t_close;
+    d.t_open = t_open;
+    d.t_close = t_close;
     const NetCrossing x =
         CrossingAfterOpen(table.TrackAt(d.conditions), d.p_S, d.v_S, t_open, std::min(vp.window, table.times().back()));
     d.late_cross_time = x.time;
@@ -951,17 +972,18 @@ void ScoreValidation(const ValidationConfig& cfg, const EnvelopeTable& table, Va
     const int b = bin_of(d);
     return b >= 0 && d.tof[best_by_bin[b]] >= 0;
   }));
-  if (table.has_rim()) {
-    // The rim test with the table's margin, and the margin refitted for the best MCC on the
-    // training draws (scored on the test split only).
-    res.variants.push_back(score("rim", res.rim_margins[0], false, [](const ValidationDraw& d) { return d.rim[0] >= 0; }));
+  // The rim (or sheet) test with the table's margin, and the margin refitted for the best MCC on
+  // the training draws (scored on the test split only).
+  auto margin_variants = [&](const std::string& name, std::vector<double> ValidationDraw::*per_margin) {
+    res.variants.push_back(score(name, res.rim_margins[0], false,
+                                 [per_margin](const ValidationDraw& d) { return (d.*per_margin)[0] >= 0; }));
     std::size_t best_m = 0;
     double best_mcc = -2;
     for (std::size_t k = 0; k < res.rim_margins.size(); ++k) {
       int tp = 0, fp = 0, fn = 0, tn = 0;
       for (const auto& d : res.draws) {
         if (!d.calibration) continue;
-        const bool t = d.captured(), f = d.rim[k] >= 0;
+        const bool t = d.captured(), f = (d.*per_margin)[k] >= 0;
         (f ? (t ? tp : fp) : (t ? fn : tn))++;
       }
       const double mcc = ScoreSkill(tp, fp, fn, tn).mcc;
@@ -970,9 +992,11 @@ void ScoreValidation(const ValidationConfig& cfg, const EnvelopeTable& table, Va
         best_m = k;
       }
     }
-    res.variants.push_back(score("rim_refit", res.rim_margins[best_m], true,
-                                 [best_m](const ValidationDraw& d) { return d.rim[best_m] >= 0; }));
-  }
+    res.variants.push_back(score(name + "_refit", res.rim_margins[best_m], true,
+                                 [per_margin, best_m](const ValidationDraw& d) { return (d.*per_margin)[best_m] >= 0; }));
+  };
+  if (table.has_rim()) margin_variants("rim", &ValidationDraw::rim);
+  if (table.has_sheet()) margin_variants("sheet", &ValidationDraw::sheet);
   if (!res.loop_states.empty()) {
     // The run's own decision on the true target (its test, conditions and table as logged).
     res.variants.push_back(score("loop_logged", -1, false, [&](const ValidationDraw& d) {

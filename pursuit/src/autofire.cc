@@ -62,6 +62,9 @@ bool Capturable(const Envelope& env, const std::string& test, const ShooterFrame
   if (test == "rim")
     return (env.rim_margin >= 0 ? env.table->CaptureRim(c, p, s.R_WS.transpose() * v_W, env.rim_margin)
                                 : env.table->CaptureRim(c, p, s.R_WS.transpose() * v_W)) >= 0;
+  if (test == "sheet")
+    return (env.rim_margin >= 0 ? env.table->CaptureSheet(c, p, s.R_WS.transpose() * v_W, env.rim_margin)
+                                : env.table->CaptureSheet(c, p, s.R_WS.transpose() * v_W)) >= 0;
   return env.table->CaptureTimeOfFlight(c, p, s.R_WS.transpose() * v_W) >= 0;
 }
 
@@ -70,7 +73,7 @@ bool Capturable(const EnvelopeModel& env, const std::string& test, const Shooter
   Vec3 p, v;
   ToShooter(s, p_W, v_W, p, v);
   if (test == "static") return env.CapturableStatic(p);
-  return env.CaptureTimeOfFlight(p, v) >= 0;  // (rim needs a table: refused at BuildEnvelope)
+  return env.CaptureTimeOfFlight(p, v) >= 0;  // (rim and sheet need a table: refused at BuildEnvelope)
 }
 
 std::string ShotVerdict::Name(Kind k) {
@@ -103,6 +106,10 @@ Envelope BuildEnvelope(const FireParams& fire, const GunParams& gun, const std::
       throw ConfigError(JoinKey(prefix, "test"), "rim",
                         "a table with the net's rim (built with table.rim_angles > 0, e.g. envelope/loop.json); '" +
                             fire.table + "' has none");
+    if (fire.test == "sheet" && !e.table->has_sheet())
+      throw ConfigError(JoinKey(prefix, "test"), "sheet",
+                        "a table with the net's sheet (built with table.rim_angles > 0 by this version, e.g. "
+                        "envelope/loop.json); '" + fire.table + "' has none");
     EnvelopeParams ep;
     ep.open_fraction = e.table->config().table.open_fraction;
     LaunchConditions level;
@@ -113,8 +120,9 @@ Envelope BuildEnvelope(const FireParams& fire, const GunParams& gun, const std::
     e.rim_margin = fire.rim_margin;
     return e;
   }
-  if (fire.test == "rim")
-    throw ConfigError(JoinKey(prefix, "test"), "rim", "a lookup table with the net's rim (fire.table), not table: none");
+  if (fire.test == "rim" || fire.test == "sheet")
+    throw ConfigError(JoinKey(prefix, "test"), fire.test,
+                      "a lookup table with the net's rim and sheet (fire.table), not table: none");
   fs::path path = fire.net_scenario;
   if (path.is_relative() && !fs::exists(path)) path = fs::path(DataDir()) / path;
   const std::string key = JoinKey(prefix, "net_scenario");

@@ -172,6 +172,22 @@ void BM_LoopTableRim(benchmark::State& st) {
 }
 BENCHMARK(BM_LoopTableRim);
 
+// The sheet test (issue 10): the rim test's crossing with the knot sheet's reach (loop.json).
+void BM_LoopTableSheet(benchmark::State& st) {
+  const auto& t = LoopTable();
+  const auto p = Targets();
+  std::vector<netcatch::LaunchConditions> c;
+  for (int i = 0; i < 64; ++i) c.push_back({-4.7 + 0.15 * i, 4.5 - 0.14 * i, 1.2 - 0.037 * i, 0.0, 28.0 + 0.5 * i});
+  std::size_t i = 0;
+  double acc = 0;
+  for (auto _ : st) {
+    acc += t.CaptureSheet(c[(i * 5) & 63], p[i & 63], Eigen::Vector3d(-2.0 + 0.1 * (i & 15), 1.0, 0.0));
+    ++i;
+    benchmark::DoNotOptimize(acc);
+  }
+}
+BENCHMARK(BM_LoopTableSheet);
+
 void BM_LoopTableTimeOfFlight(benchmark::State& st) {
   const auto& t = LoopTable();
   const auto p = Targets();

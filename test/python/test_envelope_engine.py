@@ -27,11 +27,12 @@ CLI = os.environ.get("NETCATCH_CLI")
 # Two grid nodes (shooter_vx 0 and 3 m/s) of 0.35 s with a rim of 8 rays: every part of a node's data.
 BUILD = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0], "duration": 0.35,
          "table.rim_angles": 8}
-# Four boundary draws (near the decision boundary: captures and misses) against the shipped table;
-# the twin at the same step (half the cost of the default 0.5: ~1 s of CPU per draw).
+# Four boundary draws (near the decision boundary: captures and misses) against the shipped loop
+# table (a rim and a sheet: every outcome field of a draw crosses the engine, draws.csv's rim / sheet
+# columns included); the twin at the same step (half the cost of the default 0.5: ~1 s of CPU per draw).
 DRAWS = 4
 VALIDATE = {"validation.draws": DRAWS, "validation.distribution": "boundary", "validation.bootstrap": 200,
-            "validation.jobs": 2, "validation.twin_step_factor": 1.0}
+            "validation.jobs": 2, "validation.twin_step_factor": 1.0, "validation.table": "envelope/loop.json"}
 
 
 def sets(overrides):
@@ -123,6 +124,15 @@ def test_the_draws_are_the_same_on_every_engine(tmp_path, client):
     truth = [line.split(",")[col] for line in lines[1:]]
     assert len(truth) == DRAWS
     assert len(set(truth)) > 1, f"the truth is constant ({truth}): choose draws with captures and misses"
+    # The rim / sheet columns came through (the loop table stores both): no nan where a crossing exists.
+    head = lines[0].split(",")
+    rows = [dict(zip(head, line.split(","))) for line in lines[1:]]
+    crossed = [r for r in rows if float(r["rim_cross_time"]) >= 0]
+    assert crossed, "no draw with a crossing: the rim / sheet columns are untested"
+    for r in crossed:
+        for c in ("rim_rho", "rim_radius", "sheet_radius", "fire_rim", "fire_sheet", "t_open", "t_close"):
+            assert r[c] != "nan", (c, r)
+    assert "sheet" in ref["variants"] and "sheet_margin_scan" in ref
     assert ref["truth_floor"]["n"] == DRAWS
 
 

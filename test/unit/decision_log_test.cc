@@ -118,8 +118,8 @@ TEST(DecisionLog, BatchRowsCarryTheTrial) {
   EXPECT_EQ(b.decision_header["trials"], 2);
 }
 
-// fire.test: rim needs a table with a rim (named error otherwise); fire.rim_margin reaches the
-// decision: a hovering target at the net's centre 0.3 s into the flight of a level shooter at rest
+// fire.test: rim (and sheet) need a table with a rim / sheet (named error otherwise);
+// fire.rim_margin reaches both decisions: a hovering target at the net's centre 0.3 s into the flight of a level shooter at rest
 // is capturable with the table's margin and not with a 3 m one.
 TEST(DecisionLog, RimTestNeedsARimAndTakesTheLoopsMargin) {
   FireParams fire;
@@ -143,9 +143,22 @@ TEST(DecisionLog, RimTestNeedsARimAndTakesTheLoopsMargin) {
   const Vec3 centre_S = 0.25 * (q[0] + q[1] + q[2] + q[3]);
   const Vec3 p_W = f.muzzle_W + f.R_WS * centre_S;
   EXPECT_TRUE(Capturable(env, "rim", f, snap.R_WB, p_W, Vec3::Zero()));
+  EXPECT_TRUE(Capturable(env, "sheet", f, snap.R_WB, p_W, Vec3::Zero()));
   fire.rim_margin = 3.0;
   const Envelope wide = BuildEnvelope(fire, gun);
   EXPECT_FALSE(Capturable(wide, "rim", f, snap.R_WB, p_W, Vec3::Zero()));
+  EXPECT_FALSE(Capturable(wide, "sheet", f, snap.R_WB, p_W, Vec3::Zero()));
+  // fire.test: sheet likewise needs a table (with the sheet: the loop table has it).
+  fire.test = "sheet";
+  fire.table = "envelope/default.json";
+  try {
+    BuildEnvelope(fire, gun);
+    ADD_FAILURE() << "the default table (no sheet) was accepted for fire.test sheet";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("fire.test"), std::string::npos) << e.what();
+  }
+  fire.table = "envelope/loop.json";
+  EXPECT_NO_THROW(BuildEnvelope(fire, gun));
 }
 
 }  // namespace

@@ -134,6 +134,10 @@ void CopyOutcome(const ValidationDraw& from, ValidationDraw& to) {
   to.late_gauge = from.late_gauge;
   to.max_penetration = from.max_penetration;
   to.pierced_queries = from.pierced_queries;
+  to.sheet = from.sheet;
+  to.rim_cross = from.rim_cross;
+  to.t_open = from.t_open;
+  to.t_close = from.t_close;
 }
 
 TEST(EnvelopePieces, DrawsShotApartAndScoredAreTheValidation) {

@@ -6,8 +6,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "netcatch/core/config.h"
 #include "netcatch/net/envelope_table.h"
@@ -223,6 +226,69 @@ TEST(EnvelopeTable, RimIsTheKnotSheetNotTheCornerQuad) {
   EXPECT_FALSE(t.InGrid(steep));
 }
 
+// The sheet test (envelope_table.h): while the net is flat and open (0.20-0.30 s) the sheet's
+// reach is the edge loop's radius (within 0.07 m on every ray: a 16-ray fan of hovering targets
+// round the centre); at 0.40 s the loop has recoiled into the centre (every ray under 0.15 m; 0.08-
+// 0.14 m measured at the 45 deg launch) while the sheet still reaches >= 0.19 m all round (0.20-
+// 0.63 m), so a target at the centre with a 0.15 m margin is caught by the sheet, held by the rim. Nothing beyond a corner is in the sheet.
+// The sheet survives Write / Load; a table file without it loads with has_sheet() false and the
+// sheet test holding.
+TEST(EnvelopeTable, SheetReachesWhereTheRecoiledRimDoesNot) {
+  EnvelopeBuildConfig cfg = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
+  cfg.table.shooter_vx = {0.0};
+  cfg.table.shooter_vy = {0.0};
+  cfg.table.shooter_vz = {0.0};
+  cfg.table.rim_angles = 16;
+  const EnvelopeTable t = EnvelopeTable::Build(cfg);
+  ASSERT_TRUE(t.has_sheet());
+  const LaunchConditions c;
+  const CornerTrack tr = t.TrackAt(c);
+  const Vector3d still = Vector3d::Zero();
+  auto frame = [&](double time, Vector3d& centre, Vector3d& e0, Vector3d& e1) {
+    const auto& q = tr.c[static_cast<std::size_t>(std::lround(time / (tr.t[1] - tr.t[0])))];
+    centre = 0.25 * (q[0] + q[1] + q[2] + q[3]);
+    const Vector3d n = (q[2] - q[0]).cross(q[3] - q[1]).normalized();
+    e0 = (q[0] - centre - (q[0] - centre).dot(n) * n).normalized();
+    e1 = n.cross(e0);
+    return q;
+  };
+  Vector3d centre, e0, e1;
+  for (double time : {0.20, 0.25, 0.30}) {
+    frame(time, centre, e0, e1);
+    for (int j = 0; j < 16; ++j) {
+      const double th = 2 * std::numbers::pi * (j + 0.5) / 16;
+      const RimCrossing x = t.RimCrossingAt(c, Vector3d(centre + 0.05 * (std::cos(th) * e0 + std::sin(th) * e1)), still);
+      ASSERT_GE(x.time, 0) << time;
+      EXPECT_NEAR(x.sheet, x.rim, 0.07) << time << " ray " << j;
+    }
+  }
+  const auto q = frame(0.40, centre, e0, e1);
+  for (int j = 0; j < 16; ++j) {
+    const double th = 2 * std::numbers::pi * (j + 0.5) / 16;
+    const RimCrossing x = t.RimCrossingAt(c, Vector3d(centre + 0.02 * (std::cos(th) * e0 + std::sin(th) * e1)), still);
+    EXPECT_LT(x.rim, 0.15) << "ray " << j;
+    EXPECT_GT(x.sheet, 0.19) << "ray " << j;
+    EXPECT_GT(x.sheet, x.rim + 0.05) << "ray " << j;
+  }
+  EXPECT_NEAR(t.CaptureSheet(c, centre, still, 0.15), 0.40, 0.006);
+  EXPECT_LT(t.CaptureRim(c, centre, still, 0.15), 0);
+  EXPECT_LT(t.CaptureSheet(c, Vector3d(centre + 1.1 * (q[0] - centre)), still, 0.0), 0);
+  // Round trip, and a table without the sheet.
+  const std::string path = ::testing::TempDir() + "sheet_table.json";
+  t.Write(path);
+  const EnvelopeTable back = EnvelopeTable::Load(path);
+  ASSERT_TRUE(back.has_sheet());
+  EXPECT_EQ(back.CaptureSheet(c, centre, still, 0.1), t.CaptureSheet(c, centre, still, 0.1));
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(path));
+  for (auto& nd : j["nodes"]) nd.erase("sheet");
+  std::ofstream(path, std::ios::trunc) << j.dump();
+  const EnvelopeTable old = EnvelopeTable::Load(path);
+  EXPECT_TRUE(old.has_rim());
+  EXPECT_FALSE(old.has_sheet());
+  EXPECT_LT(old.CaptureSheet(c, centre, still, 0.1), 0);
+  EXPECT_EQ(old.CaptureRim(c, centre, still, 0.0), t.CaptureRim(c, centre, still, 0.0));
+}
+
 }  // namespace
 }  // namespace netcatch
 
@@ -240,6 +306,7 @@ TEST(EnvelopeTable, ShippedLoopTableMatchesItsConfig) {
   EXPECT_EQ(t.axes()[1], cfg.table.shooter_vy);
   EXPECT_EQ(t.axes()[4], cfg.table.axis_pitch_deg);
   EXPECT_EQ(t.rim_angles(), cfg.table.rim_angles);
+  EXPECT_TRUE(t.has_sheet());  // (built since the sheet test: issue 10)
   EXPECT_EQ(t.times().size(), static_cast<std::size_t>(std::lround(cfg.duration * cfg.output.rate_hz)) + 1);
 }
 

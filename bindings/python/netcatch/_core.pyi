@@ -29,7 +29,7 @@ class EnvelopeBuildPlan:
         ...
 
     def node(self: EnvelopeBuildPlan, i: typing.SupportsInt | typing.SupportsIndex) -> tuple:
-        """The full-net shot of grid node i: (corners, rim, t_open, t_close, support_A, support_B)."""
+        """The full-net shot of grid node i: (corners, rim, t_open, t_close, support_A, support_B, sheet)."""
 
     def assemble(self: EnvelopeBuildPlan, nodes: collections.abc.Sequence) -> EnvelopeTable:
         """The table from every node's data, in node order."""

@@ -15,6 +15,13 @@
 // flight; it is capturable when, within [t_open, t_close], the net's quadrilateral plane passes
 // the target (its signed distance changes sign) at a point inside the quadrilateral.
 //
+// Tables add two tests of the net itself (envelope_table.h, issue 10): `rim`, the target inside
+// the edge knots' polygon where the corner plane passes it, and `sheet`, inside the whole knot
+// sheet's reach there. Why the second: the edge loop recoils through the net's centre in the last
+// third of [t_open, t_close] (the drag-free default: every ray within ~0.1 m of the centre at
+// 0.40 s, while the cloth still spans 0.2-0.6 m round it), so the rim test holds at targets the
+// full net still wraps; the sheet's reach equals the loop's radius while the net is flat and open.
+//
 // Both are point-in-convex tests on precomputed data: no allocation, well under a microsecond.
 // The corner tracks come from the full net (CornerTrackFromShot); lookup tables over launch
 // conditions are built from them (issue 3).

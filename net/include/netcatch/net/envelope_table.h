@@ -41,6 +41,23 @@
 // knot sheet by at least `rim_margin` (m: the target's half-extent, so the sheet reaches round it
 // on every side): rho + rim_margin <= r(theta), rho and theta its offset from c.
 //
+// The sheet (issue 10, deliverable 5; stored with the rim): at every sample the reach of the whole
+// knot sheet along the same rays — the end of the stretch of each ray, from c, that the net's
+// mesh cells projected on the corner plane cover (SheetRadii in envelope_table.cc). Why: late in
+// the window the edge loop is no outline of the net. Measured on the drag-free default net at
+// the grid's centre (`netcatch net`, nodes.npz; issue-10 notes, 2026-12-24): up to 0.30 s the two
+// agree within 0.06 m on every ray (the sheet is flat, inside its edge); at 0.35 s the sheet
+// reaches 0.60-1.06 m along the diagonals where the loop crosses at 0.33-0.42 m; at 0.40 s the
+// loop has recoiled through the centre (every ray meets it within 0.03 m: opening.h's mouth area
+// is 0 from 0.38 s) while the sheet still covers 0.21-0.91 m round the centre, 0.06 m behind the
+// corner plane; and it is still there at 0.45-0.50 s (0.29-0.70 m). t_open / t_close of that shot
+// are ~0.12 / ~0.47 s, so the last third of the window is exactly where the rim test sees no net.
+// What the target meets there is cloth, and the net wraps it because the corners are still
+// converging round it: the sheet test (CaptureSheet) asks the rim test's question of the sheet —
+// rho + margin <= s(theta) where the corner plane passes the target — and reduces to the rim test
+// while the net is flat and open (the two radii equal). Still the target-free net: once the
+// target holds the cloth, the net's motion is another; the test does not model the wrap itself.
+//
 // Interpolation: multilinear in the axes (clamped at the grid's ends; `InGrid` says whether the
 // conditions were inside). Support values interpolate to the support function of the weighted
 // Minkowski combination of the nodes' sets — again convex — and corner positions interpolate
@@ -48,6 +65,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -74,7 +92,7 @@ struct EnvelopeTableSpec {
   std::vector<double> capture_fraction_times{};  // s, flight times of a time-dependent fraction ...
   std::vector<double> capture_fractions{};       // -, ... and its values (linear, clamped); empty:
                                                  //    the constant capture_fraction
-  int rim_angles = 0;             // -, rays of the stored rim (0: none; the rim test needs >= 8)
+  int rim_angles = 0;             // -, rays of the stored rim and sheet (0: none; their tests need >= 8)
   double rim_margin = 0.2;        // m, rim test: the target's half-extent the knot sheet must clear
 
   template <class V>
@@ -107,6 +125,14 @@ struct EnvelopeBuildConfig : NetShotConfig {
   void Validate() const;
 };
 
+/// Where the corner plane passes a target, for the rim and sheet tests (EnvelopeTable::RimCrossingAt).
+struct RimCrossing {
+  double time = -1;    // s, crossing time after t_open (< 0: none within the table's flight)
+  double rho = NAN;    // m, the target's offset from the corners' centroid in the plane there
+  double rim = NAN;    // m, the edge loop's radius along the target's direction
+  double sheet = NAN;  // m, the sheet's reach along it (NaN: the table stores no sheet)
+};
+
 /// Launch conditions of one query (see the header comment).
 struct LaunchConditions {
   double shooter_vx = 0, shooter_vy = 0, shooter_vz = 0;  // m/s, heading frame H (level: body)
@@ -136,6 +162,7 @@ class EnvelopeTable {
   struct Node {
     std::vector<double> corners;  // [sample][12], m in S
     std::vector<double> rim;      // [sample][rim_angles], m (empty without a rim)
+    std::vector<double> sheet;    // [sample][rim_angles], m, the sheet's reach (with the rim)
     double t_open = 0, t_close = 0;  // s
     std::array<double, kDirections> support_A{}, support_B{};  // m
   };
@@ -177,7 +204,17 @@ class EnvelopeTable {
   double CaptureRim(const LaunchConditions& c, const Eigen::Vector3d& p0_S, const Eigen::Vector3d& v_S) const {
     return CaptureRim(c, p0_S, v_S, config_.table.rim_margin);
   }
+  /// Sheet test (header comment): as CaptureRim with the knot sheet's reach in place of the edge
+  /// loop's radius. Requires has_sheet(); -1 without.
+  double CaptureSheet(const LaunchConditions& c, const Eigen::Vector3d& p0_S, const Eigen::Vector3d& v_S,
+                      double margin) const;
+  double CaptureSheet(const LaunchConditions& c, const Eigen::Vector3d& p0_S, const Eigen::Vector3d& v_S) const {
+    return CaptureSheet(c, p0_S, v_S, config_.table.rim_margin);
+  }
+  /// The crossing the rim and sheet tests judge, with both radii there (no allocation).
+  RimCrossing RimCrossingAt(const LaunchConditions& c, const Eigen::Vector3d& p0_S, const Eigen::Vector3d& v_S) const;
   bool has_rim() const { return rim_angles_ > 0; }
+  bool has_sheet() const { return has_sheet_; }
   int rim_angles() const { return rim_angles_; }
   /// The table's capture fraction at flight time t.
   double CaptureFractionAt(double t) const;
@@ -218,6 +255,8 @@ class EnvelopeTable {
   std::vector<double> t_open_, t_close_;
   int rim_angles_ = 0;
   std::vector<double> rim_;      // [node][sample][rim_angles]: the rim's radius (m) along each ray
+  std::vector<double> sheet_;    // [node][sample][rim_angles]: the sheet's reach (m) along each ray
+  bool has_sheet_ = false;
 };
 
 }  // namespace netcatch

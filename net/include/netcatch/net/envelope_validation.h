@@ -18,6 +18,9 @@
 //   rim             tables with a rim (envelope_table.h): the target inside the net's knot sheet
 //                   by the table's rim_margin where the plane passes it; rim_refit: the margin
 //                   with the best MCC on the training draws, scored on the rest only;
+//   sheet           tables with a sheet: the same question of the whole knot sheet's reach
+//                   (envelope_table.h: late in the window the edge loop recoils through the
+//                   centre while the sheet still catches); sheet_refit as rim_refit;
 //   loop_logged     (validation.from_runs) the run's own decision on the true target as logged.
 // Rates are fractions of the scored draws: false fire = envelope fires, truth not captured;
 // missed opportunity = envelope holds, truth captured; accuracy = 1 - the two.
@@ -232,6 +235,9 @@ struct ValidationDraw {
   std::vector<double> tof;            // crossing time per candidate capture fraction (< 0: hold)
   double tof_table = -1;              // crossing time with the table's capture fraction
   std::vector<double> rim;            // rim test per candidate margin (ValidationResult::rim_margins; < 0: hold)
+  std::vector<double> sheet;          // sheet test per candidate margin (the same margins; < 0: hold)
+  RimCrossing rim_cross;              // where the rim / sheet tests judge: crossing time, offset, both radii
+  double t_open = NAN, t_close = NAN; // s, the table's open / close times at the draw's conditions
   double late_cross_time = -1;        // s, CrossingAfterOpen: first crossing after t_open (< 0: none)
   double late_gauge = NAN;            // -, its gauge (the least capture fraction that contains it)
   bool calibration = false;           // in the training part

@@ -56,7 +56,8 @@ struct GunParams {
 
 struct FireParams {
   std::string test = "static";               // static (paper: inside A, outside B) | time_of_flight |
-                                             // rim (the knot sheet, envelope_table.h; a table with a rim)
+                                             // rim (the knot sheet's edge loop, envelope_table.h; a table
+                                             // with a rim) | sheet (the whole sheet's reach; the same table)
   double dwell = 0.5;                        // s, capturable this long without interruption before firing
   std::string decision_state = "estimate";   // estimate (the pursuer's own) | truth (oracle, for studies)
   std::string table = "envelope/default.json";  // lookup table (data-relative or path) | none
@@ -70,7 +71,7 @@ struct FireParams {
 
   template <class V>
   void Visit(V& v) {
-    v("test", test, Field{"-", "envelope test"}.OneOf({"static", "time_of_flight", "rim"}));
+    v("test", test, Field{"-", "envelope test"}.OneOf({"static", "time_of_flight", "rim", "sheet"}));
     v("dwell", dwell, Field{"s", "capturable dwell before firing"}.NonNegative());
     v("decision_state", decision_state, Field{"-", "target state the decision uses"}.OneOf({"estimate", "truth"}));
     v("table", table, Field{"-", "envelope lookup table (data-relative or path), or none"});
