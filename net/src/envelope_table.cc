@@ -687,6 +687,11 @@ double EnvelopeTable::CaptureTimeOfFlight(const LaunchConditions& c, const Vecto
 }
 
 RimCrossing EnvelopeTable::RimCrossingAt(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v) const {
+  return Crossing(c, p0, v, true, has_sheet_);
+}
+
+RimCrossing EnvelopeTable::Crossing(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v, bool want_rim,
+                                    bool want_sheet) const {
   RimCrossing out;
   if (rim_angles_ <= 0) return out;
   const Weights w = Interpolate(c);
@@ -746,21 +751,21 @@ RimCrossing EnvelopeTable::RimCrossingAt(const LaunchConditions& c, const Vector
   };
   out.time = t;
   out.rho = rho;
-  out.rim = radius(rim_);
-  if (has_sheet_) out.sheet = radius(sheet_);
+  if (want_rim) out.rim = radius(rim_);
+  if (want_sheet && has_sheet_) out.sheet = radius(sheet_);
   return out;
 }
 
 double EnvelopeTable::CaptureRim(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v,
                                  double margin) const {
-  const RimCrossing x = RimCrossingAt(c, p0, v);
+  const RimCrossing x = Crossing(c, p0, v, true, false);
   return x.time >= 0 && x.rho + margin <= x.rim ? x.time : -1.0;
 }
 
 double EnvelopeTable::CaptureSheet(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v,
                                    double margin) const {
   if (!has_sheet_) return -1;
-  const RimCrossing x = RimCrossingAt(c, p0, v);
+  const RimCrossing x = Crossing(c, p0, v, false, true);
   return x.time >= 0 && x.rho + margin <= x.sheet ? x.time : -1.0;
 }
 

@@ -27,12 +27,16 @@ CLI = os.environ.get("NETCATCH_CLI")
 # Two grid nodes (shooter_vx 0 and 3 m/s) of 0.35 s with a rim of 8 rays: every part of a node's data.
 BUILD = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0], "duration": 0.35,
          "table.rim_angles": 8}
-# Four boundary draws (near the decision boundary: captures and misses) against the shipped loop
-# table (a rim and a sheet: every outcome field of a draw crosses the engine, draws.csv's rim / sheet
-# columns included); the twin at the same step (half the cost of the default 0.5: ~1 s of CPU per draw).
+# Four boundary draws (near the decision boundary: captures and misses) against a two-node table
+# of the default net with a rim and a sheet (built by the test: every outcome field of a draw
+# crosses the engine, draws.csv's rim / sheet columns included; the shipped loop table is 16 MB to
+# parse in every worker); the twin at the same step (half the cost of the default 0.5: ~1 s of CPU
+# per draw).
 DRAWS = 4
 VALIDATE = {"validation.draws": DRAWS, "validation.distribution": "boundary", "validation.bootstrap": 200,
-            "validation.jobs": 2, "validation.twin_step_factor": 1.0, "validation.table": "envelope/loop.json"}
+            "validation.jobs": 2, "validation.twin_step_factor": 1.0}
+RIM_TABLE = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0],
+             "table.rim_angles": 16, "table.rim_margin": 0.05}
 
 
 def sets(overrides):
@@ -74,10 +78,13 @@ def test_the_table_is_the_same_bytes_on_every_engine(tmp_path, client):
 
 
 def test_the_draws_are_the_same_on_every_engine(tmp_path, client):
+    table = tmp_path / "rim_table.json"
+    netcatch.envelope_build(overrides=RIM_TABLE, out=table, progress=False)
+    validate = {**VALIDATE, "validation.table": str(table)}
     outs = {}
     if CLI:
         outs["cli"] = tmp_path / "cli"
-        r = subprocess.run([CLI, "envelope", "validate", *sets(VALIDATE), "--out", str(outs["cli"]), "--quiet",
+        r = subprocess.run([CLI, "envelope", "validate", *sets(validate), "--out", str(outs["cli"]), "--quiet",
                             "--no-plots"],
                            capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "Agg"})
         assert r.returncode == 0, r.stderr
@@ -86,11 +93,11 @@ def test_the_draws_are_the_same_on_every_engine(tmp_path, client):
                      "two": dict(client=client, chunk=1)}.items():
         outs[name] = tmp_path / name
         if name == "cxx":
-            summaries[name] = netcatch.envelope_validate(overrides=VALIDATE, out=outs[name], progress=False, **kw)
+            summaries[name] = netcatch.envelope_validate(overrides=validate, out=outs[name], progress=False, **kw)
             continue
         # VALIDATE sets validation.jobs: not used on the engine, which says so.
         with pytest.warns(UserWarning, match=r"validation.jobs = 2 is not used by netcatch.envelope_validate"):
-            summaries[name] = netcatch.envelope_validate(overrides=VALIDATE, out=outs[name], progress=False, **kw)
+            summaries[name] = netcatch.envelope_validate(overrides=validate, out=outs[name], progress=False, **kw)
         engines[name] = json.loads((outs[name] / "summary.json").read_text())["engine"]
         assert summaries[name]["engine"] == engines[name], name
     # Where the shots ran (summary.json's "engine", run metadata as wall_seconds; not on the C++ path).

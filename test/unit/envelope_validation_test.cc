@@ -43,9 +43,16 @@ TEST(EnvelopeValidation, TofHasSkillTheNoSkillRulesLack) {
   cfg.validation.distribution = "boundary";
   cfg.validation.boundary_time_min = 1.0;
   cfg.validation.boundary_time_max = 1.0;
-  const EnvelopeBuildConfig built =
-      LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
-  const EnvelopeTable table = EnvelopeTable::Load(ResolveDataPath(cfg.validation.table), &built);
+  EnvelopeBuildConfig built = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
+  const EnvelopeTable shipped = EnvelopeTable::Load(ResolveDataPath(cfg.validation.table), &built);
+  // The shipped grid rebuilt with the rim and the sheet (45 shots, ~1.5 s): the same hash and
+  // corner data, hence the same draws and tof decisions as the shipped table; the rim and sheet
+  // tests at the true state's margin, 0.05 m (issue-10 notes).
+  built.table.rim_angles = 16;
+  built.table.rim_margin = 0.05;
+  const EnvelopeTable table = EnvelopeTable::Build(built);
+  ASSERT_EQ(table.hash(), shipped.hash());
+  ASSERT_TRUE(table.has_sheet());
   const ValidationResult r = ValidateEnvelope(cfg, table);
   ASSERT_EQ(static_cast<int>(r.draws.size()), cfg.validation.draws);
   EXPECT_EQ(r.failed, 0);
@@ -60,17 +67,33 @@ TEST(EnvelopeValidation, TofHasSkillTheNoSkillRulesLack) {
   };
   const VariantScore* tof = nullptr;
   const VariantScore* stat = nullptr;
+  const VariantScore* rim = nullptr;
+  const VariantScore* sheet = nullptr;
   for (const auto& v : r.variants) {
     if (v.name == "tof") tof = &v;
     if (v.name == "static") stat = &v;
+    if (v.name == "rim") rim = &v;
+    if (v.name == "sheet") sheet = &v;
     show(v.name, v.skill);
   }
-  ASSERT_TRUE(tof && stat);
+  ASSERT_TRUE(tof && stat && rim && sheet);
   // A draw that can tell skill from none: both verdicts well represented.
   EXPECT_GE(tof->tp + tof->fn, 20) << "captures";
   EXPECT_GE(tof->fp + tof->tn, 20) << "non-captures";
   const auto shortfalls = SkillShortfalls(tof->skill, req);
   for (const auto& s : shortfalls) ADD_FAILURE() << "tof: " << s;
+  for (const auto& s : SkillShortfalls(sheet->skill, req)) ADD_FAILURE() << "sheet: " << s;
+  // The sheet test (envelope_table.h) is the rim test plus the cloth the recoiled edge no longer
+  // outlines: it finds more captures than the rim on the same draws, and (the long run, 500
+  // draws, seed 3: measured MCC 0.815 [0.76, 0.86], rim 0.72 [0.66, 0.78], tof 0.67) its MCC's
+  // lower 95 % bound is above 0.7, which the rim's (0.66) and tof's (0.61) are not.
+  EXPECT_GT(sheet->skill.recall, rim->skill.recall);
+  EXPECT_GE(sheet->skill.mcc, rim->skill.mcc);
+  if (env && cfg.validation.draws >= 500) {
+    const SkillRequirement strict{0.4, 0.7};
+    EXPECT_TRUE(SkillShortfalls(sheet->skill, strict).empty()) << "sheet MCC lower bound " << sheet->skill.mcc_ci.lo;
+    EXPECT_FALSE(SkillShortfalls(rim->skill, strict).empty()) << "the rim meets the sheet's bar: it says nothing";
+  }
   // The same assertion fails for every rule without skill, on the same draws.
   for (const auto& [name, k] : {std::pair<const char*, const BinarySkill*>{"never", &r.no_skill.never},
                                 {"always", &r.no_skill.always},

@@ -239,6 +239,9 @@ class EnvelopeTable {
     std::array<double, 32> w{};
   };
   Weights Interpolate(const LaunchConditions& c) const;
+  // RimCrossingAt with only the radii asked for (the other NaN).
+  RimCrossing Crossing(const LaunchConditions& c, const Eigen::Vector3d& p0_S, const Eigen::Vector3d& v_S,
+                       bool want_rim, bool want_sheet) const;
   // Interpolated corners at sample k into q.
   void CornersAt(const Weights& w, std::size_t k, std::array<Eigen::Vector3d, 4>& q) const;
 
