@@ -69,6 +69,9 @@ nlohmann::json TruthFloor::ToJson() const {
 }
 
 namespace {
+// A figure for summary.json: null where undefined (precision without a fire), as the file writes
+// it, so that the summary dict returned to Python equals the file's.
+nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 // The goal for a figure of the envelope given the truth's own figure (twin as predictor):
 // min(goal, 1 - factor (1 - own)); without a floor (own undefined) the goal itself.
 double FloorGoal(double goal, double own, double factor) {
@@ -163,7 +166,8 @@ nlohmann::json ValidationResult::Summary() const {
         (f ? (t ? tp : fp) : (t ? fn : tn))++;
       }
       const BinarySkill s = ScoreSkill(tp, fp, fn, tn);
-      rs.push_back({{"rim_margin", rim_margins[k]}, {"precision", s.precision}, {"recall", s.recall}, {"mcc", s.mcc}});
+      rs.push_back({{"rim_margin", rim_margins[k]}, {"precision", Num(s.precision)}, {"recall", Num(s.recall)},
+                    {"mcc", Num(s.mcc)}});
     }
     j["rim_margin_scan"] = rs;
   }
@@ -176,7 +180,8 @@ nlohmann::json ValidationResult::Summary() const {
         (f ? (t ? tp : fp) : (t ? fn : tn))++;
       }
       const BinarySkill s = ScoreSkill(tp, fp, fn, tn);
-      rs.push_back({{"sheet_margin", rim_margins[k]}, {"precision", s.precision}, {"recall", s.recall}, {"mcc", s.mcc}});
+      rs.push_back({{"sheet_margin", rim_margins[k]}, {"precision", Num(s.precision)}, {"recall", Num(s.recall)},
+                    {"mcc", Num(s.mcc)}});
     }
     j["sheet_margin_scan"] = rs;
   }
