@@ -86,7 +86,7 @@
 #include "netcatch/net/bullet_net.h"
 
 #include "netcatch/net/net_dynamics.h"
-#include "netcatch/net/state_bound.h"
+#include "netcatch/core/state_bound.h"
 
 #include <BulletSoftBody/btSoftBody.h>
 

@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-#include "netcatch/net/state_bound.h"
+#include "netcatch/core/state_bound.h"
 
 namespace netcatch {
 

@@ -10,7 +10,7 @@
 #include "netcatch/net/fixed_step.h"
 #include "netcatch/net/net_dynamics.h"
 #include "netcatch/net/opening.h"
-#include "netcatch/net/state_bound.h"
+#include "netcatch/core/state_bound.h"
 
 namespace netcatch {
 

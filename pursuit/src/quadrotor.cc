@@ -5,6 +5,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "netcatch/core/state_bound.h"
+
 namespace netcatch::pursuit {
 
 void QuadParams::Check(const std::string& prefix) const {
@@ -18,8 +20,9 @@ void QuadParams::Check(const std::string& prefix) const {
     throw ConfigError(JoinKey(prefix, "inertia"), FormatValue(inertia), "must satisfy the triangle inequality (Jxx + Jyy >= Jzz, ...)");
 }
 
-bool QuadState::Finite() const {
-  return p.allFinite() && v.allFinite() && q.coeffs().allFinite() && w.allFinite() && std::isfinite(f) && tau.allFinite();
+bool QuadState::Bounded() const {
+  return p.allFinite() && StateBounded(v.data(), 3) && StateBounded(q.coeffs().data(), 4) && StateBounded(w.data(), 3) &&
+         StateBounded(&f, 1) && StateBounded(tau.data(), 3);
 }
 
 Quadrotor::Quadrotor(const QuadParams& params, double gravity) : params_(params), g_(gravity) {

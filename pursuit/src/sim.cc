@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "netcatch/core/state_bound.h"
 #include "netcatch/pursuit/sensing.h"
 
 namespace netcatch::pursuit {
@@ -404,12 +405,15 @@ bool PursuitSim::Step() {
   }
 
   Physics(t);
-  bool finite = true;
-  for (int i = 0; i < n_; ++i) finite = finite && pr_[i].s.Finite();
-  finite = finite && target_->State().p.allFinite();
-  if (!finite) {
+  // Every vehicle's state bounded (core/state_bound.h): finiteness alone let a finitely diverging
+  // pursuer (an unstable motor lag) run on with thrusts of 1e100 N and end "complete".
+  bool bounded = true;
+  for (int i = 0; i < n_; ++i) bounded = bounded && pr_[i].s.Bounded();
+  const TargetState& ts = target_->State();
+  bounded = bounded && ts.p.allFinite() && StateBounded(ts.v.data(), 3) && StateBounded(ts.a.data(), 3);
+  if (!bounded) {
     res_.status.code = RunStatus::Code::kNonFinite;
-    res_.status.message = "a vehicle state became non-finite";
+    res_.status.message = kVehicleStateBoundFailure;
     t_ = t + dt_c_;
     End();
     return false;

@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "netcatch/net/fixed_step.h"
-#include "netcatch/net/state_bound.h"
+#include "netcatch/core/state_bound.h"
 #include "test_util.h"
 
 namespace netcatch {

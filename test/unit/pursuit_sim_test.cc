@@ -1,15 +1,20 @@
 // PursuitSim (pursuit/sim.h), the stepping pursuit loop: stepping with observers equals
 // RunPursuit bit for bit, observers see every step and event, injected commands act at the next
 // step, a commanded target waypoint is reached, an estimator plug-in behind the C++ interface gives
-// the built-in estimator's estimates exactly, and a failing plug-in ends the run with a status.
+// the built-in estimator's estimates exactly, and a failing plug-in ends the run with a status; a
+// finitely diverging vehicle ends it non_finite (QuadState::Bounded, core/state_bound.h).
 // The size guard's cost model (trial_cost.h): its parts timed apart and combined as it says.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
+#include "netcatch/core/state_bound.h"
+#include "netcatch/pursuit/quadrotor.h"
 #include "netcatch/pursuit/sim.h"
 #include "netcatch/pursuit/trial_cost.h"
 
@@ -148,6 +153,53 @@ class Failing final : public PursuerEstimator {
  private:
   Vec6 x_ = Vec6::Zero();
 };
+
+// A motor lag just under RK4's stability limit on the 2 ms physics step (h / tau = 2.80 > 2.785)
+// diverges finitely: the thrust error grows ~1 % per step, then through the attitude loop far faster.
+// A finiteness-only check let this 1.3 s run end "complete" with pursuers at 1.6e16 m/s (main
+// ba67612); the bounded check (core/state_bound.h) ends it non_finite within the control step in
+// which a rate or actuator first passes 1e6, and the logs it keeps are of the states before.
+TEST(PursuitSim, FinitelyDivergingVehicleEndsNonFinite) {
+  const PursuitScenario cfg = Short({"duration=1.3", "pursuers.vehicle.motor_time_constant=0.000715"});
+  const PursuitResult r = RunPursuit(cfg);
+  EXPECT_EQ(r.status.code, RunStatus::Code::kNonFinite) << r.status.message;
+  EXPECT_EQ(r.status.message, kVehicleStateBoundFailure);
+  EXPECT_LT(r.status.t_reached, 1.3);
+  // Logged rates and thrusts: below the bound (the state that crossed it is not logged) or, at
+  // most, the one control step past it (10 physics steps at the growth above).
+  double worst = 0;
+  for (const char* c : {"vx", "vy", "vz", "wx", "wy", "wz", "thrust"})
+    for (double x : r.pursuers.Column(c)) worst = std::max(worst, std::fabs(x));
+  EXPECT_GT(worst, 1e3) << "the run was meant to diverge";
+  EXPECT_LT(worst, 1e8);
+  // The same scenario with a stable lag (h / tau = 2.67) completes: the bound is not a limit on
+  // what a sound vehicle does.
+  const PursuitResult ok = RunPursuit(Short({"duration=1.3", "pursuers.vehicle.motor_time_constant=0.00075"}));
+  EXPECT_EQ(ok.status.code, RunStatus::Code::kComplete) << ok.status.message;
+}
+
+TEST(QuadState, BoundedChecksRatesAndActuatorsButOnlyTheFinitenessOfThePosition) {
+  QuadState s;
+  s.p = Vec3(3e7, -2e7, 10);  // a scenario placed far from the origin is fine
+  s.v = Vec3(10, 0, 0);
+  s.f = 20;
+  EXPECT_TRUE(s.Bounded());
+  QuadState a = s;
+  a.p.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(a.Bounded());
+  QuadState b = s;
+  b.v.y() = 2e6;
+  EXPECT_FALSE(b.Bounded());
+  QuadState c = s;
+  c.w.z() = -2e6;
+  EXPECT_FALSE(c.Bounded());
+  QuadState d = s;
+  d.f = 2e6;
+  EXPECT_FALSE(d.Bounded());
+  QuadState e = s;
+  e.tau.x() = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(e.Bounded());
+}
 
 TEST(PursuitSim, FailingPluginEndsTheRunWithStatusEstimatorError) {
   const PursuitScenario cfg = Short({"estimation.method=python"});

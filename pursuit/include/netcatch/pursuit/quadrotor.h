@@ -58,7 +58,9 @@ struct QuadState {
   Vec3 tau = Vec3::Zero();                        // N m, actual body moment (after the lag)
 
   Mat3 R() const { return q.toRotationMatrix(); }
-  bool Finite() const;
+  /// p finite; v, q, w, f and tau finite and within kStateBound (core/state_bound.h: a diverged
+  /// vehicle, e.g. an unstable motor lag, fails here long before anything overflows).
+  bool Bounded() const;
   VehicleSnapshot Snapshot() const { return {p, R(), v}; }
 };
 
