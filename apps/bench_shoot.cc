@@ -40,19 +40,6 @@ double ThreadCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-std::vector<double> LoadAverage() {
-  std::ifstream f("/proc/loadavg");
-  double a = 0, b = 0, c = 0;
-  f >> a >> b >> c;
-  return {a, b, c};
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 // A contact variant: the keys that select it.
 struct Variant {
   std::string label;
@@ -110,7 +97,7 @@ int RunBenchShoot(const BenchShootArgs& a) {
                                    {"edge graze", true, {8.0, 0.65, -0.2}, false},
                                    {"centred capture", true, {8.0, 0.02, -0.79}, false},
                                    {"centred capture, stop at verdict", true, {8.0, 0.02, -0.79}, true}};
-  const std::vector<double> load_before = LoadAverage();
+  const std::vector<double> load_before = LoadAverages();
   std::printf("load average before: %.2f %.2f %.2f; %d repetition(s), interleaved\n", load_before[0],
               load_before[1], load_before[2], reps);
   for (const std::string& k : a.overrides) std::printf("every shot: --set %s\n", k.c_str());
@@ -269,7 +256,7 @@ int RunBenchShoot(const BenchShootArgs& a) {
                   {"contacts", contacts}});
   }
   out["query"] = jq;
-  const std::vector<double> load_after = LoadAverage();
+  const std::vector<double> load_after = LoadAverages();
   std::printf("load average after: %.2f %.2f %.2f\n", load_after[0], load_after[1], load_after[2]);
   out["load_average_before"] = load_before;
   out["load_average_after"] = load_after;

@@ -23,15 +23,6 @@ using namespace netcatch::pursuit;
 
 namespace {
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return -1;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const double f = pos - i;
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
-
 double MeanOf(const std::vector<double>& v) {
   double s = 0;
   int n = 0;

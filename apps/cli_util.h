@@ -1,9 +1,11 @@
 // apps/cli_util.h — small pieces every `netcatch` subcommand shares: the "what differs from the
-// defaults" listing, the progress bar on stderr, the --out folder written whole or not at all.
+// defaults" listing, the progress bar on stderr, the --out folder written whole or not at all, and
+// the benchmarks' summary statistics (median, quantile) and machine load.
 #pragma once
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -13,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -23,6 +26,32 @@
 #include "netcatch/net/shot_cost.h"
 
 namespace netcatch::apps {
+
+/// The median of v (the upper one of an even count); 0 for an empty v.
+inline double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+/// The q-quantile of v (0 <= q <= 1), linear between order statistics; NaN for an empty v.
+inline double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(std::floor(pos));
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+/// The machine's 1, 5 and 15 min load averages (/proc/loadavg; zeros where it cannot be read): printed
+/// beside every timing, since these machines are shared.
+inline std::vector<double> LoadAverages() {
+  std::ifstream f("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  f >> a >> b >> c;
+  return {a, b, c};
+}
 
 /// Prints the keys whose values differ from the defaults (or that every key is at its default).
 template <class C>

@@ -21,17 +21,6 @@
 namespace netcatch::apps {
 namespace fs = std::filesystem;
 
-namespace {
-
-// The machine's load for the timing lines (benchmarks report it beside every figure).
-std::string LoadAverage() {
-  std::ifstream f("/proc/loadavg");
-  std::string one;
-  return (f >> one) ? one : std::string("unknown");
-}
-
-}  // namespace
-
 int RunShootCommand(const ShootCommandArgs& a) {
   const std::string path =
       a.config.empty() ? (fs::path(DataDir()) / "scenarios" / "shoot_default.yaml").string() : a.config;
@@ -227,9 +216,9 @@ int RunShootMapCommand(const ShootMapArgs& a) {
     std::printf("  (captured radius: every grid point within it of the aim point is captured; uncaught: the "
                 "nearest point that is not)\n");
     const double one = r.free_flight_cpu_seconds;
-    std::printf("  wall %.2f s with %d jobs (load %s); CPU %.2f s, %.3f s per shot; one free shot %.3f s CPU: the "
+    std::printf("  wall %.2f s with %d jobs (load %.2f); CPU %.2f s, %.3f s per shot; one free shot %.3f s CPU: the "
                 "map cost %.0fx one free shot\n",
-                r.wall_seconds, p.jobs, LoadAverage().c_str(), r.cpu_seconds,
+                r.wall_seconds, p.jobs, LoadAverages()[0], r.cpu_seconds,
                 r.shots > 0 ? r.cpu_seconds / r.shots : 0.0, one, one > 0 ? r.cpu_seconds / one : 0.0);
     std::printf("  outputs: %s/{config.resolved.yaml, map.csv, ranges.csv, map.json, timing.json%s}\n", out.c_str(),
                 plotted ? ", map_<range>m.png" : "");

@@ -64,15 +64,6 @@ bool Matches(const PixelBox& d, const PixelBox& truth, double iou) {
   return IoU(d, truth) >= iou || (d.cx() >= truth.x0 && d.cx() <= truth.x1 && d.cy() >= truth.y0 && d.cy() <= truth.y1);
 }
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(std::floor(pos));
-  const double f = pos - i;
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
-
 nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 struct Tally {
