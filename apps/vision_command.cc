@@ -64,7 +64,6 @@ bool Matches(const PixelBox& d, const PixelBox& truth, double iou) {
   return IoU(d, truth) >= iou || (d.cx() >= truth.x0 && d.cx() <= truth.x1 && d.cy() >= truth.y0 && d.cy() <= truth.y1);
 }
 
-nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 struct Tally {
   long visible = 0, tp = 0, fn = 0, fp = 0, candidate_hit = 0;
@@ -72,11 +71,11 @@ struct Tally {
   nlohmann::json ToJson() const {
     return {{"frames_target_visible", visible}, {"true_positives", tp}, {"false_negatives", fn},
             {"false_positives", fp},
-            {"recall", Num(visible ? double(tp) / visible : NAN)},
-            {"precision", Num(tp + fp ? double(tp) / (tp + fp) : NAN)},
-            {"detector_recall", Num(visible ? double(candidate_hit) / visible : NAN)},
-            {"bearing_error_median_rad", Num(Quantile(errors, 0.5))},
-            {"bearing_error_p95_rad", Num(Quantile(errors, 0.95))}};
+            {"recall", JsonNumberOrNull(visible ? double(tp) / visible : NAN)},
+            {"precision", JsonNumberOrNull(tp + fp ? double(tp) / (tp + fp) : NAN)},
+            {"detector_recall", JsonNumberOrNull(visible ? double(candidate_hit) / visible : NAN)},
+            {"bearing_error_median_rad", JsonNumberOrNull(Quantile(errors, 0.5))},
+            {"bearing_error_p95_rad", JsonNumberOrNull(Quantile(errors, 0.95))}};
   }
 };
 

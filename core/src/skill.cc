@@ -8,6 +8,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "netcatch/core/output.h"
 #include "netcatch/core/rng.h"
 
 namespace netcatch {
@@ -18,8 +19,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double Ratio(double a, double b) { return b > 0 ? a / b : kNaN; }
 
-nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-nlohmann::json Ci(const Interval& i) { return nlohmann::json::array({Num(i.lo), Num(i.hi)}); }
+nlohmann::json Ci(const Interval& i) { return nlohmann::json::array({JsonNumberOrNull(i.lo), JsonNumberOrNull(i.hi)}); }
 
 // Percentile interval of the finite values (NaN replicates — e.g. a resample without positives
 // for balanced accuracy — are left out; none left: NaN).
@@ -129,23 +129,23 @@ BinarySkill ScoreSkill(const std::vector<bool>& truth, const std::vector<bool>& 
 nlohmann::json BinarySkill::ToJson() const {
   return {{"n", n()},
           {"confusion", {{"fire_captured", tp}, {"fire_not_captured", fp}, {"hold_captured", fn}, {"hold_not_captured", tn}}},
-          {"accuracy", Num(accuracy)},
+          {"accuracy", JsonNumberOrNull(accuracy)},
           {"accuracy_ci", Ci(accuracy_ci)},
-          {"precision", Num(precision)},
+          {"precision", JsonNumberOrNull(precision)},
           {"precision_ci", Ci(precision_ci)},
-          {"recall", Num(recall)},
+          {"recall", JsonNumberOrNull(recall)},
           {"recall_ci", Ci(recall_ci)},
-          {"specificity", Num(specificity)},
+          {"specificity", JsonNumberOrNull(specificity)},
           {"specificity_ci", Ci(specificity_ci)},
-          {"f1", Num(f1)},
+          {"f1", JsonNumberOrNull(f1)},
           {"f1_ci", Ci(f1_ci)},
-          {"mcc", Num(mcc)},
+          {"mcc", JsonNumberOrNull(mcc)},
           {"mcc_ci", Ci(mcc_ci)},
-          {"balanced_accuracy", Num(balanced_accuracy)},
+          {"balanced_accuracy", JsonNumberOrNull(balanced_accuracy)},
           {"balanced_accuracy_ci", Ci(balanced_accuracy_ci)},
-          {"base_rate", Num(base_rate)},
+          {"base_rate", JsonNumberOrNull(base_rate)},
           {"base_rate_ci", Ci(base_rate_ci)},
-          {"fire_rate", Num(fire_rate)},
+          {"fire_rate", JsonNumberOrNull(fire_rate)},
           {"fire_rate_ci", Ci(fire_rate_ci)}};
 }
 

@@ -17,7 +17,6 @@ namespace netcatch::pursuit {
 namespace fs = std::filesystem;
 
 namespace {
-nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 void WriteTable(const std::string& path, const Table& t) {
   CsvWriter w(path, t.columns);
@@ -45,8 +44,8 @@ nlohmann::json SummaryJson(const PursuitResult& r) {
                                ? "verdicts from the full net + contact shot on the true target state at fire time "
                                  "(target on a constant-acceleration path over the shot)"
                                : "verdicts from the " + r.scorer + " scorer";
-  j["t_capture"] = NumberOrNull(r.t_capture >= 0 ? r.t_capture : NAN);
-  j["t_first_fire"] = NumberOrNull(r.t_first_fire >= 0 ? r.t_first_fire : NAN);
+  j["t_capture"] = JsonNumberOrNull(r.t_capture >= 0 ? r.t_capture : NAN);
+  j["t_first_fire"] = JsonNumberOrNull(r.t_first_fire >= 0 ? r.t_first_fire : NAN);
   j["shots_fired"] = r.shots;
   nlohmann::json shots = nlohmann::json::array();
   for (const auto& s : r.shot_list)
@@ -54,19 +53,19 @@ nlohmann::json SummaryJson(const PursuitResult& r) {
                      {"t_fire", s.t_fire},
                      {"t_verdict", s.t_verdict},
                      {"verdict", ShotVerdict::Name(s.verdict.kind)},
-                     {"t_contact", NumberOrNull(s.verdict.t_contact >= 0 ? s.verdict.t_contact : NAN)},
+                     {"t_contact", JsonNumberOrNull(s.verdict.t_contact >= 0 ? s.verdict.t_contact : NAN)},
                      {"scorer", s.verdict.scorer},
                      {"detail", s.verdict.detail},
                      {"shot_status", ToJson(s.verdict.status)},
-                     {"max_penetration", NumberOrNull(s.verdict.max_penetration)},
+                     {"max_penetration", JsonNumberOrNull(s.verdict.max_penetration)},
                      {"pierced_queries", s.verdict.pierced_queries >= 0 ? nlohmann::json(s.verdict.pierced_queries)
                                                                         : nlohmann::json(nullptr)},
                      {"estimate_in_shooter_frame", {s.p_S_estimate.x(), s.p_S_estimate.y(), s.p_S_estimate.z()}},
                      {"truth_in_shooter_frame", {s.p_S_true.x(), s.p_S_true.y(), s.p_S_true.z()}}});
   j["shots"] = shots;
-  j["min_separation"] = NumberOrNull(r.min_separation);
+  j["min_separation"] = JsonNumberOrNull(r.min_separation);
   nlohmann::json err = nlohmann::json::array();
-  for (double e : r.mean_position_error) err.push_back(NumberOrNull(e));
+  for (double e : r.mean_position_error) err.push_back(JsonNumberOrNull(e));
   j["mean_position_error"] = err;
   j["capturable_fraction"] = r.capturable_fraction;
   j["estimators"] = r.estimator_names;
@@ -283,7 +282,7 @@ nlohmann::json BatchJson(const BatchResult& b) {
                 "share of the completed trials with its 95 % Wilson score interval";
     j["outcomes"] = o;
   }
-  j["mean_time_to_capture"] = NumberOrNull(b.mean_time_to_capture >= 0 ? b.mean_time_to_capture : NAN);
+  j["mean_time_to_capture"] = JsonNumberOrNull(b.mean_time_to_capture >= 0 ? b.mean_time_to_capture : NAN);
   j["mean_shots_fired"] = b.mean_shots;
   {
     const Interval ci = WilsonScore(b.shots_captured, b.shots_scored);
@@ -302,11 +301,11 @@ nlohmann::json BatchJson(const BatchResult& b) {
                     {"status", r.status},
                     {"message", r.message},
                     {"verdict", r.verdict},
-                    {"t_capture", NumberOrNull(r.t_capture >= 0 ? r.t_capture : NAN)},
-                    {"t_first_fire", NumberOrNull(r.t_first_fire >= 0 ? r.t_first_fire : NAN)},
+                    {"t_capture", JsonNumberOrNull(r.t_capture >= 0 ? r.t_capture : NAN)},
+                    {"t_first_fire", JsonNumberOrNull(r.t_first_fire >= 0 ? r.t_first_fire : NAN)},
                     {"shots_fired", r.shots},
-                    {"min_separation", NumberOrNull(r.min_separation)},
-                    {"mean_position_error", NumberOrNull(r.mean_position_error)}});
+                    {"min_separation", JsonNumberOrNull(r.min_separation)},
+                    {"mean_position_error", JsonNumberOrNull(r.mean_position_error)}});
   j["per_trial"] = rows;
   return j;
 }

@@ -2,6 +2,7 @@
 // NPZ (numpy's zip of .npy arrays, stored uncompressed) for large arrays such as node trajectories.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <string>
@@ -40,6 +41,10 @@ struct NpyArray {
 
 /// Writes arrays as an uncompressed .npz archive readable by numpy.load.
 void WriteNpz(const std::string& path, const std::vector<NpyArray>& arrays);
+
+/// x as a JSON number, or null when it is not finite (JSON has no NaN or infinity; nlohmann would
+/// write null anyway, this makes it explicit where a figure can be undefined).
+inline nlohmann::json JsonNumberOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 /// Writes JSON with 2-space indentation.
 void WriteJson(const std::string& path, const nlohmann::json& j);
