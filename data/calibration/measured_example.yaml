@@ -6,7 +6,9 @@
 # Every time is from the launch (t = 0: the net leaves the muzzle), every distance along the gun
 # axis from the muzzle, every area projected on the plane normal to the net's flight. Each figure
 # needs its 1-sigma error in `sigma`. All keys are required except the corner-separation pair
-# (give both or neither) and fit.max_shots.
+# (give both or neither), the optional netting-centre pair (measured.centre_distance_times and
+# measured.centre_distance, m along the axis, with sigma.centre_distance: the middle knot's
+# distance; it pins the knot speed, README) and fit.max_shots.
 #
 # These figures are a synthetic film: a netcatch shot of the drag-free default net (issue 9,
 # December 2026: data/scenarios/net_default.yaml) with spread_angle_deg 28, corner_speed 23.3 m/s

@@ -98,6 +98,18 @@ double Quadratic(double xm, double x0, double xp, double delta) {
   return x0 + 0.5 * delta * (xp - xm) + 0.5 * delta * delta * (xp - 2 * x0 + xm);
 }
 
+// x(t) linearly between the two samples of the increasing times ts around t (held at the ends):
+// fixed weights, so the figure is smooth in the parameters.
+template <class F>
+double InterpolateAt(const std::vector<double>& ts, const F& x, double t) {
+  const auto it = std::upper_bound(ts.begin(), ts.end(), t);
+  if (it == ts.begin()) return x(0);
+  if (it == ts.end()) return x(ts.size() - 1);
+  const std::size_t b = static_cast<std::size_t>(it - ts.begin());
+  const double w = (t - ts[b - 1]) / (ts[b] - ts[b - 1]);
+  return (1 - w) * x(b - 1) + w * x(b);
+}
+
 double Interpolate(const std::vector<OpeningSample>& h, double t) {
   auto it = std::upper_bound(h.begin(), h.end(), t, [](double x, const OpeningSample& s) { return x < s.t; });
   if (it == h.begin()) return h.front().corner_diagonal;
@@ -143,6 +155,10 @@ class Problem {
       y_.push_back(s);
       sig_meas_.push_back(m.sigma.corner_separation);
     }
+    for (double d : ms.centre_distance) {
+      y_.push_back(d);
+      sig_meas_.push_back(m.sigma.centre_distance);
+    }
     jitter_.assign(y_.size(), 0.0);
     sig_ = sig_meas_;
     for (const auto& key : m.fit.free) {
@@ -172,7 +188,7 @@ class Problem {
     for (const auto& [zc, o] : cache_)
       if (zc == z) return o;
     const auto t0 = std::chrono::steady_clock::now();
-    ShotObservables o = ObserveShot(ConfigAt(z), m_.measured.corner_separation_times);
+    ShotObservables o = ObserveShot(ConfigAt(z), m_.measured.corner_separation_times, m_.measured.centre_distance_times);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++shots_;
     cache_.emplace_back(z, std::move(o));
@@ -215,7 +231,9 @@ class Problem {
     x[0] = o.time_to_max_opening;
     x[1] = o.distance_to_max_opening;
     x[2] = o.max_mouth_area;
-    for (std::size_t j = 0; j < o.corner_separation.size(); ++j) x[3 + j] = o.corner_separation[j];
+    const std::size_t nc = o.corner_separation.size();
+    for (std::size_t j = 0; j < nc; ++j) x[3 + j] = o.corner_separation[j];
+    for (std::size_t j = 0; j < o.centre_distance.size(); ++j) x[3 + nc + j] = o.centre_distance[j];
     return x;
   }
   /// (model - measured) / sigma, sigma = sqrt(stated^2 + jitter^2 (1 + 1/kEnsemble)): the
@@ -307,6 +325,17 @@ void MeasuredShot::Validate() const {
   if (!ms.corner_separation.empty() && !(sigma.corner_separation > 0))
     throw ConfigError("sigma.corner_separation", sigma.corner_separation == 0 ? "(missing)" : FormatValue(sigma.corner_separation),
                       "is required with corner readings: the 1-sigma error of each reading, m, > 0");
+  if (ms.centre_distance.size() != ms.centre_distance_times.size())
+    throw ConfigError("measured.centre_distance", FormatValue(ms.centre_distance),
+                      "has " + std::to_string(ms.centre_distance.size()) + " readings but measured.centre_distance_times has " +
+                          std::to_string(ms.centre_distance_times.size()) + " times: give one distance (m) per time (s)");
+  for (std::size_t i = 1; i < ms.centre_distance_times.size(); ++i)
+    if (!(ms.centre_distance_times[i] > ms.centre_distance_times[i - 1]))
+      throw ConfigError("measured.centre_distance_times", FormatValue(ms.centre_distance_times),
+                        "must increase strictly (s from the launch)");
+  if (!ms.centre_distance.empty() && !(sigma.centre_distance > 0))
+    throw ConfigError("sigma.centre_distance", sigma.centre_distance == 0 ? "(missing)" : FormatValue(sigma.centre_distance),
+                      "is required with centre readings: the 1-sigma error of each reading, m, > 0");
   std::string choices;
   for (const auto& k : CalibrationParameterKeys()) choices += (choices.empty() ? "" : ", ") + k;
   if (fit.free.empty())
@@ -318,7 +347,7 @@ void MeasuredShot::Validate() const {
     throw ConfigError("fit.free", FormatValue(fit.free),
                       "has " + std::to_string(fit.free.size()) + " free parameters but the measurement gives only " +
                           std::to_string(num_values()) +
-                          " figures: free at most that many, or add corner_separation readings");
+                          " figures: free at most that many, or add corner_separation or centre_distance readings");
 }
 
 void CheckMeasurementAgainstNet(const MeasuredShot& m, const NetShotConfig& cfg) {
@@ -353,21 +382,28 @@ void CheckMeasurementAgainstNet(const MeasuredShot& m, const NetShotConfig& cfg)
   }
 }
 
-double MouthDistance(const std::vector<int>& edge, const double* r, const LaunchParams& launch) {
+double MouthDistance(const std::vector<int>& knots, const double* r, const LaunchParams& launch) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (int i : edge) c += Eigen::Vector3d(r[3 * i], r[3 * i + 1], r[3 * i + 2]);
-  c /= static_cast<double>(edge.size());
+  for (int i : knots) c += Eigen::Vector3d(r[3 * i], r[3 * i + 1], r[3 * i + 2]);
+  c /= static_cast<double>(knots.size());
   const Eigen::Vector3d axis = Eigen::Vector3d(launch.direction[0], launch.direction[1], launch.direction[2]).normalized();
   return (c - Eigen::Vector3d(launch.muzzle_position[0], launch.muzzle_position[1], launch.muzzle_position[2])).dot(axis);
 }
 
+std::vector<int> CentreKnots(const NetModel& m) {
+  const int h = m.ns / 2;
+  if (m.ns % 2) return {m.knot(h, h)};
+  return {m.knot(h - 1, h - 1), m.knot(h - 1, h), m.knot(h, h - 1), m.knot(h, h)};
+}
+
 double CalibrationDuration(const MeasuredShot& m) {
   const auto& t = m.measured.corner_separation_times;
-  return std::max(2 * m.measured.time_to_max_opening, t.empty() ? 0.0 : t.back()) + 0.05;
+  const auto& tc = m.measured.centre_distance_times;
+  return std::max({2 * m.measured.time_to_max_opening, t.empty() ? 0.0 : t.back(), tc.empty() ? 0.0 : tc.back()}) + 0.05;
 }
 
 ShotObservables ObserveTrajectory(const NetModel& model, const NetTrajectory& traj, const LaunchParams& launch,
-                                  const std::vector<double>& separation_times) {
+                                  const std::vector<double>& separation_times, const std::vector<double>& centre_times) {
   ShotObservables o;
   o.ok = true;
   o.status = "complete";
@@ -381,17 +417,21 @@ ShotObservables ObserveTrajectory(const NetModel& model, const NetTrajectory& tr
   o.max_mouth_area = p.area;
   o.peak_inside = p.inside;
   for (double t : separation_times) o.corner_separation.push_back(Interpolate(h, t));
+  const std::vector<int> centre = CentreKnots(model);
+  const auto centre_at = [&](std::size_t k) { return MouthDistance(centre, traj.at(k), launch); };
+  for (double t : centre_times) o.centre_distance.push_back(InterpolateAt(traj.t, centre_at, t));
   return o;
 }
 
-ShotObservables ObserveShot(const NetShotConfig& cfg, const std::vector<double>& separation_times) {
+ShotObservables ObserveShot(const NetShotConfig& cfg, const std::vector<double>& separation_times,
+                            const std::vector<double>& centre_times) {
   const NetShotResult r = SimulateNet(cfg);
   if (!r.status.ok()) {
     ShotObservables o;
     o.status = r.status.name();
     return o;
   }
-  return ObserveTrajectory(r.model, r.trajectory, cfg.launch, separation_times);
+  return ObserveTrajectory(r.model, r.trajectory, cfg.launch, separation_times, centre_times);
 }
 
 CalibrationResult CalibrateLaunch(const NetShotConfig& start, const MeasuredShot& m,
@@ -479,6 +519,11 @@ CalibrationResult CalibrateLaunch(const NetShotConfig& start, const MeasuredShot
     for (double t : m.measured.corner_separation_times) {
       char name[64];
       std::snprintf(name, sizeof name, "corner_separation@%gs", t);
+      v.push_back(name);
+    }
+    for (double t : m.measured.centre_distance_times) {
+      char name[64];
+      std::snprintf(name, sizeof name, "centre_distance@%gs", t);
       v.push_back(name);
     }
     return v;

@@ -69,6 +69,10 @@ BAD = [
     ("unknown_free", put("fit", "free", ["launch.fold_scale"]), "fit.free[0]", []),
     ("unused_drag", put("fit", "free", ["net.drag_coefficient"]), "fit.free", ["--set", "net.drag_model=none"]),
     ("unknown_key", put("measured", "mouth_width", 2.0), "measured.mouth_width", []),
+    ("centre_lengths", lambda d: d["measured"].update(centre_distance_times=[0.02, 0.04], centre_distance=[0.4]),
+     "measured.centre_distance", []),
+    ("centre_without_sigma", lambda d: d["measured"].update(centre_distance_times=[0.02], centre_distance=[0.4]),
+     "sigma.centre_distance", []),
 ]
 
 

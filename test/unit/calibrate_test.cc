@@ -97,6 +97,32 @@ TEST(MeasuredShot, NonPhysicalValuesNameTheirKey) {
             "");
 }
 
+// The netting centre's readings (optional): one distance per time, times increasing, a sigma with
+// them; they count as figures (so they can make a fourth free parameter identifiable).
+TEST(MeasuredShot, CentreDistanceReadings) {
+  const std::vector<std::string> centre{"measured.centre_distance_times=[0.05, 0.10]",
+                                        "measured.centre_distance=[0.95, 1.9]", "sigma.centre_distance=0.01"};
+  EXPECT_EQ(RefusedKey(centre), "");
+  EXPECT_EQ(Read(kGood, centre).num_values(), 8);
+  EXPECT_EQ(Read(kGood).num_values(), 6);
+  auto with = [&](const std::string& extra) {
+    std::vector<std::string> o = centre;
+    o.push_back(extra);
+    return RefusedKey(o);
+  };
+  EXPECT_EQ(with("measured.centre_distance=[0.95]"), "measured.centre_distance");
+  EXPECT_EQ(with("measured.centre_distance_times=[0.10, 0.05]"), "measured.centre_distance_times");
+  EXPECT_EQ(with("measured.centre_distance=[0.95, -1.9]"), "measured.centre_distance[1]");
+  EXPECT_EQ(with("sigma.centre_distance=0"), "sigma.centre_distance");
+  EXPECT_EQ(with("sigma.centre_distance=-0.01"), "sigma.centre_distance");
+  // Without corners, three figures cannot fit four parameters; two centre readings make it five.
+  const std::vector<std::string> no_corners{"measured.corner_separation_times=[]", "measured.corner_separation=[]"};
+  EXPECT_EQ(RefusedKey(no_corners), "fit.free");
+  std::vector<std::string> o = no_corners;
+  o.insert(o.end(), centre.begin(), centre.end());
+  EXPECT_EQ(RefusedKey(o), "");
+}
+
 TEST(MeasuredShot, MissingValuesNameTheirKey) {
   for (const char* key : {"time_to_max_opening", "distance_to_max_opening", "max_mouth_area", "corner_separation"}) {
     // The measured value (its first line; readings without times disagree in length) ...
@@ -173,6 +199,28 @@ TEST(ObserveShot, RefinedPeakAgreesWithTheSameShotSampledTenTimesFiner) {
     // Linear interpolation over 1 ms of a diagonal opening at ~10 m/s, curving with the tension.
     EXPECT_NEAR(o.corner_separation[j], h[k].corner_diagonal, 2e-3) << times[j];
   }
+  // The netting centre: the middle knot of the odd default grid, interpolated from the 1 ms
+  // samples against the 10 kHz sample at the same time; early on it flies at the launch speed
+  // along the axis (the folded launch gives every knot the axis speed; gravity's pull along the
+  // axis over 10 ms is below 0.5 mm), an independent check of the axis and the muzzle origin.
+  const std::vector<int> centre = CentreKnots(r.model);
+  ASSERT_EQ(centre.size(), 1u);
+  EXPECT_EQ(centre[0], r.model.knot(r.model.ns / 2, r.model.ns / 2));
+  const ShotObservables oc = ObserveTrajectory(r.model, coarse, fine.launch, {}, times);
+  ASSERT_EQ(oc.centre_distance.size(), times.size());
+  EXPECT_TRUE(oc.corner_separation.empty());
+  for (std::size_t j = 0; j < times.size(); ++j) {
+    const auto k = static_cast<std::size_t>(std::lround(times[j] * 10000));
+    EXPECT_NEAR(oc.centre_distance[j], MouthDistance(centre, r.trajectory.at(k), fine.launch), 2e-3) << times[j];
+  }
+  const ShotObservables early = ObserveTrajectory(r.model, r.trajectory, fine.launch, {}, {0.01});
+  EXPECT_NEAR(early.centre_distance[0], fine.launch.speed * 0.01, 5e-4);
+  // An even grid: the four middle knots.
+  NetShotConfig even = DefaultShot();
+  even.net.nodes_per_side = 8;
+  const NetModel m8 = BuildNetModel(even.net, even.gravity);
+  const std::vector<int> c8 = CentreKnots(m8);
+  EXPECT_EQ(c8, (std::vector<int>{m8.knot(3, 3), m8.knot(3, 4), m8.knot(4, 3), m8.knot(4, 4)}));
 }
 
 TEST(CalibratedConfig, FileReadsBackToTheFittedConfigWithEveryKey) {

@@ -1,5 +1,6 @@
 // `netcatch net calibrate` recovers known launch parameters (issue 9 D5; label validation, run on
-// the Release tree: each fit is 30-80 full net shots).
+// the Release tree: each fit is 30-80 full net shots). The knot speed reaches the goal only with
+// the netting centre's readings (RecoversTheWholeLaunchToTheGoalWithTheNettingCentre).
 //
 // The synthetic measurement is made with netcatch itself, independently of the fit's own figures:
 // the true shot is run at 10 kHz output and read through the opening summary of `netcatch net`
@@ -28,8 +29,9 @@ namespace {
 NetShotConfig DefaultShot() { return LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_default.yaml", {}); }
 
 // The synthetic measurement of `truth`: its opening read like a film at 10 kHz, corner
-// separations every 20 ms up to about the widest mouth.
-MeasuredShot Measure(const NetShotConfig& truth, const std::vector<std::string>& free) {
+// separations (and, with `centre`, the netting centre's distance) every 20 ms up to about the
+// widest mouth.
+MeasuredShot Measure(const NetShotConfig& truth, const std::vector<std::string>& free, bool centre = false) {
   NetShotConfig fine = truth;
   fine.duration = 0.6;
   fine.output.rate_hz = 10000;
@@ -45,11 +47,16 @@ MeasuredShot Measure(const NetShotConfig& truth, const std::vector<std::string>&
   for (int k = 200; k <= std::lround(s.t_at_max * 10000); k += 200) {
     m.measured.corner_separation_times.push_back(h[k].t);
     m.measured.corner_separation.push_back(h[k].corner_diagonal);
+    if (centre) {
+      m.measured.centre_distance_times.push_back(h[k].t);
+      m.measured.centre_distance.push_back(MouthDistance(CentreKnots(r.model), r.trajectory.at(k), fine.launch));
+    }
   }
   m.sigma.time_to_max_opening = 1e-3;
   m.sigma.distance_to_max_opening = 0.02;
   m.sigma.max_mouth_area = 0.02;
   m.sigma.corner_separation = 0.01;
+  if (centre) m.sigma.centre_distance = 0.01;
   m.fit.free = free;
   m.Validate();
   return m;
@@ -115,6 +122,16 @@ TEST(Calibrate, RecoversTheWholeLaunchWithinItsUncertainty) {
   const CalibrationResult r =
       CalibrateLaunch(start, Measure(truth, {"launch.spread_angle_deg", "launch.corner_speed", "launch.speed"}));
   ExpectRecovered(r, truth, {"launch.spread_angle_deg", "launch.corner_speed"});
+}
+
+TEST(Calibrate, RecoversTheWholeLaunchToTheGoalWithTheNettingCentre) {
+  // The same truth with the netting centre's distance read at the corner times (1 cm, as the
+  // corners): the knot speed moves that figure ~t metres per m/s, so it is held to the goal too.
+  const NetShotConfig start = DefaultShot();
+  const NetShotConfig truth = Moved(start);
+  const std::vector<std::string> free{"launch.spread_angle_deg", "launch.corner_speed", "launch.speed"};
+  const CalibrationResult r = CalibrateLaunch(start, Measure(truth, free, /*centre=*/true));
+  ExpectRecovered(r, truth, free);
 }
 
 TEST(Calibrate, RecoversTheDragCoefficientWithTheLaunch) {

@@ -17,6 +17,13 @@
 //   corner_separation        m    optional, at the times corner_separation_times (s): the mean of
 //                                 the two diagonals between opposite corner masses (opening.h
 //                                 corner_diagonal), as a film of the corner weights shows it
+//   centre_distance          m    optional, at the times centre_distance_times (s): how far the
+//                                 netting's centre (its middle knot, a marker a film can follow;
+//                                 the mean of the four middle knots of an even grid, CentreKnots)
+//                                 is from the muzzle along the gun axis. The knot speed is what
+//                                 moves it: ~t metres per m/s at time t (0.1-0.2 m per m/s while
+//                                 the net opens), against 0.06 m per m/s for the mouth's distance
+//                                 at the widest mouth, the only other figure that sees it well
 // each with the 1-sigma error the user states (sigma section). The MEASURED.yaml format is the
 // MeasuredShot schema below (README "Calibrating the launch to a measured shot").
 //
@@ -28,8 +35,9 @@
 // mouth's distance (MouthDistance) by the quadratic through the same three samples at delta.
 // Without this the time and distance would be steps of dt (1 ms, 2 cm at 20 m/s) in the
 // parameters and a difference Jacobian would be zero or huge. The corner separation at a measured time is interpolated
-// linearly between the two output samples around it (fixed weights: smooth in the parameters).
-// The shot runs max(2 time_to_max_opening, last corner time) + 0.05 s (the widest mouth must be
+// linearly between the two output samples around it (fixed weights: smooth in the parameters),
+// and so is the centre's distance.
+// The shot runs max(2 time_to_max_opening, last corner or centre time) + 0.05 s (the widest mouth must be
 // inside it; the shot's own `duration` is kept for the calibrated file).
 //
 // The model's jitter. The net's flight is sensitive to its launch: threads snapping taut amplify
@@ -72,7 +80,8 @@
 // within its sigmas ("inconsistent": another net, a parameter held fixed that is not). Measured (README): with the figures of a film (time 1 ms,
 // distance 2 cm, area 0.02 m^2, 8 corner readings 1 cm) the spread is determined to ~0.3 deg and
 // the corner speed to ~1 %, but the knot speed only to ~2-3 % when all three are free (the
-// figures see it mainly through the mouth's distance).
+// figures see it mainly through the mouth's distance); with the netting centre's distance read at
+// the same 8 times (1 cm) the knot speed is determined to a fraction of a percent too.
 #pragma once
 
 #include <cmath>
@@ -98,7 +107,7 @@ inline const std::vector<std::string>& CalibrationParameterKeys() {
 }
 
 /// MEASURED.yaml (README "Calibrating the launch to a measured shot"). Every key is required
-/// except the corner separation pair and fit.max_shots; a missing one is a ConfigError naming it.
+/// except the corner separation and centre distance pairs and fit.max_shots; a missing one is a ConfigError naming it.
 struct MeasuredShot {
   static constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
   struct Measured {
@@ -107,6 +116,8 @@ struct MeasuredShot {
     double max_mouth_area = kMissing;           // m^2
     std::vector<double> corner_separation_times;  // s, increasing
     std::vector<double> corner_separation;        // m, one per time
+    std::vector<double> centre_distance_times;    // s, increasing
+    std::vector<double> centre_distance;          // m, one per time
     template <class V>
     void Visit(V& v) {
       v("time_to_max_opening", time_to_max_opening, Field{"s", "time from the launch to the widest mouth"}.Positive());
@@ -118,6 +129,11 @@ struct MeasuredShot {
         Field{"s", "times of the corner-separation readings (optional)"}.Positive());
       v("corner_separation", corner_separation,
         Field{"m", "mean distance between opposite corner masses at those times (optional)"}.Positive());
+      v("centre_distance_times", centre_distance_times,
+        Field{"s", "times of the netting-centre readings (optional)"}.Positive());
+      v("centre_distance", centre_distance,
+        Field{"m", "distance of the netting's middle knot from the muzzle along the gun axis at those times (optional)"}
+            .Positive());
     }
   };
   struct Sigma {
@@ -125,6 +141,7 @@ struct MeasuredShot {
     double distance_to_max_opening = kMissing;  // m
     double max_mouth_area = kMissing;           // m^2
     double corner_separation = 0;               // m, each reading (required, > 0, with readings; 0 = not given)
+    double centre_distance = 0;                 // m, each reading (required, > 0, with readings; 0 = not given)
     template <class V>
     void Visit(V& v) {
       v("time_to_max_opening", time_to_max_opening, Field{"s", "1-sigma error of the time"}.Positive());
@@ -132,6 +149,8 @@ struct MeasuredShot {
       v("max_mouth_area", max_mouth_area, Field{"m^2", "1-sigma error of the area"}.Positive());
       v("corner_separation", corner_separation,
         Field{"m", "1-sigma error of each corner-separation reading (> 0 with readings)"}.NonNegative());
+      v("centre_distance", centre_distance,
+        Field{"m", "1-sigma error of each netting-centre reading (> 0 with readings)"}.NonNegative());
     }
   };
   struct Fit {
@@ -155,8 +174,10 @@ struct MeasuredShot {
   }
   /// Missing keys, list lengths and order, free-parameter list; throws ConfigError naming the key.
   void Validate() const;
-  /// Number of measured figures (3 + corner readings).
-  int num_values() const { return 3 + static_cast<int>(measured.corner_separation.size()); }
+  /// Number of measured figures (3 + corner readings + centre readings).
+  int num_values() const {
+    return 3 + static_cast<int>(measured.corner_separation.size() + measured.centre_distance.size());
+  }
 };
 
 /// Checks the measurement against the net it is to calibrate (a mouth wider than the net, corners
@@ -170,21 +191,28 @@ struct ShotObservables {
   double distance_to_max_opening = 0;  // m
   double max_mouth_area = 0;           // m^2
   std::vector<double> corner_separation;  // m, at the requested times
+  std::vector<double> centre_distance;    // m, at the requested times
   bool peak_inside = false;  // the widest sample was neither the first nor the last
   bool ok = false;           // the shot completed (RunStatus ok)
   std::string status;        // RunStatus name
 };
 
-/// The figures of a recorded shot (uniform output times; separation_times within them).
+/// The figures of a recorded shot (uniform output times; separation_times and centre_times within them).
 ShotObservables ObserveTrajectory(const NetModel& model, const NetTrajectory& traj, const LaunchParams& launch,
-                                  const std::vector<double>& separation_times);
+                                  const std::vector<double>& separation_times,
+                                  const std::vector<double>& centre_times = {});
 
-/// Runs the shot `cfg` (its duration as given) and measures it; separation_times in [0, duration].
-ShotObservables ObserveShot(const NetShotConfig& cfg, const std::vector<double>& separation_times);
+/// Runs the shot `cfg` (its duration as given) and measures it; the times in [0, duration].
+ShotObservables ObserveShot(const NetShotConfig& cfg, const std::vector<double>& separation_times,
+                            const std::vector<double>& centre_times = {});
 
-/// The mouth's distance from the muzzle along the gun axis (m): the centroid of the edge knots
-/// `edge` (opening.h EdgeLoop) in positions r, projected on launch.direction from muzzle_position.
-double MouthDistance(const std::vector<int>& edge, const double* r, const LaunchParams& launch);
+/// The distance from the muzzle along the gun axis (m) of the centroid of the knots `knots` in
+/// positions r, projected on launch.direction from muzzle_position: the mouth's distance with the
+/// edge knots (opening.h EdgeLoop), the netting centre's with CentreKnots.
+double MouthDistance(const std::vector<int>& knots, const double* r, const LaunchParams& launch);
+
+/// The netting's middle knot (odd grids), or the four middle knots (even grids; their centroid).
+std::vector<int> CentreKnots(const NetModel& m);
 
 /// The shot length the fit uses for a measurement (header comment).
 double CalibrationDuration(const MeasuredShot& m);
