@@ -69,9 +69,6 @@ nlohmann::json TruthFloor::ToJson() const {
 }
 
 namespace {
-// A figure for summary.json: null where undefined (precision without a fire), as the file writes
-// it, so that the summary dict returned to Python equals the file's.
-nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 // The goal for a figure of the envelope given the truth's own figure (twin as predictor):
 // min(goal, 1 - factor (1 - own)); without a floor (own undefined) the goal itself.
 double FloorGoal(double goal, double own, double factor) {
@@ -166,8 +163,10 @@ nlohmann::json ValidationResult::Summary() const {
         (f ? (t ? tp : fp) : (t ? fn : tn))++;
       }
       const BinarySkill s = ScoreSkill(tp, fp, fn, tn);
-      rs.push_back({{"rim_margin", rim_margins[k]}, {"precision", Num(s.precision)}, {"recall", Num(s.recall)},
-                    {"mcc", Num(s.mcc)}});
+      rs.push_back({{"rim_margin", rim_margins[k]},
+                    {"precision", JsonNumberOrNull(s.precision)},
+                    {"recall", JsonNumberOrNull(s.recall)},
+                    {"mcc", JsonNumberOrNull(s.mcc)}});
     }
     j["rim_margin_scan"] = rs;
   }
@@ -180,8 +179,10 @@ nlohmann::json ValidationResult::Summary() const {
         (f ? (t ? tp : fp) : (t ? fn : tn))++;
       }
       const BinarySkill s = ScoreSkill(tp, fp, fn, tn);
-      rs.push_back({{"sheet_margin", rim_margins[k]}, {"precision", Num(s.precision)}, {"recall", Num(s.recall)},
-                    {"mcc", Num(s.mcc)}});
+      rs.push_back({{"sheet_margin", rim_margins[k]},
+                    {"precision", JsonNumberOrNull(s.precision)},
+                    {"recall", JsonNumberOrNull(s.recall)},
+                    {"mcc", JsonNumberOrNull(s.mcc)}});
     }
     j["sheet_margin_scan"] = rs;
   }
