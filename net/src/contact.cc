@@ -36,6 +36,11 @@ constexpr int kMaxTrianglesPerPrimitive = 256;
 constexpr double kUntouchedTrust = 1e-4;
 // Samples along a thread for the centroid of its penetration profile (see contact.h).
 constexpr int kThreadSamples = 17;
+// The sdf probe's branch and bound (ProbeSegment), in grid cells: intervals narrower than
+// kBoundWidth are not split, nor those that cannot hold phi_h below the smallest value found
+// less kBoundTolerance.
+constexpr double kBoundWidth = 2.0;
+constexpr double kBoundTolerance = 1.0;
 // A contact counts as pierced (ContactResult::pierced) when d >= R - this: the exact narrow phase
 // gives phi = 0 (d = R exactly) for a segment cutting a face; 1 nm absorbs round-off.
 constexpr double kPierceTolerance = 1e-9;  // m
@@ -181,8 +186,8 @@ struct NetTargetContact::Impl {
   // clear of R is not (none of its points penetrates, so its unsampled profile samples are zero).
   // slope bounds |d phi_h| per unit of q: kSlope |b - a|_1 / 16 (mesh_sdf.h). No interval left
   // at width 1 reaching R: the thread is clear, with the smallest lower bound giving the
-  // clearance. Otherwise the smallest sample is refined by a golden-section search over its two
-  // neighbouring intervals.
+  // clearance. Otherwise the deepest point is searched by branch and bound in every interval left
+  // reaching R (below), then refined by a golden-section search next to the smallest value found.
   SegmentProbe ProbeSegment(const Vector3d& a_T, const Vector3d& b_T, double R) const {
     constexpr int Q = kThreadSamples - 1;
     const MeshSdf& f = *sdf;
@@ -200,7 +205,8 @@ struct NetTargetContact::Impl {
     };
     const double slope = MeshSdf::kSlope * d.lpNorm<1>() / Q;
     double lower = std::numeric_limits<double>::infinity();
-    bool hot = false;
+    int hot[Q];  // the unit intervals [q, q + 1] whose bound reaches R
+    int num_hot = 0;
     int stack[2 * (Q + 1)];
     int top = 0;
     stack[top++] = 0;
@@ -211,7 +217,7 @@ struct NetTargetContact::Impl {
       if (lb >= R) {
         lower = std::min(lower, lb);
       } else if (q1 - q0 == 1) {
-        hot = true;
+        hot[num_hot++] = q0;
       } else {
         const int m = (q0 + q1) / 2;
         stack[top++] = q0;
@@ -220,7 +226,7 @@ struct NetTargetContact::Impl {
         stack[top++] = q1;
       }
     }
-    if (!hot) {
+    if (num_hot == 0) {
       out.clearance = (lower - R) / MeshSdf::kLipschitz;
       return out;
     }
@@ -229,10 +235,48 @@ struct NetTargetContact::Impl {
       ++out.samples;
       return f.Distance(a_T + t * d);
     };
-    // Golden-section search for the smallest sgn * phi_h over [t_q - 1/16, t_q + 1/16].
-    auto refine = [&](int q, double sgn, double* t_out, double* phi_out) {
+    // The deepest point is searched in every hot interval, not only next to the deepest profile
+    // sample (issue 11: a 0.3 m corner thread resting lightly on the body near one end while a
+    // rotor disc or an arm crossed it between two samples 19 mm apart elsewhere was reported
+    // 0.2 mm deep; the crossing showed only once a sample fell inside, as a jump to d = R in one
+    // step, and the thread had passed through). Branch and bound on phi_h's Lipschitz bound
+    // (Piyavskii's one-dimensional global minimisation, Zh. Vychisl. Mat. 12, 1972): an interval is
+    // bisected while its lower bound lies below the smallest value found less kBoundTolerance
+    // cells and it is wider than kBoundWidth cells, so the reported minimum is within one cell of
+    // phi_h's true minimum over the segment except inside intervals of kBoundWidth cells (a
+    // 4 mm disc crossed by the axis holds a chord of >= 4 mm: at 2 cells of 1 mm a sample lies
+    // inside it).
+    double t_best = 0, phi_best = std::numeric_limits<double>::infinity(), w_best = 1.0 / Q;
+    for (int q = 0; q <= Q; ++q)
+      if (have[q] && ph[q] < phi_best) phi_best = ph[q], t_best = static_cast<double>(q) / Q;
+    {
+      const double h = f.cell(), len = d.norm();
+      const double slope_t = slope * Q;  // per unit of t
+      const double w_min = len > 0 ? kBoundWidth * h / len : 1.0, tol = kBoundTolerance * h;
+      struct Interval { double t0, t1, f0, f1; };
+      constexpr int kStack = 64;
+      Interval iv[kStack];
+      int n = 0;
+      for (int k = 0; k < num_hot; ++k) {
+        const int q = hot[k];
+        iv[n++] = {static_cast<double>(q) / Q, static_cast<double>(q + 1) / Q, ph[q], ph[q + 1]};
+      }
+      while (n > 0) {
+        const Interval c = iv[--n];
+        const double w = c.t1 - c.t0;
+        const double lb = std::min(c.f0, c.f1) - slope_t * 0.5 * w;
+        if (lb >= R || lb >= phi_best - tol || w <= w_min) continue;
+        const double tm = 0.5 * (c.t0 + c.t1), fm = eval(tm);
+        if (fm < phi_best) phi_best = fm, t_best = tm, w_best = 0.5 * w;
+        if (n + 2 > kStack) continue;  // (depth-first: at most num_hot + log2(1 / (Q w_min)) entries)
+        iv[n++] = {c.t0, tm, c.f0, fm};
+        iv[n++] = {tm, c.t1, fm, c.f1};
+      }
+    }
+    // Golden-section search for the smallest sgn * phi_h over [t_c - w, t_c + w] (within [0, 1]).
+    auto refine = [&](double t_c, double w, double phi_c, double sgn, double* t_out, double* phi_out) {
       constexpr double kInvPhi = 0.6180339887498949;
-      double lo = std::max(0, q - 1) / static_cast<double>(Q), hi = std::min(Q, q + 1) / static_cast<double>(Q);
+      double lo = std::max(0.0, t_c - w), hi = std::min(1.0, t_c + w);
       double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
       double f1 = sgn * eval(x1), f2 = sgn * eval(x2);
       for (int it = 0; it < 8; ++it) {
@@ -250,36 +294,36 @@ struct NetTargetContact::Impl {
           f2 = sgn * eval(x2);
         }
       }
-      *t_out = static_cast<double>(q) / Q;
-      *phi_out = ph[q];
+      *t_out = t_c;
+      *phi_out = phi_c;
       if (sgn * *phi_out > f1) *t_out = x1, *phi_out = sgn * f1;
       if (sgn * *phi_out > f2) *t_out = x2, *phi_out = sgn * f2;
     };
     // The exact path's segment distance (contact.h): the signed distance of the axis point
     // nearest the surface — the nearest point when the thread is outside, 0 where it crosses the
     // surface, the shallowest point when it lies wholly inside.
-    int deepest = -1, shallowest = -1;
-    bool outside_sample = false;
+    int shallowest = -1;
+    bool outside_sample = phi_best >= 0;
     for (int q = 0; q <= Q; ++q) {
       if (!have[q]) {
         outside_sample = true;  // in a cleared interval: phi_h >= R there
         continue;
       }
-      if (deepest < 0 || ph[q] < ph[deepest]) deepest = q;
       if (shallowest < 0 || ph[q] > ph[shallowest]) shallowest = q;
       outside_sample = outside_sample || ph[q] >= 0;
     }
     double t_min, phi_min;
-    refine(deepest, 1.0, &t_min, &phi_min);
+    refine(t_best, w_best, phi_best, 1.0, &t_min, &phi_min);
     if (phi_min >= 0) {
       out.t = t_min;
       out.phi = phi_min;
     } else if (outside_sample) {
       // Crossing: bisect for phi_h = 0 between the deepest point and the nearest sample outside.
       int q_out = -1;
-      for (int k = 1; k <= Q && q_out < 0; ++k)
-        for (int q : {deepest - k, deepest + k})
-          if (q_out < 0 && q >= 0 && q <= Q && (!have[q] || ph[q] >= 0)) q_out = q;
+      double gap = 2;
+      for (int q = 0; q <= Q; ++q)
+        if ((!have[q] || ph[q] >= 0) && std::abs(static_cast<double>(q) / Q - t_min) < gap)
+          q_out = q, gap = std::abs(static_cast<double>(q) / Q - t_min);
       double t_in = t_min, t_o = static_cast<double>(q_out) / Q;
       for (int it = 0; it < 12; ++it) {
         const double tm = 0.5 * (t_in + t_o);
@@ -288,7 +332,7 @@ struct NetTargetContact::Impl {
       out.t = 0.5 * (t_in + t_o);
       out.phi = 0;
     } else {
-      refine(shallowest, -1.0, &out.t, &out.phi);
+      refine(static_cast<double>(shallowest) / Q, 1.0 / Q, ph[shallowest], -1.0, &out.t, &out.phi);
     }
     double wsum = 0, wt = 0;
     for (int q = 0; q <= Q; ++q)

@@ -576,6 +576,43 @@ TEST(Contact, SubsetOfNearPrimitivesEqualsWholeNet) {
   }
 }
 
+// Issue 11: a long thread resting lightly on one part of the target while another part crosses it
+// between two of its profile samples. The union of the box and a 4 mm plate standing clear of it
+// (a rotor disc or an arm seen edge-on); a 0.3 m thread (a corner thread's length) 0.2 mm deep on
+// the box's top face at one end, rising to cut the plate midway between its samples 10 and 11
+// (t = q / 16, 7.4 mm from either face: no sample comes within R). The exact path finds the
+// segment cutting a face (d = R, pierced); the sdf probe must find it too (d within a cell of R,
+// pierced), not the light contact at the end. Planted (the refinement next to the deepest
+// profile sample only, as before this test): d = 0.20 mm, no pierce: fails.
+TEST(Contact, SdfProbeFindsAThinPartCrossingBetweenSamples) {
+  TriangleMesh mesh = BoxMesh(kHalf);
+  const Vector3d plate_half(0.002, 0.05, 0.035), plate_centre(-0.1 + 0.3 * 10.5 / 16, 0, 0.085);
+  const TriangleMesh plate = BoxMesh(plate_half);
+  const int offset = static_cast<int>(mesh.vertices.size());
+  for (const auto& v : plate.vertices) mesh.vertices.push_back(v + plate_centre);
+  for (const auto& t : plate.triangles) mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  const NetModel net = OneThreadNet();
+  const double R = kThreadRadius + ContactParams{}.thickness;
+  const double z0 = kHalf.z() + R - 0.0002;  // 0.2 mm deep at the thread's end on the box
+  const std::vector<double> r = {-0.1, 0, z0, 0.2, 0, z0 + 0.06};
+  const std::vector<double> v(6, 0.0);
+  RigidPose pose;
+  for (const char* np : {"fcl", "sdf"}) {
+    ContactParams p = Params(false);
+    p.narrow_phase = np;
+    NetTargetContact contact(net, mesh, p);
+    std::vector<double> f(6, 0.0);
+    const ContactResult c = contact.Compute(r.data(), v.data(), pose, f.data());
+    ASSERT_EQ(c.num_contacts, 1) << np;
+    const NetContact& ct = contact.contacts().front();
+    std::printf("[ thin crossing ] %s: depth %.3f mm at t %.3f (R %.1f mm), pierced %d\n", np, 1e3 * ct.depth, ct.t_deep,
+                1e3 * R, c.pierced);
+    EXPECT_GT(ct.depth, R - p.sdf_cell) << np;
+    EXPECT_EQ(c.pierced, 1) << np;
+    EXPECT_NEAR(ct.t_deep, 10.5 / 16, 0.01) << np << ": the crossing, not the resting end";
+  }
+}
+
 // Issue 11: the sdf narrow phase keeps a thread it found untouched (its probe's smallest phi_h above
 // R) unprobed while neither end moves by min((phi - R) / K, 0.1 mm) (contact.cc SdfThread). The
 // draped net is lowered from 30 mm above (14 mm above the rotor discs) in 500 calls of 0.065 mm

@@ -54,7 +54,10 @@
 // phi_h with |phi_h - phi| <= (sqrt 3 / 2) h proved, ~7 um mean / 0.17 mm 99th percentile near the
 // Mavic's surface at h = 1 mm). A thread's phi is the minimum of phi_h along its axis, bounded
 // between 17 samples by phi_h's Lipschitz constant (an interval whose bound clears R is not
-// refined; one that does not is bisected, the minimum refined by golden section); its normal is
+// refined; one that does not is bisected, down to 2 cells in every such interval while its bound
+// lies a cell below the smallest value found, so a thin part crossing a long thread between two
+// samples is not hidden by a lighter touch elsewhere on it; the minimum refined by golden
+// section); its normal is
 // phi_h's normalised gradient there, its contact point the centroid of the sampled penetration
 // profile as above. A primitive proven clear keeps clearance / K (K: Lipschitz; a thread probed untouched,
 // at most 0.1 mm, contact.cc SdfThread) until an end point moves that far relative to the target.
