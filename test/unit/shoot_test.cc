@@ -601,6 +601,37 @@ TEST(Shoot, AnalyticSteppingConservesMomentum) {
   EXPECT_LE((run.p1 - run.p0).norm(), 1e-9 * run.p0.norm()) << (run.p1 - run.p0).transpose();
 }
 
+// Issue 11 D3: the analytic stepping keeps every primitive inside its 5 mm skin on head-on shots at
+// 26 m/s (net 20 m/s, target closing at 6 m/s, kinematic), each meeting the net's centre path
+// at 8 m (0.40 s, README "Aiming") at three offsets, to the verdict, for both narrow phases: the
+// largest depth over every query and closed-form step (ShotResult::max_penetration, the closed
+// form's peaks included) below contact.thickness, and no query with an axis on the surface.
+// Measured: the centred shot captured at 2.63 mm (fcl) / 2.07 mm (sdf), the two offsets graze at
+// 0.4-0.7 mm after a few closed-form steps. (Over the 2,000-draw validation fcl/substep itself
+// pierces on 10 draws and analytic on 16-21: the issue-11 note.) Planted: the closed form's
+// contact frequency quartered: 7.16 / 6.21 mm, pierced, fails (halved: 3.45 / 3.60 mm, passes).
+TEST(Shoot, AnalyticPenetrationStaysInTheSkinOnFastShots) {
+  for (const char* np : {"fcl", "sdf"})
+    for (const auto& [y, z] : {std::pair{0.02, -0.79}, std::pair{0.3, -0.79}, std::pair{0.02, -0.5}}) {
+      ShootConfig cfg = Shot(y, z, "kinematic");
+      cfg.target.velocity = {-6.0, 0.0, 0.0};
+      cfg.target.position = {8.0 + 6.0 * 0.40, y, z};
+      cfg.capture.stop_at_verdict = true;
+      cfg.contact.narrow_phase = np;
+      cfg.contact.stepping = "analytic";
+      const ShotResult r = SimulateShot(cfg, Mavic());
+      ASSERT_TRUE(r.net.status.ok()) << r.net.status.message;
+      std::printf("[ fast ] %s (%.2f, %.2f): %s, first contact %.4f s, max penetration %.2f mm, %ld pierced queries, "
+                  "%ld analytic steps, %ld rolled back\n",
+                  np, y, z, OutcomeName(r.verdict.outcome), r.verdict.first_contact_time, 1e3 * r.max_penetration,
+                  r.pierced_queries, r.analytic_steps, r.analytic_rollbacks);
+      EXPECT_GT(r.verdict.first_contact_time, 0.0) << np << " " << y << " " << z << ": the shot must hit";
+      EXPECT_GT(r.analytic_steps, 0) << np << " " << y << " " << z;
+      EXPECT_LT(r.max_penetration, cfg.contact.thickness) << np << " " << y << " " << z;
+      EXPECT_EQ(r.pierced_queries, 0) << np << " " << y << " " << z;
+    }
+}
+
 TEST(Shoot, BadInputNamesTheKey) {
   auto expect_key = [](const std::function<void()>& f, const std::string& key) {
     try {
