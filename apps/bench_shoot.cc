@@ -5,7 +5,8 @@
 //     (SimulateNet: the free shot), a target so far away that the broad phase culls every step, a
 //     near miss (the broad phase passes, nothing touches; also stopped at its verdict: once the net
 //     provably cannot reach the target, shoot.h), an edge graze and a centred capture (also stopped
-//     at its verdict), for each contact variant (narrow phase x stepping scheme). Every other case
+//     at its verdict), for each contact variant (narrow phase x stepping scheme: fcl/substep, the
+//     reference, sdf/substep, sdf/multirate, fcl/analytic, sdf/analytic). Every other case
 //     runs the whole 1 s window (capture.stop_at_verdict false).
 //     Per shot: wall and CPU seconds per simulated second (thread CPU time: on the shared machine
 //     the wall clock also counts other people's work) and their ratios to the free shot. The runs
@@ -73,7 +74,9 @@ int RunBenchShoot(const BenchShootArgs& a) {
   const std::string path = DataDir() + "/scenarios/shoot_default.yaml";
   const std::vector<Variant> variants = {{"fcl/substep", {"contact.narrow_phase=fcl", "contact.stepping=substep"}},
                                          {"sdf/substep", {"contact.narrow_phase=sdf", "contact.stepping=substep"}},
-                                         {"sdf/multirate", {"contact.narrow_phase=sdf", "contact.stepping=multirate"}}};
+                                         {"sdf/multirate", {"contact.narrow_phase=sdf", "contact.stepping=multirate"}},
+                                         {"fcl/analytic", {"contact.narrow_phase=fcl", "contact.stepping=analytic"}},
+                                         {"sdf/analytic", {"contact.narrow_phase=sdf", "contact.stepping=analytic"}}};
   std::vector<ShootConfig> configs;
   TriangleMesh mesh;
   try {
