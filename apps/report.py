@@ -13,12 +13,14 @@ Sections (README heading -> what runs; the full size is the README's, --quick a 
     loop        "Where the loop decides", the loop table: 4 batches of 100 trials (quick: 1)
     paper_field "The cooperative pursuit loop": paper_field, static vs time_of_flight, 100 trials (quick: 2)
     integrators "Integrators and performance": bench net (quick: --quick, 3 methods, 10 s limit)
+    calibration "Calibrating the launch to a measured shot": the recovery table, from the validation
+                program that makes the synthetic films and fits them (calibrate_validation_test in
+                --tests, default build/test/unit; quick: its two-parameter fit only)
 
 The machine (CPU, cores, load before and after) and the wall and CPU time of every section are
 printed and recorded: timings are only comparable at a like load. Exit 0 when every command ran
 (exit 0, or 3 for a batch with failed trials, which the table then shows), 1 otherwise, 2 for bad
-arguments. Not regenerated here: the calibration recovery table (ctest calibrate_validation_test),
-the decision-state table (netcatch envelope validate --from-runs, README commands) and the vision
+arguments. Not regenerated here: the decision-state table (netcatch envelope validate --from-runs, README commands) and the vision
 figures (netcatch bench vision / vision eval).
 """
 
@@ -26,6 +28,7 @@ import argparse
 import json
 import os
 import platform
+import re
 import resource
 import shlex
 import subprocess
@@ -77,6 +80,16 @@ class Runner:
             self.failed.append((argv, r.returncode, r.stderr.strip()[-2000:]))
             self.log(f"      exit {r.returncode}: {r.stderr.strip()[-500:]}")
         return r.returncode
+
+    def exe(self, argv):
+        """Runs a program of the build (not netcatch); returns (exit code, stdout)."""
+        argv = list(map(str, argv))
+        self.log(f"    $ {shlex.join(argv)}")
+        r = subprocess.run(argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        if r.returncode != 0:
+            self.failed.append((argv, r.returncode, (r.stdout + r.stderr).strip()[-2000:]))
+            self.log(f"      exit {r.returncode}: {(r.stdout + r.stderr).strip()[-500:]}")
+        return r.returncode, r.stdout
 
 
 def ci(lo, hi, pct=False):
@@ -211,11 +224,82 @@ def section_integrators(run, d, quick):
     return lines, b
 
 
+# The fits of calibrate_validation_test (test/unit): gtest name -> the README row's label.
+CALIBRATION_FITS = {
+    "RecoversSpreadAndCornerSpeedOfTheDefaultNet": "spread, corner speed",
+    "RecoversTheWholeLaunchWithinItsUncertainty": "spread, corner speed, knot speed",
+    "RecoversTheWholeLaunchToTheGoalWithTheNettingCentre":
+        "the same, with the netting centre read at the 8 corner times (1 cm)",
+    "RecoversTheDragCoefficientWithTheLaunch": "spread, corner speed, drag (air)",
+}
+PARAM_LINE = re.compile(r"^\s+(\S+)\s+true\s+(\S+)\s+start\s+(\S+)\s+fitted\s+(\S+)\s+error\s+(\S+)\s+"
+                        r"\((\S+) %\)\s+sigma\s+(\S+)")
+FIT_LINE = re.compile(r"^\s+chi\^2 (\S+) -> (\S+), (\d+) shots")
+UNITS = {"launch.spread_angle_deg": "deg", "launch.corner_speed": "m/s", "launch.speed": "m/s",
+         "net.drag_coefficient": ""}
+
+
+def parse_calibration(text):
+    """The fits printed by calibrate_validation_test: {test: {"params": [...], "chi2", "shots", "passed"}}."""
+    fits, cur = {}, None
+    for line in text.splitlines():
+        m = re.match(r"^\[ RUN +\] Calibrate\.(\w+)", line)
+        if m:
+            cur = fits.setdefault(m.group(1), {"params": [], "passed": False})
+            continue
+        if cur is None:
+            continue
+        m = PARAM_LINE.match(line)
+        if m:
+            key, true, start, fitted, err, pct, sigma = m.groups()
+            cur["params"].append({"key": key, "true": float(true), "start": float(start), "fitted": float(fitted),
+                                  "error": float(err), "error_pct": float(pct), "sigma": float(sigma)})
+            continue
+        m = FIT_LINE.match(line)
+        if m:
+            cur.update(chi2_start=float(m.group(1)), chi2=float(m.group(2)), shots=int(m.group(3)))
+            continue
+        if re.match(r"^\[ +OK +\] Calibrate\.", line):
+            cur["passed"] = True
+    return fits
+
+
+def section_calibration(run, d, quick, tests):
+    exe = Path(tests) / "calibrate_validation_test"
+    if not (exe.is_file() and os.access(exe, os.X_OK)):
+        run.failed.append(([str(exe)], None, "not built (cmake -DNETCATCH_BUILD_TESTS=ON; bootstrap's release tree builds it)"))
+        run.log(f"      {exe}: not built")
+        return [], {}
+    names = ["RecoversSpreadAndCornerSpeedOfTheDefaultNet"] if quick else list(CALIBRATION_FITS)
+    rc, out = run.exe([exe, "--gtest_filter=" + ":".join(f"Calibrate.{n}" for n in names)])
+    (d / "calibrate_validation_test.txt").write_text(out)
+    fits = parse_calibration(out)
+    rows = []
+    for n in names:
+        f = fits.get(n)
+        if not f or not f["params"]:
+            continue
+        def fmt(x, key, digits=4):
+            u = UNITS.get(key, "")
+            return f"{x:.{digits}g}" + (f" {u}" if u else "")
+        truth = ", ".join(fmt(p["true"], p["key"]) for p in f["params"])
+        fitted = ", ".join(
+            f"{fmt(p['fitted'], p['key'], 5)} ("
+            + (f"{p['error']:+.2f}" if p["key"] == "launch.spread_angle_deg" else f"{p['error_pct']:+.2f} %")
+            + f", {p['sigma']:.2g})" for p in f["params"])
+        rows.append([CALIBRATION_FITS[n], truth, fitted, f.get("shots", "?"), "passed" if f["passed"] else "FAILED"])
+    lines = ["Synthetic films of the default net fitted from the default launch (calibrate_validation_test; "
+             "error: deg for the spread, % for the others; 1-sigma after it):", ""]
+    lines += table(["free", "truth", "fitted (error, reported 1-sigma)", "shots", "its test"], rows)
+    return lines, fits
+
+
 SECTIONS = {
     "envelope": ("The flying envelope: lookup tables and validation", section_envelope),
     "loop": ("Where the loop decides: the loop's capture table", section_loop),
     "paper_field": ("The cooperative pursuit loop: paper_field capture rates", section_paper_field),
     "integrators": ("Integrators and performance", section_integrators),
+    "calibration": ("Calibrating the launch to a measured shot", section_calibration),
 }
 
 
@@ -226,6 +310,8 @@ def main():
     ap.add_argument("--quick", action="store_true", help="smoke sizes (CI): the tables' layout, not their figures")
     ap.add_argument("--only", default="", help="comma-separated sections: " + ", ".join(SECTIONS))
     ap.add_argument("--jobs", type=int, default=2, help="threads of the batches (default 2)")
+    ap.add_argument("--tests", default=str(REPO / "build" / "test" / "unit"),
+                    help="folder of the build's test programs (the calibration section's calibrate_validation_test)")
     a = ap.parse_args()
     only = [s for s in a.only.split(",") if s] or list(SECTIONS)
     unknown = [s for s in only if s not in SECTIONS]
@@ -261,7 +347,7 @@ def main():
         d.mkdir(exist_ok=True)
         log(f"## {title}")
         t0, c0 = time.monotonic(), children_cpu()
-        kw = {"jobs": a.jobs} if name in ("loop", "paper_field") else {}
+        kw = {"jobs": a.jobs} if name in ("loop", "paper_field") else {"tests": a.tests} if name == "calibration" else {}
         lines, fig = fn(run, d, a.quick, **kw)
         wall, cpu = time.monotonic() - t0, children_cpu() - c0
         lines = [f"## {title}", ""] + lines + ["", f"({name}: {wall:.1f} s wall, {cpu:.1f} s CPU, load {load()})", ""]

@@ -38,14 +38,15 @@ def md_table(md, title):
 
 def test_report_quick(tmp_path):
     out = tmp_path / "rep"
-    r = report("--quick", "--bin", netcatch_bin(), "--out", out)
+    tests = Path(netcatch_bin()).resolve().parent.parent / "test" / "unit"  # the same build's test programs
+    r = report("--quick", "--bin", netcatch_bin(), "--tests", tests, "--out", out)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     md = (out / "report.md").read_text()
     rep = json.loads((out / "report.json").read_text())
     assert md.startswith("# netcatch report (quick")
     assert f"{os.cpu_count()} cores" in md and "load before" in md
     assert rep["quick"] is True and rep["failed_commands"] == []
-    assert set(rep["sections"]) == {"envelope", "loop", "paper_field", "integrators"}
+    assert set(rep["sections"]) == {"envelope", "loop", "paper_field", "integrators", "calibration"}
     for name, sec in rep["sections"].items():
         assert sec["wall_seconds"] > 0 and sec["cpu_seconds"] >= 0, name
         assert f"({name}: " in md, f"{name}: its time is not printed"
@@ -89,6 +90,17 @@ def test_report_quick(tmp_path):
         ["explicit-se@1.0", "adams@1e-3", "bullet@1ms"]
     for row, x in zip(rows, bj["integrators"]):
         assert int(row[2].replace(",", "")) == x["stats"]["steps"]
+
+    # calibration: the quick run's one fit, each figure as calibrate_validation_test printed it
+    rows = md_table(md, "Calibrating the launch to a measured shot")
+    printed = (out / "calibration" / "calibrate_validation_test.txt").read_text()
+    assert len(rows) == 1 and rows[0][0] == "spread, corner speed" and rows[0][4] == "passed"
+    fit = rep["sections"]["calibration"]["figures"]["RecoversSpreadAndCornerSpeedOfTheDefaultNet"]
+    assert [p["key"] for p in fit["params"]] == ["launch.spread_angle_deg", "launch.corner_speed"]
+    for p in fit["params"]:
+        line = next(ln for ln in printed.splitlines() if ln.split()[:1] == [p["key"]])
+        assert float(line.split()[6]) == pytest.approx(p["fitted"]) and f"{p['fitted']:.5g}" in rows[0][2]
+    assert rows[0][3] == str(fit["shots"]) and f"{fit['shots']} shots" in printed
 
 
 @pytest.mark.parametrize("args,word", [
