@@ -13,6 +13,9 @@ Sections (README heading -> what runs; the full size is the README's, --quick a 
     loop        "Where the loop decides", the loop table: 4 batches of 100 trials (quick: 1)
     paper_field "The cooperative pursuit loop": paper_field, static vs time_of_flight, 100 trials (quick: 2)
     integrators "Integrators and performance": bench net (quick: --quick, 3 methods, 10 s limit)
+    decisions   "Where the loop decides", the decision-state table: paper_field and pursuit_default batches
+                of 20 trials logging their decision states, then envelope validate --from-runs on 300 of
+                them, seed 5, the loop's table (quick: 1 trial each, 6 states, no twins)
     calibration "Calibrating the launch to a measured shot": the recovery table, from the validation
                 program that makes the synthetic films and fits them (calibrate_validation_test in
                 --tests, default build/test/unit; quick: its two-parameter fit only)
@@ -20,8 +23,8 @@ Sections (README heading -> what runs; the full size is the README's, --quick a 
 The machine (CPU, cores, load before and after) and the wall and CPU time of every section are
 printed and recorded: timings are only comparable at a like load. Exit 0 when every command ran
 (exit 0, or 3 for a batch with failed trials, which the table then shows), 1 otherwise, 2 for bad
-arguments. Not regenerated here: the decision-state table (netcatch envelope validate --from-runs, README commands) and the vision
-figures (netcatch bench vision / vision eval).
+arguments. Not regenerated here: the vision figures (netcatch bench vision / vision eval) and the
+tables of the studies added later (their commands are beside them in the README).
 """
 
 import argparse
@@ -224,6 +227,48 @@ def section_integrators(run, d, quick):
     return lines, b
 
 
+def section_decisions(run, d, quick, jobs):
+    trials, draws = (1, 6) if quick else (20, 300)
+    folders = []
+    for scen in ("paper_field", "pursuit_default"):
+        out = d / scen
+        if run.nc("batch", scen, "--trials", trials, "--jobs", jobs, "--set", "output.decision_states=true", "--quiet",
+                  "--out", out, ok=(0, 3)) not in (0, 3):
+            return [], {}
+        folders.append(out)
+    val = d / "validate"
+    twin = ["--set", "validation.twin=false"] if quick else []
+    if run.nc("envelope", "validate", "--from-runs", *folders, "--set", "validation.table=envelope/loop.json",
+              "--set", f"validation.draws={draws}", "--set", "seed=5", *twin, "--no-plots", "--quiet",
+              "--out", val) != 0:
+        return [], {}
+    s = json.loads((val / "summary.json").read_text())
+
+    def cell(k, sk):
+        x, lo_hi = sk.get(k), sk.get(f"{k}_ci") or [None, None]
+        if x is None:
+            return "-"
+        return f"{x:.2f}" + ("" if None in lo_hi else f" {ci(*lo_hi)}")
+
+    rows, fig = [], {}
+    for name, v in s["variants"].items():
+        sk = v["skill"]
+        rows.append([name, cell("precision", sk), cell("recall", sk), cell("mcc", sk)])
+        fig[name] = {k: sk.get(k) for k in ("n", "precision", "recall", "mcc", "precision_ci", "recall_ci", "mcc_ci")}
+    floor = s.get("truth_floor", {})
+    tw = floor.get("twin_as_predictor")
+    if tw and tw.get("n"):
+        rows.append(["truth's perturbed twin (the floor)", cell("precision", tw), cell("recall", tw), cell("mcc", tw)])
+    t = s["truth"]
+    n = sum(t.get(k, 0) for k in ("captured", "grazed", "missed", "failed"))
+    lines = [f"{s['draws']} loop decision states of paper_field and pursuit_default ({trials} trials each, at the "
+             f"scenarios' own decisions), seed 5, full-net truth on the logged path, the loop's table; the truth "
+             f"captures {t.get('captured', 0)} of {n}:", ""]
+    lines += table(["variant", "precision", "recall", "MCC"], rows)
+    fig["truth"] = t
+    return lines, fig
+
+
 # The fits of calibrate_validation_test (test/unit): gtest name -> the README row's label.
 CALIBRATION_FITS = {
     "RecoversSpreadAndCornerSpeedOfTheDefaultNet": "spread, corner speed",
@@ -299,6 +344,7 @@ SECTIONS = {
     "loop": ("Where the loop decides: the loop's capture table", section_loop),
     "paper_field": ("The cooperative pursuit loop: paper_field capture rates", section_paper_field),
     "integrators": ("Integrators and performance", section_integrators),
+    "decisions": ("Where the loop decides: the decision-state table", section_decisions),
     "calibration": ("Calibrating the launch to a measured shot", section_calibration),
 }
 
@@ -347,7 +393,8 @@ def main():
         d.mkdir(exist_ok=True)
         log(f"## {title}")
         t0, c0 = time.monotonic(), children_cpu()
-        kw = {"jobs": a.jobs} if name in ("loop", "paper_field") else {"tests": a.tests} if name == "calibration" else {}
+        kw = ({"jobs": a.jobs} if name in ("loop", "paper_field", "decisions")
+              else {"tests": a.tests} if name == "calibration" else {})
         lines, fig = fn(run, d, a.quick, **kw)
         wall, cpu = time.monotonic() - t0, children_cpu() - c0
         lines = [f"## {title}", ""] + lines + ["", f"({name}: {wall:.1f} s wall, {cpu:.1f} s CPU, load {load()})", ""]

@@ -46,7 +46,8 @@ def test_report_quick(tmp_path):
     assert md.startswith("# netcatch report (quick")
     assert f"{os.cpu_count()} cores" in md and "load before" in md
     assert rep["quick"] is True and rep["failed_commands"] == []
-    assert set(rep["sections"]) == {"envelope", "loop", "paper_field", "integrators", "calibration"}
+    assert set(rep["sections"]) == {"envelope", "loop", "paper_field", "integrators", "decisions",
+                                    "calibration"}
     for name, sec in rep["sections"].items():
         assert sec["wall_seconds"] > 0 and sec["cpu_seconds"] >= 0, name
         assert f"({name}: " in md, f"{name}: its time is not printed"
@@ -90,6 +91,18 @@ def test_report_quick(tmp_path):
         ["explicit-se@1.0", "adams@1e-3", "bullet@1ms"]
     for row, x in zip(rows, bj["integrators"]):
         assert int(row[2].replace(",", "")) == x["stats"]["steps"]
+
+    # decisions: one row per variant of the --from-runs validation, each figure as its summary.json has it
+    rows = md_table(md, "Where the loop decides: the decision-state table")
+    v = json.loads((out / "decisions" / "validate" / "summary.json").read_text())
+    assert v["draws"] == 6 and [r[0] for r in rows] == list(v["variants"])
+    for row in rows:
+        sk = v["variants"][row[0]]["skill"]
+        for cell, k in zip(row[1:], ("precision", "recall", "mcc")):
+            assert cell == "-" if sk[k] is None else float(cell.split()[0]) == pytest.approx(sk[k], abs=5e-3), (row, k)
+    for scen in ("paper_field", "pursuit_default"):
+        assert (out / "decisions" / scen / "decisions.json").is_file() or \
+            any((out / "decisions" / scen).glob("*/decisions.json")), f"{scen}: no decision log"
 
     # calibration: the quick run's one fit, each figure as calibrate_validation_test printed it
     rows = md_table(md, "Calibrating the launch to a measured shot")
