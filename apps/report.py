@@ -23,8 +23,8 @@ Sections (README heading -> what runs; the full size is the README's, --quick a 
 The machine (CPU, cores, load before and after) and the wall and CPU time of every section are
 printed and recorded: timings are only comparable at a like load. Exit 0 when every command ran
 (exit 0, or 3 for a batch with failed trials, which the table then shows), 1 otherwise, 2 for bad
-arguments. Not regenerated here: the vision figures (netcatch bench vision / vision eval) and the
-tables of the studies added later (their commands are beside them in the README).
+arguments. Not regenerated here: the tables of the studies added later (issues 9-11: net design,
+capture radii, fire error, contact speed; their commands are beside them in the README).
 """
 
 import argparse
