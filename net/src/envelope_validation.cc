@@ -154,38 +154,31 @@ nlohmann::json ValidationResult::Summary() const {
                     {"missed_opportunity_rate", fn / n}});
   }
   j["capture_fraction_scan"] = scan;
-  if (!draws.empty() && draws.front().rim.size() == rim_margins.size()) {
+  // The rim and sheet tests at every candidate margin on all draws (each draw's decision per margin
+  // in `test`, < 0 = hold); written when the draws carry them (the rim scan also, empty, for a table
+  // without a rim, as before the sheet came).
+  const auto margin_scan = [&](std::vector<double> ValidationDraw::*test, const char* key, const char* margin_key,
+                               bool skip_empty) {
+    if (draws.empty() || (skip_empty && (draws.front().*test).empty()) ||
+        (draws.front().*test).size() != rim_margins.size())
+      return;
     nlohmann::json rs = nlohmann::json::array();
     for (std::size_t k = 0; k < rim_margins.size(); ++k) {
       int tp = 0, fp = 0, fn = 0, tn = 0;
       for (const auto& d : draws) {
-        const bool t = d.captured(), f = d.rim[k] >= 0;
+        const bool t = d.captured(), f = (d.*test)[k] >= 0;
         (f ? (t ? tp : fp) : (t ? fn : tn))++;
       }
       const BinarySkill s = ScoreSkill(tp, fp, fn, tn);
-      rs.push_back({{"rim_margin", rim_margins[k]},
+      rs.push_back({{margin_key, rim_margins[k]},
                     {"precision", JsonNumberOrNull(s.precision)},
                     {"recall", JsonNumberOrNull(s.recall)},
                     {"mcc", JsonNumberOrNull(s.mcc)}});
     }
-    j["rim_margin_scan"] = rs;
-  }
-  if (!draws.empty() && !draws.front().sheet.empty() && draws.front().sheet.size() == rim_margins.size()) {
-    nlohmann::json rs = nlohmann::json::array();
-    for (std::size_t k = 0; k < rim_margins.size(); ++k) {
-      int tp = 0, fp = 0, fn = 0, tn = 0;
-      for (const auto& d : draws) {
-        const bool t = d.captured(), f = d.sheet[k] >= 0;
-        (f ? (t ? tp : fp) : (t ? fn : tn))++;
-      }
-      const BinarySkill s = ScoreSkill(tp, fp, fn, tn);
-      rs.push_back({{"sheet_margin", rim_margins[k]},
-                    {"precision", JsonNumberOrNull(s.precision)},
-                    {"recall", JsonNumberOrNull(s.recall)},
-                    {"mcc", JsonNumberOrNull(s.mcc)}});
-    }
-    j["sheet_margin_scan"] = rs;
-  }
+    j[key] = rs;
+  };
+  margin_scan(&ValidationDraw::rim, "rim_margin_scan", "rim_margin", false);
+  margin_scan(&ValidationDraw::sheet, "sheet_margin_scan", "sheet_margin", true);
   nlohmann::json byt = nlohmann::json::array();
   for (const auto& [t, f] : fraction_by_time) byt.push_back({{"t", t}, {"capture_fraction", f}});
   j["capture_fraction_by_time"] = byt;

@@ -157,7 +157,9 @@ const netcatch::EnvelopeTable& LoopTable() {
   return t;
 }
 
-void BM_LoopTableRim(benchmark::State& st) {
+// One decision of the loop's table per iteration, each at its own launch conditions and target.
+template <class Decide>
+void LoopTableDecisions(benchmark::State& st, const Decide& decide) {
   const auto& t = LoopTable();
   const auto p = Targets();
   std::vector<netcatch::LaunchConditions> c;
@@ -165,41 +167,28 @@ void BM_LoopTableRim(benchmark::State& st) {
   std::size_t i = 0;
   double acc = 0;
   for (auto _ : st) {
-    acc += t.CaptureRim(c[(i * 5) & 63], p[i & 63], Eigen::Vector3d(-2.0 + 0.1 * (i & 15), 1.0, 0.0));
+    acc += decide(t, c[(i * 5) & 63], p[i & 63], Eigen::Vector3d(-2.0 + 0.1 * (i & 15), 1.0, 0.0));
     ++i;
     benchmark::DoNotOptimize(acc);
   }
+}
+
+void BM_LoopTableRim(benchmark::State& st) {
+  LoopTableDecisions(st, [](const netcatch::EnvelopeTable& t, const netcatch::LaunchConditions& c,
+                            const Eigen::Vector3d& p, const Eigen::Vector3d& v) { return t.CaptureRim(c, p, v); });
 }
 BENCHMARK(BM_LoopTableRim);
 
 // The sheet test (issue 10): the rim test's crossing with the knot sheet's reach (loop.json).
 void BM_LoopTableSheet(benchmark::State& st) {
-  const auto& t = LoopTable();
-  const auto p = Targets();
-  std::vector<netcatch::LaunchConditions> c;
-  for (int i = 0; i < 64; ++i) c.push_back({-4.7 + 0.15 * i, 4.5 - 0.14 * i, 1.2 - 0.037 * i, 0.0, 28.0 + 0.5 * i});
-  std::size_t i = 0;
-  double acc = 0;
-  for (auto _ : st) {
-    acc += t.CaptureSheet(c[(i * 5) & 63], p[i & 63], Eigen::Vector3d(-2.0 + 0.1 * (i & 15), 1.0, 0.0));
-    ++i;
-    benchmark::DoNotOptimize(acc);
-  }
+  LoopTableDecisions(st, [](const netcatch::EnvelopeTable& t, const netcatch::LaunchConditions& c,
+                            const Eigen::Vector3d& p, const Eigen::Vector3d& v) { return t.CaptureSheet(c, p, v); });
 }
 BENCHMARK(BM_LoopTableSheet);
 
 void BM_LoopTableTimeOfFlight(benchmark::State& st) {
-  const auto& t = LoopTable();
-  const auto p = Targets();
-  std::vector<netcatch::LaunchConditions> c;
-  for (int i = 0; i < 64; ++i) c.push_back({-4.7 + 0.15 * i, 4.5 - 0.14 * i, 1.2 - 0.037 * i, 0.0, 28.0 + 0.5 * i});
-  std::size_t i = 0;
-  double acc = 0;
-  for (auto _ : st) {
-    acc += t.CaptureTimeOfFlight(c[(i * 5) & 63], p[i & 63], Eigen::Vector3d(-2.0 + 0.1 * (i & 15), 1.0, 0.0));
-    ++i;
-    benchmark::DoNotOptimize(acc);
-  }
+  LoopTableDecisions(st, [](const netcatch::EnvelopeTable& t, const netcatch::LaunchConditions& c,
+                            const Eigen::Vector3d& p, const Eigen::Vector3d& v) { return t.CaptureTimeOfFlight(c, p, v); });
 }
 BENCHMARK(BM_LoopTableTimeOfFlight);
 
