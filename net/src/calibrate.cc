@@ -303,6 +303,22 @@ struct LmFunctor : Eigen::DenseFunctor<double> {
   Problem& p_;
 };
 
+// An optional series of readings `name` at the times `name`_times with one sigma (MEASURED.yaml):
+// one value per time, the times increasing, the sigma given (> 0) with readings.
+void CheckTimedReadings(const std::string& name, const char* what, const char* kind, const std::vector<double>& times,
+                        const std::vector<double>& values, double sigma) {
+  if (values.size() != times.size())
+    throw ConfigError("measured." + name, FormatValue(values),
+                      "has " + std::to_string(values.size()) + " readings but measured." + name + "_times has " +
+                          std::to_string(times.size()) + " times: give one " + what + " (m) per time (s)");
+  for (std::size_t i = 1; i < times.size(); ++i)
+    if (!(times[i] > times[i - 1]))
+      throw ConfigError("measured." + name + "_times", FormatValue(times), "must increase strictly (s from the launch)");
+  if (!values.empty() && !(sigma > 0))
+    throw ConfigError("sigma." + name, sigma == 0 ? "(missing)" : FormatValue(sigma),
+                      std::string("is required with ") + kind + " readings: the 1-sigma error of each reading, m, > 0");
+}
+
 }  // namespace
 
 void MeasuredShot::Validate() const {
@@ -314,28 +330,10 @@ void MeasuredShot::Validate() const {
   if (std::isnan(sigma.time_to_max_opening)) Missing("sigma.time_to_max_opening", "its 1-sigma error, s, > 0");
   if (std::isnan(sigma.distance_to_max_opening)) Missing("sigma.distance_to_max_opening", "its 1-sigma error, m, > 0");
   if (std::isnan(sigma.max_mouth_area)) Missing("sigma.max_mouth_area", "its 1-sigma error, m^2, > 0");
-  if (ms.corner_separation.size() != ms.corner_separation_times.size())
-    throw ConfigError("measured.corner_separation", FormatValue(ms.corner_separation),
-                      "has " + std::to_string(ms.corner_separation.size()) + " readings but measured.corner_separation_times has " +
-                          std::to_string(ms.corner_separation_times.size()) + " times: give one separation (m) per time (s)");
-  for (std::size_t i = 1; i < ms.corner_separation_times.size(); ++i)
-    if (!(ms.corner_separation_times[i] > ms.corner_separation_times[i - 1]))
-      throw ConfigError("measured.corner_separation_times", FormatValue(ms.corner_separation_times),
-                        "must increase strictly (s from the launch)");
-  if (!ms.corner_separation.empty() && !(sigma.corner_separation > 0))
-    throw ConfigError("sigma.corner_separation", sigma.corner_separation == 0 ? "(missing)" : FormatValue(sigma.corner_separation),
-                      "is required with corner readings: the 1-sigma error of each reading, m, > 0");
-  if (ms.centre_distance.size() != ms.centre_distance_times.size())
-    throw ConfigError("measured.centre_distance", FormatValue(ms.centre_distance),
-                      "has " + std::to_string(ms.centre_distance.size()) + " readings but measured.centre_distance_times has " +
-                          std::to_string(ms.centre_distance_times.size()) + " times: give one distance (m) per time (s)");
-  for (std::size_t i = 1; i < ms.centre_distance_times.size(); ++i)
-    if (!(ms.centre_distance_times[i] > ms.centre_distance_times[i - 1]))
-      throw ConfigError("measured.centre_distance_times", FormatValue(ms.centre_distance_times),
-                        "must increase strictly (s from the launch)");
-  if (!ms.centre_distance.empty() && !(sigma.centre_distance > 0))
-    throw ConfigError("sigma.centre_distance", sigma.centre_distance == 0 ? "(missing)" : FormatValue(sigma.centre_distance),
-                      "is required with centre readings: the 1-sigma error of each reading, m, > 0");
+  CheckTimedReadings("corner_separation", "separation", "corner", ms.corner_separation_times, ms.corner_separation,
+                     sigma.corner_separation);
+  CheckTimedReadings("centre_distance", "distance", "centre", ms.centre_distance_times, ms.centre_distance,
+                     sigma.centre_distance);
   std::string choices;
   for (const auto& k : CalibrationParameterKeys()) choices += (choices.empty() ? "" : ", ") + k;
   if (fit.free.empty())
