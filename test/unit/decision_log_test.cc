@@ -124,13 +124,17 @@ TEST(DecisionLog, BatchRowsCarryTheTrial) {
 TEST(DecisionLog, RimTestNeedsARimAndTakesTheLoopsMargin) {
   FireParams fire;
   GunParams gun;
+  // A table without the test's data is refused, the error naming fire.test.
+  const auto expect_refused = [&gun](const FireParams& f) {
+    try {
+      BuildEnvelope(f, gun);
+      ADD_FAILURE() << f.table << " (no " << f.test << ") was accepted for fire.test " << f.test;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("fire.test"), std::string::npos) << e.what();
+    }
+  };
   fire.test = "rim";
-  try {
-    BuildEnvelope(fire, gun);
-    ADD_FAILURE() << "the default table (no rim) was accepted for fire.test rim";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("fire.test"), std::string::npos) << e.what();
-  }
+  expect_refused(fire);
   fire.table = "envelope/loop.json";
   const Envelope env = BuildEnvelope(fire, gun);
   VehicleSnapshot snap;
@@ -151,12 +155,7 @@ TEST(DecisionLog, RimTestNeedsARimAndTakesTheLoopsMargin) {
   // fire.test: sheet likewise needs a table (with the sheet: the loop table has it).
   fire.test = "sheet";
   fire.table = "envelope/default.json";
-  try {
-    BuildEnvelope(fire, gun);
-    ADD_FAILURE() << "the default table (no sheet) was accepted for fire.test sheet";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("fire.test"), std::string::npos) << e.what();
-  }
+  expect_refused(fire);
   fire.table = "envelope/loop.json";
   EXPECT_NO_THROW(BuildEnvelope(fire, gun));
 }
