@@ -2,8 +2,10 @@
 #include "netcatch/net/envelope_table.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <numbers>
 #include <set>
@@ -53,6 +55,57 @@ std::array<double, EnvelopeTable::kAxes> AxisValues(const LaunchConditions& c) {
   return {c.shooter_vx, c.shooter_vy, c.shooter_vz, c.wind_x, c.axis_pitch_deg};
 }
 
+// The grid cell of launch conditions x (EnvelopeTable::Interpolate) with V varying axes known at
+// compile time: its 2^V nodes and multilinear weights. Per varying axis the lower node and the
+// fraction, clamped at the grid's ends; bit b of corner m says whether varying axis b is at its
+// upper node, and weight m = ((1 * x_0) * x_1) * ... with x_b = fr_b or 1 - fr_b, built prefix by
+// prefix (the same products in the same order as one product per corner, with half the
+// multiplications).
+template <int B, int V>
+void ExpandCell(const std::array<int, EnvelopeTable::kAxes>& vary_axis,
+                const std::array<int, EnvelopeTable::kAxes>& stride, const std::array<double, EnvelopeTable::kAxes>& fr,
+                int* node, double* wt) {
+  if constexpr (B < V) {
+    constexpr int n = 1 << B;  // (compile-time trip counts: every loop unrolls)
+    const int st = stride[vary_axis[B]];
+    const double up = fr[B], down = 1 - fr[B];
+    for (int m = 0; m < n; ++m) {
+      node[m + n] = node[m] + st;
+      wt[m + n] = wt[m] * up;
+      wt[m] = wt[m] * down;
+    }
+    ExpandCell<B + 1, V>(vary_axis, stride, fr, node, wt);
+  }
+}
+
+template <int V>
+void CellOf(const std::array<std::vector<double>, EnvelopeTable::kAxes>& axes,
+            const std::array<int, EnvelopeTable::kAxes>& vary_axis, const std::array<int, EnvelopeTable::kAxes>& stride,
+            const std::array<double, EnvelopeTable::kAxes>& x, int* node, double* wt) {
+  int base = 0;
+  std::array<double, EnvelopeTable::kAxes> fr{};
+  for (int b = 0; b < V; ++b) {
+    const int a = vary_axis[b];
+    const auto& ax = axes[a];
+    const int n = static_cast<int>(ax.size());
+    int lo = 0;
+    if (x[a] <= ax.front()) {
+      fr[b] = 0;
+    } else if (x[a] >= ax.back()) {
+      lo = n - 2;
+      fr[b] = 1;
+    } else {
+      // the last node at or below x (as upper_bound - 1; the axes are short)
+      while (ax[lo + 1] <= x[a]) ++lo;
+      fr[b] = (x[a] - ax[lo]) / (ax[lo + 1] - ax[lo]);
+    }
+    base += lo * stride[a];
+  }
+  node[0] = base;
+  wt[0] = 1;
+  ExpandCell<0, V>(vary_axis, stride, fr, node, wt);
+}
+
 // The grid's axes with an empty axis_pitch_deg resolved to the mount's pitch (a level pursuer).
 std::array<std::vector<double>, EnvelopeTable::kAxes> ResolvedAxes(const EnvelopeTableSpec& t) {
   return {t.shooter_vx, t.shooter_vy, t.shooter_vz, t.wind_x,
@@ -64,17 +117,33 @@ std::array<std::vector<double>, EnvelopeTable::kAxes> ResolvedAxes(const Envelop
 struct QuadFrame {
   Vector3d c, n, e0, e1;
 };
-QuadFrame FrameOf(const std::array<Vector3d, 4>& q) {
-  QuadFrame f;
+// The frame in two halves (the decisions need only the first when bounds decide them): the
+// centroid and unit normal ...
+void FramePlane(const std::array<Vector3d, 4>& q, QuadFrame& f) {
   f.c = 0.25 * (q[0] + q[1] + q[2] + q[3]);
   f.n = (q[2] - q[0]).cross(q[3] - q[1]);
   if (f.n.x() < 0) f.n = -f.n;
-  f.n = f.n.norm() > 0 ? Vector3d(f.n.normalized()) : Vector3d::UnitX();
+  // (each squared norm once: norm() is sqrt(squaredNorm()) and normalized() divides by the same
+  // sqrt, Eigen/src/Core/Dot.h, so the frame is bit for bit the one of norm() / normalized())
+  const double zn = f.n.squaredNorm();
+  f.n = zn > 0 ? Vector3d(f.n / std::sqrt(zn)) : Vector3d::UnitX();
+}
+// ... and the in-plane axes.
+void FrameAxes(const std::array<Vector3d, 4>& q, QuadFrame& f) {
   Vector3d e = q[0] - f.c;
   e -= e.dot(f.n) * f.n;
-  if (e.norm() < 1e-12) e = f.n.unitOrthogonal();
-  f.e0 = e.normalized();
+  double ze = e.squaredNorm();
+  if (std::sqrt(ze) < 1e-12) {
+    e = f.n.unitOrthogonal();
+    ze = e.squaredNorm();
+  }
+  f.e0 = ze > 0 ? Vector3d(e / std::sqrt(ze)) : e;
   f.e1 = f.n.cross(f.e0);
+}
+QuadFrame FrameOf(const std::array<Vector3d, 4>& q) {
+  QuadFrame f;
+  FramePlane(q, f);
+  FrameAxes(q, f);
   return f;
 }
 
@@ -344,6 +413,16 @@ EnvelopeTable EnvelopeTable::Build(const EnvelopeBuildConfig& cfg, const std::fu
 }
 
 void EnvelopeTable::ComputePlanes() {
+  // The interpolation's index: strides of the row-major node order (last axis fastest) and the
+  // axes with more than one node.
+  int st = 1;
+  for (int a = kAxes - 1; a >= 0; --a) {
+    stride_[a] = st;
+    st *= static_cast<int>(axes_[a].size());
+  }
+  varying_ = 0;
+  for (int a = 0; a < kAxes; ++a)
+    if (axes_[a].size() > 1) vary_axis_[varying_++] = a;
   const std::size_t ns = times_.size();
   plane_.assign(static_cast<std::size_t>(num_nodes()) * ns * 4, 0.0);
   for (int node = 0; node < num_nodes(); ++node)
@@ -361,6 +440,69 @@ void EnvelopeTable::ComputePlanes() {
       p[2] = n.z();
       p[3] = n.dot(0.25 * (q[0] + q[1] + q[2] + q[3]));
     }
+  // Per sample step, over all nodes: how far the plane's normal turns and how little the plane
+  // advances (the rim crossing's search, FallsEveryStep), as range tables: level j, entry k covers
+  // the steps k .. k + 2^j - 1.
+  step_max_ = 0;
+  plane_reach_ = 0;
+  std::vector<double> turn(ns, 0.0), advance(ns, 1e300);
+  for (std::size_t k = 0; k + 1 < ns; ++k) {
+    step_max_ = std::max(step_max_, times_[k + 1] - times_[k]);
+    for (int node = 0; node < num_nodes(); ++node) {
+      const double* p = plane_.data() + (node * ns + k) * 4;
+      turn[k] = std::max(turn[k], std::sqrt((p[4] - p[0]) * (p[4] - p[0]) + (p[5] - p[1]) * (p[5] - p[1]) +
+                                            (p[6] - p[2]) * (p[6] - p[2])));
+      advance[k] = std::min(advance[k], p[7] - p[3]);
+    }
+  }
+  step_turn_ = turn;
+  step_advance_ = advance;
+  for (std::size_t len = 2; len <= ns; len *= 2) {
+    const std::size_t prev = step_turn_.size() - ns;
+    for (std::size_t k = 0; k < ns; ++k) {
+      const std::size_t k2 = std::min(ns - 1, k + len / 2);
+      step_turn_.push_back(std::max(step_turn_[prev + k], step_turn_[prev + k2]));
+      step_advance_.push_back(std::min(step_advance_[prev + k], step_advance_[prev + k2]));
+    }
+  }
+  for (double x : plane_) plane_reach_ = std::max(plane_reach_, std::abs(x));
+  // The planes at the last sample: a mean unit normal, the nodes' largest deviation from it and
+  // their nearest offset (whether the net has passed a target by the end of the flight).
+  end_normal_ = Vector3d::Zero();
+  end_spread_ = 0;
+  end_offset_ = 1e300;
+  if (ns > 0 && num_nodes() > 0) {
+    for (int node = 0; node < num_nodes(); ++node)
+      end_normal_ += Eigen::Map<const Vector3d>(plane_.data() + (node * ns + ns - 1) * 4);
+    end_normal_.normalize();
+    for (int node = 0; node < num_nodes(); ++node) {
+      const double* p = plane_.data() + (node * ns + ns - 1) * 4;
+      end_spread_ = std::max(end_spread_, (Eigen::Map<const Vector3d>(p) - end_normal_).norm());
+      end_offset_ = std::min(end_offset_, p[3]);
+    }
+  }
+  // t_open over the nodes: where every interpolated t_open rounds to one sample, that sample.
+  open_sample_ = -1;
+  if (ns > 1 && num_nodes() > 0) {
+    const auto [lo, hi] = std::minmax_element(t_open_.begin(), t_open_.end());
+    const double dt = times_[1] - times_[0];
+    const long k_lo = std::lround(*lo / dt * (1 - 1e-12)), k_hi = std::lround(*hi / dt * (1 + 1e-12));
+    if (*lo >= 0 && k_lo == k_hi) open_sample_ = std::min(static_cast<long>(ns - 1), k_lo);
+  }
+  // Per node and sample: the least and greatest radius over the rays, rim and sheet.
+  reach_lo_.clear();
+  reach_hi_.clear();
+  for (const std::vector<double>* radii : {&rim_, &sheet_}) {
+    if (rim_angles_ <= 0 || radii->empty()) continue;
+    std::vector<double> lo(radii->size() / rim_angles_), hi(lo.size());
+    for (std::size_t i = 0; i < lo.size(); ++i) {
+      const auto [l, h] = std::minmax_element(radii->begin() + i * rim_angles_, radii->begin() + (i + 1) * rim_angles_);
+      lo[i] = *l;
+      hi[i] = *h;
+    }
+    reach_lo_.push_back(std::move(lo));
+    reach_hi_.push_back(std::move(hi));
+  }
 }
 
 void EnvelopeTable::Write(const std::string& path) const {
@@ -481,49 +623,16 @@ EnvelopeTable EnvelopeTable::Load(const std::string& path, const EnvelopeBuildCo
 }
 
 EnvelopeTable::Weights EnvelopeTable::Interpolate(const LaunchConditions& c) const {
-  const auto x = AxisValues(c);
-  // Per axis: lower index and fraction (clamped).
-  std::array<int, kAxes> lo{};
-  std::array<double, kAxes> fr{};
-  std::array<int, kAxes> stride{};
-  int s = 1;
-  for (int a = kAxes - 1; a >= 0; --a) {
-    stride[a] = s;
-    s *= static_cast<int>(axes_[a].size());
-  }
-  int varying = 0;
-  std::array<int, kAxes> vary_axis{};
-  for (int a = 0; a < kAxes; ++a) {
-    const auto& ax = axes_[a];
-    const int n = static_cast<int>(ax.size());
-    if (n == 1 || x[a] <= ax.front()) {
-      lo[a] = 0;
-      fr[a] = 0;
-    } else if (x[a] >= ax.back()) {
-      lo[a] = n - 2;
-      fr[a] = 1;
-    } else {
-      const int i = static_cast<int>(std::upper_bound(ax.begin(), ax.end(), x[a]) - ax.begin()) - 1;
-      lo[a] = i;
-      fr[a] = (x[a] - ax[i]) / (ax[i + 1] - ax[i]);
-    }
-    if (n > 1) vary_axis[varying++] = a;
-  }
   Weights w;
-  int base = 0;
-  for (int a = 0; a < kAxes; ++a) base += lo[a] * stride[a];
-  w.n = 1 << varying;
-  for (int m = 0; m < w.n; ++m) {
-    int node = base;
-    double wt = 1;
-    for (int b = 0; b < varying; ++b) {
-      const int a = vary_axis[b];
-      const bool up = (m >> b) & 1;
-      node += up ? stride[a] : 0;
-      wt *= up ? fr[a] : 1 - fr[a];
-    }
-    w.node[m] = node;
-    w.w[m] = wt;
+  w.n = 1 << varying_;
+  const auto x = AxisValues(c);
+  switch (varying_) {
+    case 0: CellOf<0>(axes_, vary_axis_, stride_, x, w.node.data(), w.w.data()); break;
+    case 1: CellOf<1>(axes_, vary_axis_, stride_, x, w.node.data(), w.w.data()); break;
+    case 2: CellOf<2>(axes_, vary_axis_, stride_, x, w.node.data(), w.w.data()); break;
+    case 3: CellOf<3>(axes_, vary_axis_, stride_, x, w.node.data(), w.w.data()); break;
+    case 4: CellOf<4>(axes_, vary_axis_, stride_, x, w.node.data(), w.w.data()); break;
+    default: CellOf<5>(axes_, vary_axis_, stride_, x, w.node.data(), w.w.data()); break;
   }
   return w;
 }
@@ -686,36 +795,112 @@ double EnvelopeTable::CaptureTimeOfFlight(const LaunchConditions& c, const Vecto
   return InsideQuad(qt, p0 + v * t) ? t : -1.0;
 }
 
-RimCrossing EnvelopeTable::RimCrossingAt(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v) const {
-  return Crossing(c, p0, v, true, has_sheet_);
+namespace {
+// The rim / sheet crossing with N interpolation nodes known at compile time (N = 2^varying axes):
+// the loops over the nodes unroll and the per-node row pointers are taken once per decision. Every
+// value is computed as by the straightforward code — the same terms, added in node order from 0 —
+// the search ends in the same bracket, and a decision skips work only where bounds prove its
+// outcome, so the crossing, both radii and every decision are bit for bit those of a plain
+// bisection with one loop over w.n nodes (a test compares them on random queries:
+// EnvelopeTable.RimCrossingIsTheReferenceBitForBit).
+struct CrossingData {
+  const double* plane;    // [node][sample][4]
+  const double* corners;  // [node][sample][12]
+  const double* rim;      // [node][sample][rays] or nullptr
+  const double* sheet;    // [node][sample][rays] or nullptr
+  const double* times;
+  std::size_t ns;
+  int rays;
+  const double* turn;     // range tables (EnvelopeTable::step_turn_, step_advance_)
+  const double* advance;
+  double step_max, plane_reach;
+  Vector3d end_normal;
+  double end_spread, end_offset;
+  // A decision (decide_radii non-null): fire when rho + margin <= the radius of decide_radii;
+  // reach_lo / reach_hi: its least / greatest radius over the rays per node and sample.
+  const double* decide_radii = nullptr;
+  const double* reach_lo = nullptr;
+  const double* reach_hi = nullptr;
+  double margin = 0;
+  // The grid (CellOf) and t_open.
+  const std::array<std::vector<double>, EnvelopeTable::kAxes>* axes = nullptr;
+  const std::array<int, EnvelopeTable::kAxes>* vary_axis = nullptr;
+  const std::array<int, EnvelopeTable::kAxes>* stride = nullptr;
+  const double* t_open = nullptr;
+  long open_sample = -1;  // the sample every interpolated t_open rounds to (-1: none)
+};
+
+// The slack of every bound below: far above the rounding of the quantities bounded (sums of <= 32
+// products of values <= |x|_max + |d|_max: ~1e-14 relative) and far below their scale (m).
+double Slack(double scale) { return 1e-9 + 1e-12 * scale; }
+
+// True when the target's distance ahead of the net's plane provably falls by more than its
+// rounding error at every step from sample lo to hi. Per node m, with the sample's plane
+// (n_m(k), d_m(k)) and the target at x(k) = p0 + v t_k (exact algebra):
+//   t_m(k+1) - t_m(k) = (n_m(k+1) - n_m(k)) . x(k+1) + n_m(k) . (x(k+1) - x(k)) - (d_m(k+1) - d_m(k))
+//                     <= turn |x|_max + |v| step_max - advance,
+// with turn the largest and advance the least over the nodes and the steps lo..hi-1; the
+// interpolated distance is a convex combination of the t_m.
+bool FallsEveryStep(const CrossingData& d, std::size_t lo, std::size_t hi, const Vector3d& p0, const Vector3d& v) {
+  // (|.|_1 >= |.|_2: no square roots)
+  const double vn = v.lpNorm<1>();
+  const double x_max = (p0.lpNorm<1>() + vn * d.times[d.ns - 1]) * (1 + 1e-12) + 1e-12;
+  const std::size_t len = hi - lo, level = static_cast<std::size_t>(std::bit_width(len)) - 1;
+  const std::size_t at = level * d.ns, k2 = hi - (std::size_t{1} << level);
+  const double turn = std::max(d.turn[at + lo], d.turn[at + k2]);
+  const double advance = std::min(d.advance[at + lo], d.advance[at + k2]);
+  const double drift = vn * d.step_max * (1 + 1e-12) + 1e-12 * x_max + Slack(x_max + d.plane_reach);
+  return turn * (1 + 1e-12) * x_max + drift < advance;  // (NaN: false)
 }
 
-RimCrossing EnvelopeTable::Crossing(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v, bool want_rim,
-                                    bool want_sheet) const {
+// True when the target is provably behind every node's plane at the last sample (so the
+// interpolated distance there is negative): t_m = n_m . x - d_m <= n . x + |n_m - n| |x| - d_min.
+bool BehindAtEnd(const CrossingData& d, const Vector3d& p0, const Vector3d& v) {
+  const Vector3d x = p0 + v * d.times[d.ns - 1];
+  const double xn = x.lpNorm<1>();  // (>= |x|)
+  return d.end_normal.dot(x) + d.end_spread * (1 + 1e-12) * xn - d.end_offset +
+             Slack(xn + d.plane_reach) < 0;  // (NaN: false)
+}
+
+using V2 = double __attribute__((vector_size(16)));  // two lanes; each lane's arithmetic is scalar IEEE
+
+template <int N>
+RimCrossing CrossingOf(const CrossingData& d, const int* node, const double* wt, std::size_t ko, const Vector3d& p0,
+                       const Vector3d& v) {
   RimCrossing out;
-  if (rim_angles_ <= 0) return out;
-  const Weights w = Interpolate(c);
-  double to = 0;
-  for (int m = 0; m < w.n; ++m) to += w.w[m] * t_open_[w.node[m]];
-  const double dt = times_[1] - times_[0];
-  const std::size_t ns = times_.size();
-  const std::size_t ko = std::min(ns - 1, static_cast<std::size_t>(std::lround(to / dt))), ke = ns - 1;
+  const std::size_t ns = d.ns, ke = ns - 1;
   if (ke <= ko) return out;
+  std::array<const double*, N> pl;
+  for (int m = 0; m < N; ++m) pl[m] = d.plane + static_cast<std::size_t>(node[m]) * ns * 4;
+  // Signed distance of the target ahead of the net's plane at sample k: the weighted mean of its
+  // distance from each node's plane.
   auto dist = [&](std::size_t k) {
-    const Vector3d x = p0 + v * times_[k];
+    const Vector3d x = p0 + v * d.times[k];
     double s = 0;
-    for (int m = 0; m < w.n; ++m) {
-      const double* pl = plane_.data() + (w.node[m] * ns + k) * 4;
-      s += w.w[m] * (pl[0] * x.x() + pl[1] * x.y() + pl[2] * x.z() - pl[3]);
+    for (int m = 0; m < N; ++m) {
+      const double* q = pl[m] + 4 * k;
+      s += wt[m] * (q[0] * x.x() + q[1] * x.y() + q[2] * x.z() - q[3]);
     }
     return s;
   };
   // From t_open to the end of the flight (past t_close: the knot sheet, not the corners, says
-  // where it still catches); the net overtakes the target once.
+  // where it still catches); the net overtakes the target once. The bracket [a, b] is the one of
+  // a bisection for the first sample at or behind the plane (dist(a) > 0 >= dist(b), b = a + 1);
+  // dist(b) is computed when needed (not at the flight's end when BehindAtEnd proves its sign).
   double da = dist(ko);
-  if (da <= 0 || dist(ke) > 0) return out;
+  if (da <= 0) return out;
+  double db = NAN;
+  bool db_known = false;
+  if (!BehindAtEnd(d, p0, v)) {
+    db = dist(ke);
+    if (db > 0) return out;
+    db_known = true;
+  }
   std::size_t a = ko, b = ke;
-  while (b - a > 1) {
+  auto need_db = [&] {
+    if (!db_known) db = dist(b), db_known = true;
+  };
+  auto bisect_once = [&] {
     const std::size_t mid = (a + b) / 2;
     const double dm = dist(mid);
     if (dm > 0) {
@@ -723,50 +908,184 @@ RimCrossing EnvelopeTable::Crossing(const LaunchConditions& c, const Vector3d& p
       da = dm;
     } else {
       b = mid;
+      db = dm;
+      db_known = true;
+    }
+  };
+  if (b - a > 1) bisect_once();
+  // Where the distance provably falls at every step of [a, b] (early in the flight, before the net
+  // collapses: its plane then advances ~0.14 m a sample and turns by < 1e-3), it changes sign
+  // once there, so every bisection ends at that one sign change: found from the secant's guess
+  // and a walk to it (2-3 distances instead of ~6 more halvings). Elsewhere: the bisection.
+  if (b - a > 1 && std::isfinite(da) && FallsEveryStep(d, a, b, p0, v)) {
+    need_db();
+    if (std::isfinite(db)) {
+      // (the secant of a distance that falls ever faster — the net gains speed along its axis —
+      // lands 0-1 samples short of the sign change on the shipped tables: one sample is added, so
+      // the walk goes either way)
+      std::size_t k = a + 1 + static_cast<std::size_t>(static_cast<double>(b - a) * (da / (da - db)));
+      k = std::min(std::max(k, a), b - 1);
+      double dk = k == a ? da : dist(k), dk1 = k + 1 == b ? db : dist(k + 1);
+      while (dk <= 0) {  // (k > a: dist(a) > 0)
+        --k;
+        dk1 = dk;
+        dk = k == a ? da : dist(k);
+      }
+      while (dk1 > 0) {  // (k + 1 < b: dist(b) <= 0)
+        ++k;
+        dk = dk1;
+        dk1 = k + 1 == b ? db : dist(k + 1);
+      }
+      a = k;
+      da = dk;
+      b = k + 1;
+      db = dk1;
     }
   }
-  const double db = dist(b), f = da / (da - db), t = times_[a] + f * (times_[b] - times_[a]);
-  std::array<Vector3d, 4> qa, qb, q;
-  CornersAt(w, a, qa);
-  CornersAt(w, b, qb);
-  for (int i = 0; i < 4; ++i) q[i] = (1 - f) * qa[i] + f * qb[i];
-  const QuadFrame fr = FrameOf(q);
+  while (b - a > 1) bisect_once();
+  need_db();
+  const double f = da / (da - db), t = d.times[a] + f * (d.times[b] - d.times[a]);
+  // The corners at samples a and b = a + 1 (contiguous per node), interpolated over the nodes in
+  // pairs of coordinates.
+  V2 acc[12] = {};
+  for (int m = 0; m < N; ++m) {
+    const double* c = d.corners + (static_cast<std::size_t>(node[m]) * ns + a) * 12;
+    const V2 w2 = {wt[m], wt[m]};
+    for (int i = 0; i < 12; ++i) {
+      V2 ci;
+      std::memcpy(&ci, c + 2 * i, sizeof ci);
+      acc[i] += w2 * ci;
+    }
+  }
+  double ca[24];
+  std::memcpy(ca, acc, sizeof ca);
+  std::array<Vector3d, 4> q;
+  for (int i = 0; i < 4; ++i)
+    for (int e = 0; e < 3; ++e) q[i][e] = (1 - f) * ca[3 * i + e] + f * ca[12 + 3 * i + e];
+  QuadFrame fr;
+  FramePlane(q, fr);
   const Vector3d off = p0 + v * t - fr.c;
-  const double u = off.dot(fr.e0), s = off.dot(fr.e1), rho = std::hypot(u, s);
+  double rho_lo = 0, rho_hi = INFINITY;
+  if (d.decide_radii) {
+    // A decision first from bounds: rho^2 = |off|^2 - (off . n)^2 up to ~1e-14 |off|^2 (e0, e1, n
+    // orthonormal to rounding), and the radius, a convex combination of the cell's radii at
+    // samples a and b, lies between their least and greatest over the rays.
+    const double o2 = off.squaredNorm(), h = off.dot(fr.n), p2 = o2 - h * h;
+    rho_lo = std::sqrt(std::max(0.0, p2 - 1e-10 * o2));
+    rho_hi = std::sqrt(std::max(0.0, p2 + 1e-10 * o2));
+    double r_lo = INFINITY, r_hi = -INFINITY;
+    for (int m = 0; m < N; ++m) {
+      const std::size_t i = static_cast<std::size_t>(node[m]) * ns + a;
+      r_lo = std::min(r_lo, std::min(d.reach_lo[i], d.reach_lo[i + 1]));
+      r_hi = std::max(r_hi, std::max(d.reach_hi[i], d.reach_hi[i + 1]));
+    }
+    const double slack = Slack(rho_hi + std::abs(d.margin) + std::abs(r_lo) + std::abs(r_hi));
+    if (rho_hi + d.margin + slack < r_lo) {
+      out.time = t;
+      return out;
+    }
+    if (rho_lo + d.margin - slack > r_hi) {
+      out.time = -1;
+      return out;
+    }
+  }
+  FrameAxes(q, fr);
+  const double u = off.dot(fr.e0), s = off.dot(fr.e1);
   double th = std::atan2(s, u);
   if (th < 0) th += 2 * std::numbers::pi;
-  const double x = th / (2 * std::numbers::pi) * rim_angles_;
-  const int j0 = std::min(rim_angles_ - 1, static_cast<int>(x)), j1 = (j0 + 1) % rim_angles_;
+  const double x = th / (2 * std::numbers::pi) * d.rays;
+  const int j0 = std::min(d.rays - 1, static_cast<int>(x)), j1 = (j0 + 1) % d.rays;
   const double g = x - j0;
   // The radius along the target's direction: linear in the angle between rays and in time between
   // samples, multilinear over the grid's nodes.
-  auto radius = [&](const std::vector<double>& radii) {
+  auto radius = [&](const double* radii) {
     double r = 0;
-    for (int m = 0; m < w.n; ++m) {
-      const double* ra = radii.data() + (w.node[m] * ns + a) * rim_angles_;
-      const double* rb = radii.data() + (w.node[m] * ns + b) * rim_angles_;
-      r += w.w[m] * ((1 - f) * ((1 - g) * ra[j0] + g * ra[j1]) + f * ((1 - g) * rb[j0] + g * rb[j1]));
+    for (int m = 0; m < N; ++m) {
+      const double* ra = radii + (static_cast<std::size_t>(node[m]) * ns + a) * d.rays;
+      const double* rb = ra + d.rays;
+      r += wt[m] * ((1 - f) * ((1 - g) * ra[j0] + g * ra[j1]) + f * ((1 - g) * rb[j0] + g * rb[j1]));
     }
     return r;
   };
+  if (d.decide_radii) {
+    // (rho's bounds decide against the exact radius unless it lies within rounding of it)
+    const double r = radius(d.decide_radii), slack = Slack(rho_hi + std::abs(d.margin) + std::abs(r));
+    const bool fire = rho_hi + d.margin + slack < r    ? true
+                      : rho_lo + d.margin - slack > r  ? false
+                                                       : std::hypot(u, s) + d.margin <= r;
+    out.time = fire ? t : -1.0;
+    return out;
+  }
   out.time = t;
-  out.rho = rho;
-  if (want_rim) out.rim = radius(rim_);
-  if (want_sheet && has_sheet_) out.sheet = radius(sheet_);
+  out.rho = std::hypot(u, s);
+  if (d.rim) out.rim = radius(d.rim);
+  if (d.sheet) out.sheet = radius(d.sheet);
   return out;
+}
+
+// The cell of launch conditions x (V varying axes), t_open's sample there, and the crossing.
+template <int V>
+RimCrossing CrossingIn(const CrossingData& d, const std::array<double, EnvelopeTable::kAxes>& x, const Vector3d& p0,
+                       const Vector3d& v) {
+  constexpr int N = 1 << V;
+  std::array<int, N> node;
+  std::array<double, N> wt;
+  CellOf<V>(*d.axes, *d.vary_axis, *d.stride, x, node.data(), wt.data());
+  std::size_t ko;
+  if (d.open_sample >= 0 && std::isfinite(wt[0]) && std::isfinite(wt[N - 1])) {
+    // (every weight is finite when the first and last are: all are products of the same factors)
+    ko = static_cast<std::size_t>(d.open_sample);
+  } else {
+    double to = 0;
+    for (int m = 0; m < N; ++m) to += wt[m] * d.t_open[node[m]];
+    ko = std::min(d.ns - 1, static_cast<std::size_t>(std::lround(to / (d.times[1] - d.times[0]))));
+  }
+  return CrossingOf<N>(d, node.data(), wt.data(), ko, p0, v);
+}
+}  // namespace
+
+RimCrossing EnvelopeTable::Crossing(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v, bool want_rim,
+                                    bool want_sheet, int decide, double margin) const {
+  if (rim_angles_ <= 0) return {};
+  CrossingData d{plane_.data(), corners_.data(), want_rim ? rim_.data() : nullptr,
+                 want_sheet && has_sheet_ ? sheet_.data() : nullptr, times_.data(), times_.size(), rim_angles_,
+                 step_turn_.data(), step_advance_.data(), step_max_, plane_reach_, end_normal_, end_spread_,
+                 end_offset_};
+  if (decide >= 0) {
+    d.decide_radii = decide == 0 ? rim_.data() : sheet_.data();
+    d.reach_lo = reach_lo_[decide].data();
+    d.reach_hi = reach_hi_[decide].data();
+    d.margin = margin;
+  }
+  d.axes = &axes_;
+  d.vary_axis = &vary_axis_;
+  d.stride = &stride_;
+  d.t_open = t_open_.data();
+  d.open_sample = open_sample_;
+  const auto x = AxisValues(c);
+  switch (varying_) {
+    case 0: return CrossingIn<0>(d, x, p0, v);
+    case 1: return CrossingIn<1>(d, x, p0, v);
+    case 2: return CrossingIn<2>(d, x, p0, v);
+    case 3: return CrossingIn<3>(d, x, p0, v);
+    case 4: return CrossingIn<4>(d, x, p0, v);
+    default: return CrossingIn<5>(d, x, p0, v);
+  }
+}
+
+RimCrossing EnvelopeTable::RimCrossingAt(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v) const {
+  return Crossing(c, p0, v, true, has_sheet_);
 }
 
 double EnvelopeTable::CaptureRim(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v,
                                  double margin) const {
-  const RimCrossing x = Crossing(c, p0, v, true, false);
-  return x.time >= 0 && x.rho + margin <= x.rim ? x.time : -1.0;
+  return Crossing(c, p0, v, false, false, 0, margin).time;
 }
 
 double EnvelopeTable::CaptureSheet(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v,
                                    double margin) const {
   if (!has_sheet_) return -1;
-  const RimCrossing x = Crossing(c, p0, v, false, true);
-  return x.time >= 0 && x.rho + margin <= x.sheet ? x.time : -1.0;
+  return Crossing(c, p0, v, false, false, 1, margin).time;
 }
 
 CornerTrack EnvelopeTable::TrackAt(const LaunchConditions& c) const {

@@ -4,6 +4,10 @@
 // built for other net parameters are refused with the differing key named.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -311,4 +315,197 @@ TEST(EnvelopeTable, ShippedLoopTableMatchesItsConfig) {
 }
 
 }  // namespace
+}  // namespace netcatch
+
+namespace netcatch {
+
+// The rim / sheet crossing as it was first written (main 84b03d8): one loop over the cell's nodes
+// per interpolated value, a plain bisection over [t_open, end of flight], norm() / normalized() in
+// the frame. The fast EnvelopeTable::Crossing must give the same bits (envelope_table.cc).
+struct EnvelopeTableProbe {
+  static EnvelopeTable::Weights Weights(const EnvelopeTable& t, const LaunchConditions& c) {
+    const std::array<double, EnvelopeTable::kAxes> x = {c.shooter_vx, c.shooter_vy, c.shooter_vz, c.wind_x,
+                                                         c.axis_pitch_deg};
+    std::array<int, EnvelopeTable::kAxes> lo{}, stride{}, vary{};
+    std::array<double, EnvelopeTable::kAxes> fr{};
+    int s = 1;
+    for (int a = EnvelopeTable::kAxes - 1; a >= 0; --a) {
+      stride[a] = s;
+      s *= static_cast<int>(t.axes_[a].size());
+    }
+    int varying = 0;
+    for (int a = 0; a < EnvelopeTable::kAxes; ++a) {
+      const auto& ax = t.axes_[a];
+      const int n = static_cast<int>(ax.size());
+      if (n == 1 || x[a] <= ax.front()) {
+        lo[a] = 0;
+        fr[a] = 0;
+      } else if (x[a] >= ax.back()) {
+        lo[a] = n - 2;
+        fr[a] = 1;
+      } else {
+        lo[a] = static_cast<int>(std::upper_bound(ax.begin(), ax.end(), x[a]) - ax.begin()) - 1;
+        fr[a] = (x[a] - ax[lo[a]]) / (ax[lo[a] + 1] - ax[lo[a]]);
+      }
+      if (n > 1) vary[varying++] = a;
+    }
+    EnvelopeTable::Weights w;
+    int base = 0;
+    for (int a = 0; a < EnvelopeTable::kAxes; ++a) base += lo[a] * stride[a];
+    w.n = 1 << varying;
+    for (int m = 0; m < w.n; ++m) {
+      int node = base;
+      double wt = 1;
+      for (int b = 0; b < varying; ++b) {
+        const bool up = (m >> b) & 1;
+        node += up ? stride[vary[b]] : 0;
+        wt *= up ? fr[vary[b]] : 1 - fr[vary[b]];
+      }
+      w.node[m] = node;
+      w.w[m] = wt;
+    }
+    return w;
+  }
+
+  static RimCrossing Reference(const EnvelopeTable& t, const LaunchConditions& c, const Vector3d& p0,
+                               const Vector3d& v) {
+    RimCrossing out;
+    const auto w = Weights(t, c);
+    double to = 0;
+    for (int m = 0; m < w.n; ++m) to += w.w[m] * t.t_open_[w.node[m]];
+    const auto& times = t.times_;
+    const double dt = times[1] - times[0];
+    const std::size_t ns = times.size();
+    const std::size_t ko = std::min(ns - 1, static_cast<std::size_t>(std::lround(to / dt))), ke = ns - 1;
+    if (ke <= ko) return out;
+    auto dist = [&](std::size_t k) {
+      const Vector3d x = p0 + v * times[k];
+      double s = 0;
+      for (int m = 0; m < w.n; ++m) {
+        const double* pl = t.plane_.data() + (w.node[m] * ns + k) * 4;
+        s += w.w[m] * (pl[0] * x.x() + pl[1] * x.y() + pl[2] * x.z() - pl[3]);
+      }
+      return s;
+    };
+    double da = dist(ko);
+    if (da <= 0 || dist(ke) > 0) return out;
+    std::size_t a = ko, b = ke;
+    while (b - a > 1) {
+      const std::size_t mid = (a + b) / 2;
+      const double dm = dist(mid);
+      if (dm > 0) {
+        a = mid;
+        da = dm;
+      } else {
+        b = mid;
+      }
+    }
+    const double db = dist(b), f = da / (da - db), time = times[a] + f * (times[b] - times[a]);
+    auto corners = [&](std::size_t k) {
+      std::array<Vector3d, 4> q;
+      for (auto& e : q) e.setZero();
+      for (int m = 0; m < w.n; ++m) {
+        const double* cc = t.corners_.data() + w.node[m] * ns * 12 + k * 12;
+        for (int i = 0; i < 4; ++i) q[i] += w.w[m] * Vector3d(cc[3 * i], cc[3 * i + 1], cc[3 * i + 2]);
+      }
+      return q;
+    };
+    const auto qa = corners(a), qb = corners(b);
+    std::array<Vector3d, 4> q;
+    for (int i = 0; i < 4; ++i) q[i] = (1 - f) * qa[i] + f * qb[i];
+    const Vector3d cen = 0.25 * (q[0] + q[1] + q[2] + q[3]);
+    Vector3d n = (q[2] - q[0]).cross(q[3] - q[1]);
+    if (n.x() < 0) n = -n;
+    n = n.norm() > 0 ? Vector3d(n.normalized()) : Vector3d::UnitX();
+    Vector3d e = q[0] - cen;
+    e -= e.dot(n) * n;
+    if (e.norm() < 1e-12) e = n.unitOrthogonal();
+    const Vector3d e0 = e.normalized(), e1 = n.cross(e0);
+    const Vector3d off = p0 + v * time - cen;
+    const double u = off.dot(e0), s = off.dot(e1), rho = std::hypot(u, s);
+    double th = std::atan2(s, u);
+    if (th < 0) th += 2 * std::numbers::pi;
+    const int rays = t.rim_angles_;
+    const double x = th / (2 * std::numbers::pi) * rays;
+    const int j0 = std::min(rays - 1, static_cast<int>(x)), j1 = (j0 + 1) % rays;
+    const double g = x - j0;
+    auto radius = [&](const std::vector<double>& radii) {
+      double r = 0;
+      for (int m = 0; m < w.n; ++m) {
+        const double* ra = radii.data() + (w.node[m] * ns + a) * rays;
+        const double* rb = radii.data() + (w.node[m] * ns + b) * rays;
+        r += w.w[m] * ((1 - f) * ((1 - g) * ra[j0] + g * ra[j1]) + f * ((1 - g) * rb[j0] + g * rb[j1]));
+      }
+      return r;
+    };
+    out.time = time;
+    out.rho = rho;
+    out.rim = radius(t.rim_);
+    if (t.has_sheet_) out.sheet = radius(t.sheet_);
+    return out;
+  }
+};
+
+namespace {
+
+std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+// Random queries in and beyond a table's grid: targets ahead of, beside and behind the net's path,
+// hovering or moving up to 8 m/s; crossings early (the search's secant path) and late (its
+// bisection: after the first halving of the flight). Every value and decision bit for bit the
+// reference's. Returns {crossings found, of them after half the flight}.
+std::pair<int, int> CompareWithReference(const EnvelopeTable& t, int queries, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), ahead(-1.0, 16.0);
+  int found = 0, late = 0;
+  const auto& ax = t.axes();
+  auto axis = [&](int a) {
+    const double lo = ax[a].front(), hi = ax[a].back(), span = std::max(hi - lo, 1.0);
+    return 0.5 * (lo + hi) + 0.6 * span * u(rng);  // (a tenth beyond each end: clamped)
+  };
+  for (int i = 0; i < queries; ++i) {
+    LaunchConditions c{axis(0), axis(1), axis(2), axis(3), axis(4)};
+    const Vector3d p0(ahead(rng), 2.5 * u(rng), 2.5 * u(rng));
+    const Vector3d v = (i % 5 == 0) ? Vector3d::Zero() : Vector3d(8 * u(rng), 8 * u(rng), 8 * u(rng));
+    const RimCrossing want = EnvelopeTableProbe::Reference(t, c, p0, v), got = t.RimCrossingAt(c, p0, v);
+    EXPECT_EQ(Bits(got.time), Bits(want.time)) << i << ": " << got.time << " vs " << want.time;
+    EXPECT_EQ(Bits(got.rho), Bits(want.rho)) << i;
+    EXPECT_EQ(Bits(got.rim), Bits(want.rim)) << i;
+    EXPECT_EQ(Bits(got.sheet), Bits(want.sheet)) << i;
+    for (double margin : {0.0, 0.05, 0.2}) {
+      const bool rim = want.time >= 0 && want.rho + margin <= want.rim;
+      const bool sheet = want.time >= 0 && want.rho + margin <= want.sheet;
+      EXPECT_EQ(Bits(t.CaptureRim(c, p0, v, margin)), Bits(rim ? want.time : -1.0)) << i << " " << margin;
+      EXPECT_EQ(Bits(t.CaptureSheet(c, p0, v, margin)), Bits(sheet ? want.time : -1.0)) << i << " " << margin;
+    }
+    if (want.time >= 0) {
+      ++found;
+      late += want.time > 0.5 * t.times().back();
+    }
+  }
+  return {found, late};
+}
+
+}  // namespace
+
+// The fast crossing (envelope_table.cc: compile-time node count, the secant where the distance
+// provably falls every step, corners in pairs, the frame's norms once) against the reference: the
+// shipped loop table (16 nodes a query) and a 2-node rim table.
+TEST(EnvelopeTable, RimCrossingIsTheReferenceBitForBit) {
+  const EnvelopeTable loop = EnvelopeTable::Load(DataDir() + "/envelope/loop.json");
+  const auto [found, late] = CompareWithReference(loop, 20000, 11);
+  EXPECT_GT(found, 4000);  // both of the search's paths taken
+  EXPECT_GT(late, 200);
+  std::printf("loop table: %d crossings, %d after half the flight\n", found, late);
+  EnvelopeBuildConfig cfg = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
+  cfg.table.shooter_vx = {0.0};
+  cfg.table.shooter_vy = {0.0};
+  cfg.table.shooter_vz = {0.0};
+  cfg.table.axis_pitch_deg = {45.0, 65.0};
+  cfg.table.rim_angles = 16;
+  const auto [found2, late2] = CompareWithReference(EnvelopeTable::Build(cfg), 5000, 12);
+  EXPECT_GT(found2, 1000);
+  std::printf("2-node table: %d crossings, %d after half the flight\n", found2, late2);
+}
+
 }  // namespace netcatch

@@ -62,6 +62,20 @@
 // conditions were inside). Support values interpolate to the support function of the weighted
 // Minkowski combination of the nodes' sets — again convex — and corner positions interpolate
 // sample by sample. No allocation per query.
+//
+// Decision time (issue 10: <= 200 ns with interpolation over every axis). The rim and sheet tests
+// on the loop's table (16 nodes a query) cost ~360 ns as first written: a bisection over the
+// flight (~9 distances, each a 16-term sum), the corners, the frame, hypot, atan2 and the radius.
+// They now compute the same values with less work, bit for bit (envelope_table_test.cc compares
+// them with the first form on 25,000 random queries): the cell's node count is a compile-time
+// constant (unrolled sums, each in node order as before); t_open's sample is the table's when
+// every node's t_open rounds to it; where the target's distance ahead of the plane provably falls
+// at every step (bounds on the planes' advance and turn per sample, over all nodes), its one sign
+// change — the bisection's bracket — is found from the secant's guess; the distance at the end of
+// the flight is not computed when a bound puts the target behind every node's plane; and a
+// decision stops before the in-plane axes, hypot, atan2 and the radius when bounds on rho
+// (|off|^2 - (off . n)^2) and on the radius (the cell's least and greatest over the rays) decide
+// it with a margin far above rounding. Where a bound does not decide, the exact path runs.
 #pragma once
 
 #include <array>
@@ -233,15 +247,17 @@ class EnvelopeTable {
   static const std::array<Eigen::Vector3d, kDirections>& Directions();
 
  private:
+  friend struct EnvelopeTableProbe;  // the tests' reference implementation (envelope_table_test.cc)
   struct Weights {
     int n = 0;
     std::array<int, 32> node{};
     std::array<double, 32> w{};
   };
   Weights Interpolate(const LaunchConditions& c) const;
-  // RimCrossingAt with only the radii asked for (the other NaN).
+  // RimCrossingAt with only the radii asked for (the other NaN); with `decide` (0 rim, 1 sheet) the
+  // decision at `margin` instead: time = the crossing time or -1, the other fields unspecified.
   RimCrossing Crossing(const LaunchConditions& c, const Eigen::Vector3d& p0_S, const Eigen::Vector3d& v_S,
-                       bool want_rim, bool want_sheet) const;
+                       bool want_rim, bool want_sheet, int decide = -1, double margin = 0) const;
   // Interpolated corners at sample k into q.
   void CornersAt(const Weights& w, std::size_t k, std::array<Eigen::Vector3d, 4>& q) const;
 
@@ -254,7 +270,20 @@ class EnvelopeTable {
   std::vector<double> corners_;  // [node][sample][12]
   std::vector<double> support_A_, support_B_;  // [node][kDirections]
   std::vector<double> plane_;    // [node][sample][4]: the net's plane (unit normal along +x_S, n . centroid)
-  void ComputePlanes();
+  std::array<int, kAxes> stride_{};     // node index stride of each axis (row-major, last fastest)
+  std::array<int, kAxes> vary_axis_{};  // the axes with more than one node, in axis order ...
+  int varying_ = 0;                     // ... and their count
+  // The rim crossing's search and decisions (ComputePlanes; envelope_table.cc, CrossingOf):
+  std::vector<double> step_turn_;     // [level][sample]: max over nodes and steps k..k+2^level-1 of |n(k+1) - n(k)|
+  std::vector<double> step_advance_;  // [level][sample]: min over the same of d(k+1) - d(k), m
+  double step_max_ = 0;               // s, the longest sample step
+  double plane_reach_ = 0;            // m, max |component| of plane_ (bounds |d|)
+  Eigen::Vector3d end_normal_ = Eigen::Vector3d::UnitX();  // mean unit normal at the last sample ...
+  double end_spread_ = 0;             // ... the nodes' largest |n - end_normal_| there ...
+  double end_offset_ = 0;             // ... and their least d there, m
+  long open_sample_ = -1;             // the sample every interpolated t_open rounds to (-1: none)
+  std::vector<std::vector<double>> reach_lo_, reach_hi_;  // [rim, sheet][node][sample]: min / max over the rays
+  void ComputePlanes();  // plane_ and all the above (after the axes, corners, t_open and radii are set)
   std::vector<double> t_open_, t_close_;
   int rim_angles_ = 0;
   std::vector<double> rim_;      // [node][sample][rim_angles]: the rim's radius (m) along each ray
