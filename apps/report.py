@@ -19,15 +19,34 @@ Sections (README heading -> what runs; the full size is the README's, --quick a 
     calibration "Calibrating the launch to a measured shot": the recovery table, from the validation
                 program that makes the synthetic films and fits them (calibrate_validation_test in
                 --tests, default build/test/unit; quick: its two-parameter fit only)
+    contact     "Shots at a target", the cost of contact (issue 11): bench shoot, every variant and case
+                as a ratio to the free shot, and the whole-net query (quick: bench shoot --quick)
+    boundary    "The sheet test" (issue 10): tables A (default grid with rim and sheet) and B (the loop's
+                grid) built, then envelope validate on 500 boundary-focused draws each, seed 3, no twins
+                (quick: 6 draws each)
+    margins     "The loop's margin from the estimate's error" (issue 10): paper_field / pursuit_default with
+                the rim test on the loop table at margins 0.20-0.45 m, 11 batches of 100 trials and the
+                two pooled 200-trial rows (quick: 3 batches of 1 trial, one pooled row)
+    fire_error  the estimate's error at the fires (issue 10): apps/study_fire_error.py on 3 x 40 runs
+                (quick: 3 x 2 runs)
+    capture_radii "What it does to captures" (issue 9 D7): shoot map crosses (sideways, up, down, 0.15 m
+                steps to 0.9 m) at 3, 5 and 8 m for the default and the air_250g nets (quick: 5 m, 0.3 m)
+    speed_noise, net_design  the two Dask studies of "Python" (apps/study_speed_noise.py, 3,000 trials;
+                apps/study_net_design.py, 81 designs x 50 trials; quick: their --small size, serially);
+                they import the build's netcatch package (--pythonpath)
 
 The machine (CPU, cores, load before and after) and the wall and CPU time of every section are
 printed and recorded: timings are only comparable at a like load. Exit 0 when every command ran
 (exit 0, or 3 for a batch with failed trials, which the table then shows), 1 otherwise, 2 for bad
-arguments. Not regenerated here: the tables of the studies added later (issues 9-11: net design,
-capture radii, fire error, contact speed; their commands are beside them in the README).
+arguments. The full size of every section is the README's: all of them take hours on 2 cores (the
+net design study alone ~1 h, margins ~1 h); run the ones you need with --only. Tables of the README
+left to their own commands: the thread-material figures of "Thread material" (prose), the
+contact-stiffness convergence of "What it does to captures" (maps at 5000-40000 rad/s and their twins,
+apps/study_flips.py), the integrator table's historical rows.
 """
 
 import argparse
+import csv
 import json
 import os
 import platform
@@ -70,8 +89,8 @@ def children_cpu():
 
 
 class Runner:
-    def __init__(self, binary, out, log):
-        self.bin, self.out, self.log, self.failed = binary, out, log, []
+    def __init__(self, binary, out, log, pythonpath=""):
+        self.bin, self.out, self.log, self.failed, self.pythonpath = binary, out, log, [], pythonpath
 
     def nc(self, *args, ok=(0,)):
         """Runs netcatch with args; returns the exit code (recording a failure when not in ok)."""
@@ -82,6 +101,21 @@ class Runner:
         if r.returncode not in ok:
             self.failed.append((argv, r.returncode, r.stderr.strip()[-2000:]))
             self.log(f"      exit {r.returncode}: {r.stderr.strip()[-500:]}")
+        return r.returncode
+
+    def py(self, script, *args):
+        """Runs one of apps/' Python scripts with this build's module (--pythonpath); returns the exit code."""
+        argv = [sys.executable, str(REPO / "apps" / script), *map(str, args)]
+        self.log(f"    $ {shlex.join(['python3', 'apps/' + script, *argv[2:]])}")
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+            [self.pythonpath] + ([os.environ["PYTHONPATH"]] if os.environ.get("PYTHONPATH") else [])),
+            NETCATCH_CLI=self.bin)
+        r = subprocess.run(argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                           env=env)
+        (self.out / f"{Path(script).stem}.log").write_text(r.stdout + r.stderr)
+        if r.returncode != 0:
+            self.failed.append((argv, r.returncode, (r.stdout + r.stderr).strip()[-2000:]))
+            self.log(f"      exit {r.returncode}: {(r.stdout + r.stderr).strip()[-500:]}")
         return r.returncode
 
     def exe(self, argv):
@@ -339,6 +373,296 @@ def section_calibration(run, d, quick, tests):
     return lines, fits
 
 
+def wilson(k, n, z=1.959963984540054):
+    """The 95 % Wilson score interval of k successes in n (batch summaries use the same)."""
+    if n == 0:
+        return None, None
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * ((p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5) / d
+    return max(0.0, c - h), min(1.0, c + h)
+
+
+def frac(k, n, digits=3):
+    """'k / n = share [lo, hi]' with the Wilson interval, the README's layout."""
+    if n == 0:
+        return "-"
+    lo, hi = wilson(k, n)
+    return f"{k} / {n} = {k / n:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
+
+
+# ------------------------------------------------------------------------------------------------
+# Issue 11: the cost of contact (README "Shots at a target", its cost figures).
+def section_contact(run, d, quick):
+    j = d / "bench_shoot.json"
+    if run.nc("bench", "shoot", "--json", j, *(["--quick"] if quick else [])) != 0:
+        return [], {}
+    b = json.loads(j.read_text())
+    cases = list(dict.fromkeys(c["case"] for c in b["cases"]))
+    variants = list(dict.fromkeys(c["variant"] for c in b["cases"]))
+    by = {(c["variant"], c["case"]): c for c in b["cases"]}
+    rows = []
+    for v in variants:
+        rows.append([v] + [f"{by[(v, c)]['ratio_cpu']:.2f}x" if (v, c) in by else "-" for c in cases])
+    free = b["free_shot"]
+    lines = [f"`netcatch bench shoot` ({b['repetitions']} repetition(s); load {b['load_average_before']} before, "
+             f"{b['load_average_after']} after): CPU per simulated second as a ratio to the free shot of the same "
+             f"net ({free['cpu_per_simulated_s']:.4f} s CPU, {free['wall_per_simulated_s']:.4f} s wall per simulated s):",
+             ""]
+    lines += table(["variant"] + cases, rows)
+    q = b.get("query", [])
+    if q:
+        lines += ["", f"Contact query near the target (whole net, {q[0]['states']} recorded states of the centred "
+                      "capture):", ""]
+        lines += table(["variant", "us per query", "primitives past the broad phase", "contacts", "field samples"],
+                       [[x["variant"], f"{x['us_per_query']:.1f}", f"{x['broad_phase_candidates']:.1f}",
+                         f"{x['contacts']:.1f}", f"{x['field_samples']:.0f}"] for x in q])
+    return lines, b
+
+
+# Issue 10: the boundary-focused draw on the two rim tables (README "The sheet test" table).
+BOUNDARY_VARIANTS = [("static", "static"), ("tof_corners", "tof_corners (corner quadrilateral)"),
+                     ("tof", "tof (the table's fraction)"), ("tof_refit_by_time", "tof_refit_by_time (test half)"),
+                     ("rim", "rim (the table's margin)"), ("rim_refit", "rim_refit (test half)"),
+                     ("sheet", "sheet (the table's margin)"), ("sheet_refit", "sheet_refit (test half)")]
+BOUNDARY_SCANS = [("rim_margin_scan", "rim_margin", (0.0, 0.2)), ("sheet_margin_scan", "sheet_margin", (0.0, 0.1))]
+
+
+def section_boundary(run, d, quick):
+    draws = 6 if quick else 500
+    tables = {"A": ([], d / "A.json"), "B": ([str(REPO / "data" / "scenarios" / "envelope_loop.yaml")], d / "B.json")}
+    sums = {}
+    for name, (cfg, path) in tables.items():
+        rim = ["--set", "table.rim_angles=16"] if name == "A" else []
+        if run.nc("envelope", "build", *cfg, *rim, "--set", "table.rim_margin=0.05", "--quiet", "--out", path) != 0:
+            return [], {}
+        out = d / f"validate_{name}"
+        if run.nc("envelope", "validate", "--no-plots", "--quiet", "--out", out, "--set", "seed=3", "--set",
+                  f"validation.draws={draws}", "--set", "validation.twin=false", "--set",
+                  "validation.distribution=boundary", "--set", "validation.boundary_time_min=1", "--set",
+                  "validation.boundary_time_max=1", "--set", f"validation.table={path}") != 0:
+            return [], {}
+        sums[name] = json.loads((out / "summary.json").read_text())
+
+    def cells(sk):
+        out = []
+        for k in ("precision", "recall", "mcc"):
+            x, lohi = sk.get(k), sk.get(f"{k}_ci") or [None, None]
+            out.append("-" if x is None else f"{x:.2f}" + ("" if None in lohi else f" {ci(*lohi)}"))
+        return out
+
+    rows, fig = [], {}
+    for key, label in BOUNDARY_VARIANTS:
+        rows.append([label] + [c for n in tables for c in cells(sums[n]["variants"][key]["skill"])])
+        fig[key] = {n: {k: sums[n]["variants"][key]["skill"].get(k) for k in ("precision", "recall", "mcc", "mcc_ci", "n")}
+                    for n in tables}
+    for scan, key, margins in BOUNDARY_SCANS:
+        for m in margins:
+            got = {n: next((x for x in sums[n][scan] if abs(x[key] - m) < 1e-9), None) for n in tables}
+            if None in got.values():
+                continue
+            rows.append([f"{key.split('_')[0]} {m:g} m (scan)"] + [
+                "-" if got[n][k] is None else f"{got[n][k]:.2f}" for n in tables for k in ("precision", "recall", "mcc")])
+    for rule in ("always", "never", "random"):
+        rows.append([f"no skill: {rule}"] + [c for n in tables for c in cells(sums[n]["no_skill"][rule])])
+        fig[f"no_skill_{rule}"] = {n: sums[n]["no_skill"][rule].get("mcc") for n in tables}
+    truth = {n: sums[n]["truth"] for n in tables}
+    lines = [f"Boundary-focused draw, {draws} draws, seed 3, no twins, crossings in [t_open, t_close]; **A** the default "
+             "grid rebuilt with the rim and sheet (`table.rim_angles=16`, margin 0.05 m), **B** the loop's grid "
+             "(envelope_loop.yaml, margin 0.05 m). Truth: " + ", ".join(
+                 f"{n} {t.get('captured', 0)} captured / {t.get('grazed', 0)} grazed / {t.get('missed', 0)} missed"
+                 for n, t in truth.items()) + ":", ""]
+    lines += table(["variant", "A: precision", "recall", "MCC", "B: precision", "recall", "MCC"], rows)
+    fig["truth"] = truth
+    fig["table_hash"] = {n: sums[n]["table_hash"] for n in tables}
+    return lines, fig
+
+
+# Issue 10: the loop's rim margin from the estimate's error (README "The loop's margin" table).
+MARGIN_ROWS = [  # (scenario, first seed or None for the scenario's own, fire.rim_margin)
+    ("paper_field", None, 0.20), ("paper_field", None, 0.30), ("paper_field", None, 0.40), ("paper_field", None, 0.44),
+    ("paper_field", None, 0.45), ("paper_field", 1100, 0.40), ("paper_field", 1100, 0.44),
+    ("pursuit_default", None, 0.20), ("pursuit_default", None, 0.30), ("pursuit_default", None, 0.40),
+    ("pursuit_default", None, 0.44),
+]
+MARGIN_POOLS = [(2, 5), (3, 6)]  # paper_field at 0.40 and 0.44 over both seed ranges
+
+
+def section_margins(run, d, quick, jobs):
+    trials = 1 if quick else 100
+    picked = [3, 6, 7] if quick else range(len(MARGIN_ROWS))
+    sums, rows = {}, []
+
+    def row(ss, m):
+        seeds = [t["seed"] for s in ss for t in s["per_trial"]]
+        label = f"{ss[0]['scenario']} (seeds {min(seeds)}-{max(seeds)}), {m:.2f}" + (" (both)" if len(ss) > 1 else "")
+        n = sum(s["valid_trials"] for s in ss)
+        k = sum(s["captures"] for s in ss)
+        fired = sum(s["mean_shots_fired"] * s["valid_trials"] for s in ss)
+        sc = sum(s["shots"]["scored"] for s in ss)
+        sk = sum(s["shots"]["captured"] for s in ss)
+        tcap = [t["t_capture"] for s in ss for t in s["per_trial"] if t.get("t_capture") is not None]
+        return [label, frac(k, n), f"{fired / max(1, n):.2f}",
+                frac(sk, sc), f"{sum(tcap) / len(tcap):.1f} s" if tcap else "-"]
+
+    for i in picked:
+        scen, seed, m = MARGIN_ROWS[i]
+        sets = ["fire.table=envelope/loop.json", "fire.test=rim", f"fire.rim_margin={m:g}"]
+        args = ["batch", scen, "--trials", trials, "--jobs", jobs, "--quiet", "--out", d / f"batch{i}"]
+        if seed is not None:
+            args += ["--seed", seed]
+        for s in sets:
+            args += ["--set", s]
+        if run.nc(*args, ok=(0, 3)) not in (0, 3):
+            continue
+        sums[i] = dict(json.loads((d / f"batch{i}" / "summary.json").read_text()), scenario=scen)
+        rows.append(row([sums[i]], m))
+    for a, b in MARGIN_POOLS:
+        if a in sums and b in sums:
+            rows.append(row([sums[a], sums[b]], MARGIN_ROWS[a][2]))
+    lines = [f"`fire.test=rim`, `fire.table=envelope/loop.json`, {trials} trials per batch, full-net verdicts "
+             f"(`netcatch batch SCENARIO --trials {trials} [--seed S] --set fire.rim_margin=M ...`):", ""]
+    lines += table(["scenario, fire.rim_margin (m)", "captured trials", "shots per trial", "fired shots that capture",
+                    "mean time to capture"], rows)
+    return lines, {f"batch{i}": {k: s[k] for k in ("trials", "valid_trials", "captures", "capture_rate",
+                                                        "mean_shots_fired", "shots", "mean_time_to_capture")}
+                   for i, s in sums.items()}
+
+
+# Issue 10: the estimate's error at the fires (README table of apps/study_fire_error.py).
+FIRE_ERROR_RUNS = [("pf_static", "paper_field, static", "paper_field", (5000, 5039), ""),
+                   ("pf_rim", "paper_field, rim 0.2 m, loop table", "paper_field", (5000, 5039),
+                    "fire.table=envelope/loop.json,fire.test=rim"),
+                   ("pd_tof", f"pursuit_default, tof {table_capture_fraction():g}", "pursuit_default", (6000, 6039), "")]
+
+
+def section_fire_error(run, d, quick, jobs):
+    runs = []
+    for tag, _, scen, (a, b), sets in FIRE_ERROR_RUNS:
+        b = a + 1 if quick else b
+        runs.append(f"{tag}={scen}:{a}-{b}" + (f":{sets}" if sets else ""))
+    out = d / "study"
+    if run.py("study_fire_error.py", "--out", out, "--jobs", jobs, "--cli", run.bin, "--runs", *runs) != 0:
+        return [], {}
+    s = json.loads((out / "summary.json").read_text())
+    q = lambda g, k, *w: " / ".join(f"{g[k][x]:.3f}" if k.endswith("_m") else f"{g[k][x]:.2f}" for x in w)
+    rows = []
+    labels = {tag: label for tag, label, *_ in FIRE_ERROR_RUNS}
+    for tag, g in list(s["groups"].items()) + [("pooled", s["pooled"])]:
+        rows.append([labels.get(tag, tag), g["fires"], q(g, "along_abs_m", "median", "q90") + " m",
+                     q(g, "across_m", "median", "q90", "q99") + " m",
+                     q(g, "velocity_across_mps", "median", "q90") + " m/s",
+                     q(g, "lateral_at_crossing_m", "median", "q90", "q99") + " m"])
+    tc = s["tc_fit"]
+    lines = [f"`apps/study_fire_error.py` ({', '.join(runs)}): the estimate at every fire against the truth, in the "
+             f"shooter frame; t_c = {tc['a_s']:.3f} + {tc['b_s_per_m']:.4f} x_S (s, m; {tc['shots']} shots that "
+             f"touched); check against the C++ decision {s['max_check_m']:.1e} m:", ""]
+    lines += table(["fires (scenario, decision)", "n", "along x_S, abs: median / 90th",
+                    "across, \\|(y, z)\\|: median / 90th / 99th", "velocity across: median / 90th",
+                    "across where the net's plane passes: median / 90th / 99th"], rows)
+    lines += ["", "Candidate margins: " + ", ".join(f"{k} {v:.3f} m" for k, v in s["candidates_m"].items())]
+    return lines, s
+
+
+# Issue 9 D7: the radius round the gun axis within which a hovering Mavic is captured (README crosses).
+RADII_NETS = [("default (drag-free)", "shoot_default.yaml"), ("`air_250g.yaml` (nylon damping)", "shoot_air_250g.yaml")]
+
+
+def cross_radius(points):
+    """points: [(|offset|, outcome)] along one direction from the aim point. The largest offset up to which
+    every point is captured ('none' if the aim point is not), '>=' when the grid's last point is captured."""
+    pts = sorted(points)
+    if not pts or pts[0][0] > 1e-9 or pts[0][1] != "captured":
+        return "none", None
+    r = 0.0
+    for off, outcome in pts:
+        if outcome != "captured":
+            return f"{r:.2f}", r
+        r = off
+    return f">= {r:.2f}", r
+
+
+def section_capture_radii(run, d, quick, jobs):
+    ranges = [5.0] if quick else [3.0, 5.0, 8.0]
+    off, hgt = ("0:0.3:3", "-0.15:0.15:3") if quick else ("0:0.9:7", "-0.9:0.9:13")
+    rows, fig = [], {}
+    for label, cfg in RADII_NETS:
+        cells, fig[label] = [], {}
+        for r in ranges:
+            got = {}
+            for kind, grid in (("y", ["--offset", off]), ("z", ["--offset", "0", "--height", hgt])):
+                out = d / f"{Path(cfg).stem}_{r:g}m_{kind}"
+                if run.nc("shoot", "map", REPO / "data" / "scenarios" / cfg, "--range", f"{r:g}", *grid, "--jobs", jobs,
+                          "--no-plots", "--quiet", "--out", out) != 0:
+                    return [], {}
+                with open(out / "map.csv", newline="") as fh:
+                    got[kind] = [(float(x["offset_m"]), float(x["height_m"]), x["outcome"]) for x in csv.DictReader(fh)]
+            y = cross_radius([(o, c) for o, h, c in got["y"] if abs(h) < 1e-9])
+            up = cross_radius([(h, c) for o, h, c in got["z"] if h >= -1e-9])
+            down = cross_radius([(-h, c) for o, h, c in got["z"] if h <= 1e-9])
+            cells.append(f"{y[0]} / {up[0]} / {down[0]} m")
+            fig[label][f"{r:g}"] = {"y": y[1], "up": up[1], "down": down[1]}
+        rows.append([label] + cells)
+    lines = [f"`netcatch shoot map` at a hovering Mavic where the net's centre passes at {', '.join(f'{r:g}' for r in ranges)} "
+             f"m, moved sideways (offset {off}) and up / down (height {hgt}), single shots at the default contact; the "
+             "radius is the largest offset up to which every point is captured (none: the aim point is not; >=: the "
+             "grid's last point is):", ""]
+    lines += table(["net"] + [f"{r:g} m (y / up / down)" for r in ranges], rows)
+    return lines, fig
+
+
+# The issue-12 studies on Dask (README "Python"): their own scripts, read back from their tables.
+def read_points(folder):
+    import pandas as pd
+    return pd.read_parquet(folder / "points.parquet")
+
+
+def section_speed_noise(run, d, quick, jobs):
+    out = d / "study"
+    args = ["--out", out, "--workers", jobs] + (["--small", "--client", "serial"] if quick else [])
+    if run.py("study_speed_noise.py", *args) != 0:
+        return [], {}
+    pts = read_points(out)
+    speeds = sorted(pts["target.speed"].unique())
+    noises = sorted(pts["sensing.noise_sigma"].unique())
+    cell = {(r["sensing.noise_sigma"], r["target.speed"]): r for _, r in pts.iterrows()}
+    rows = [[f"{n:g}"] + [f"{cell[(n, v)]['capture_rate']:.2f} {ci(cell[(n, v)]['ci_low'], cell[(n, v)]['ci_high'])}"
+                          for v in speeds] for n in noises]
+    n_trials = int(pts["valid"].max()) if len(pts) else 0
+    lines = [f"`apps/study_speed_noise.py` ({len(pts)} points, up to {n_trials} trials each): capture rate [Wilson 95 %] "
+             "in paper_field (fire.test = static, full-net verdicts; the filter assumes 0.01 rad):", ""]
+    lines += table(["noise_sigma (rad) \\ target.speed (m/s)"] + [f"{v:g}" for v in speeds], rows)
+    return lines, {f"{n:g}/{v:g}": {"captures": int(cell[(n, v)]["captures"]), "valid": int(cell[(n, v)]["valid"])}
+                   for n in noises for v in speeds}
+
+
+DEFAULT_DESIGN = {"net.side_length": 2.0, "net.corner_mass": 0.05, "launch.speed": 20.0, "launch.spread_angle_deg": 25.0}
+
+
+def section_net_design(run, d, quick, jobs):
+    out = d / "study"
+    args = ["--out", out, "--workers", jobs] + (["--small", "--client", "serial"] if quick else [])
+    if run.py("study_net_design.py", *args) != 0:
+        return [], {}
+    with open(out / "designs.csv", newline="") as fh:
+        designs = list(csv.DictReader(fh))  # sorted by capture rate, then r5 (the script's ranking)
+    is_default = lambda x: all(abs(float(x[k]) - v) < 1e-9 for k, v in DEFAULT_DESIGN.items())
+    shown = designs[:5] + [x for x in designs[5:] if is_default(x)]
+    rows = []
+    for x in shown:
+        k, n = int(float(x["captures"])), int(float(x["valid"]))
+        rows.append([x["design"] + (" (the default net)" if is_default(x) else ""), f"{float(x['net.side_length']):g}",
+                     f"{float(x['net.corner_mass']):g}", f"{float(x['launch.speed']):g}",
+                     f"{float(x['launch.spread_angle_deg']):g}", f"{float(x['r5_m']):.2f}", frac(k, n, 2)])
+    lines = [f"`apps/study_net_design.py` ({len(designs)} designs): capture rate [Wilson 95 %] in paper_field "
+             "(fire.test = static, fire.table = none: each design's own envelope and full-net verdicts), the best five "
+             "and the default net:", ""]
+    lines += table(["design", "side (m)", "corner mass (kg)", "launch speed (m/s)", "spread (deg)", "r5 (m)",
+                    "capture rate"], rows)
+    return lines, {"designs": designs}
+
+
 SECTIONS = {
     "envelope": ("The flying envelope: lookup tables and validation", section_envelope),
     "loop": ("Where the loop decides: the loop's capture table", section_loop),
@@ -346,7 +670,16 @@ SECTIONS = {
     "integrators": ("Integrators and performance", section_integrators),
     "decisions": ("Where the loop decides: the decision-state table", section_decisions),
     "calibration": ("Calibrating the launch to a measured shot", section_calibration),
+    "contact": ("Shots at a target: the cost of contact", section_contact),
+    "boundary": ("The sheet test: the boundary-focused draw", section_boundary),
+    "margins": ("The loop's margin from the estimate's error", section_margins),
+    "fire_error": ("The estimate's error at the fires", section_fire_error),
+    "capture_radii": ("What the default net does to captures: capture radii", section_capture_radii),
+    "speed_noise": ("Python: capture rate against target speed and bearing noise", section_speed_noise),
+    "net_design": ("Python: net designs ranked", section_net_design),
 }
+
+PYTHON_SECTIONS = ("speed_noise", "net_design")
 
 
 def main():
@@ -358,6 +691,9 @@ def main():
     ap.add_argument("--jobs", type=int, default=2, help="threads of the batches (default 2)")
     ap.add_argument("--tests", default=str(REPO / "build" / "test" / "unit"),
                     help="folder of the build's test programs (the calibration section's calibrate_validation_test)")
+    ap.add_argument("--pythonpath", default=None,
+                    help="folder holding the build's Python package netcatch (default: <bin>/../../bindings), for the "
+                         "sections that run the Python studies (" + ", ".join(PYTHON_SECTIONS) + ")")
     a = ap.parse_args()
     only = [s for s in a.only.split(",") if s] or list(SECTIONS)
     unknown = [s for s in only if s not in SECTIONS]
@@ -367,6 +703,11 @@ def main():
         ap.error(f"--jobs: {a.jobs} must be >= 1")
     if not (Path(a.bin).is_file() and os.access(a.bin, os.X_OK)):
         ap.error(f"--bin: '{a.bin}' is not an executable file (build it: cmake --build build --target netcatch)")
+    pythonpath = a.pythonpath or str(Path(a.bin).resolve().parent.parent / "bindings")
+    needs_py = [s for s in only if s in PYTHON_SECTIONS]
+    if needs_py and not (Path(pythonpath) / "netcatch" / "__init__.py").is_file():
+        ap.error(f"--pythonpath: '{pythonpath}' holds no netcatch package, which the section(s) {', '.join(needs_py)} "
+                 "import (build it: cmake -DNETCATCH_BUILD_PYTHON=ON; or leave those sections out with --only)")
     out = Path(a.out)
     if out.exists() and not out.is_dir():
         ap.error(f"--out: '{out}' exists and is not a folder")
@@ -385,7 +726,7 @@ def main():
         log(line)
     md += head
     report = {"machine": m, "quick": a.quick, "load_before": load(), "sections": {}}
-    run = Runner(a.bin, out, log)
+    run = Runner(str(Path(a.bin).resolve()), out, log, pythonpath)
     t_all, cpu_all = time.monotonic(), children_cpu()
     for name in only:
         title, fn = SECTIONS[name]
@@ -393,7 +734,8 @@ def main():
         d.mkdir(exist_ok=True)
         log(f"## {title}")
         t0, c0 = time.monotonic(), children_cpu()
-        kw = ({"jobs": a.jobs} if name in ("loop", "paper_field", "decisions")
+        kw = ({"jobs": a.jobs} if name in ("loop", "paper_field", "decisions", "margins", "fire_error", "capture_radii",
+                                           "speed_noise", "net_design")
               else {"tests": a.tests} if name == "calibration" else {})
         lines, fig = fn(run, d, a.quick, **kw)
         wall, cpu = time.monotonic() - t0, children_cpu() - c0

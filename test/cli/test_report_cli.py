@@ -8,6 +8,7 @@ Run by ctest (test/cli/CMakeLists.txt):
 By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_report_cli.py -q
 """
 
+import csv
 import json
 import os
 import subprocess
@@ -28,12 +29,24 @@ def report(*args, cwd=None):
                           stdin=subprocess.DEVNULL, timeout=1800, cwd=cwd)
 
 
+def md_tables(md, title):
+    """The tables under '## title', each as its rows (lists of cells) below the header."""
+    part = md.split(f"## {title}", 1)[1].split("\n## ", 1)[0]
+    tables, cur = [], None
+    for ln in part.splitlines() + [""]:
+        if ln.startswith("|"):
+            cur = (cur or []) + [ln]
+        elif cur:
+            assert len(cur) >= 2 and set(cur[1]) <= set("|-"), f"a malformed table under {title}"
+            tables.append([[c.strip() for c in r.strip("|").split("|")] for r in cur])
+            cur = None
+    assert tables, f"no table under {title}"
+    return tables
+
+
 def md_table(md, title):
     """The rows (lists of cells) of the first table under '## title'."""
-    part = md.split(f"## {title}", 1)[1].split("\n## ", 1)[0]
-    rows = [ln for ln in part.splitlines() if ln.startswith("|")]
-    assert len(rows) >= 2 and set(rows[1]) <= set("|-"), f"no table under {title}"
-    return [[c.strip() for c in r.strip("|").split("|")] for r in rows[2:]]
+    return md_tables(md, title)[0][2:]
 
 
 def test_report_quick(tmp_path):
@@ -47,7 +60,8 @@ def test_report_quick(tmp_path):
     assert f"{os.cpu_count()} cores" in md and "load before" in md
     assert rep["quick"] is True and rep["failed_commands"] == []
     assert set(rep["sections"]) == {"envelope", "loop", "paper_field", "integrators", "decisions",
-                                    "calibration"}
+                                    "calibration", "contact", "boundary", "margins", "fire_error", "capture_radii",
+                                    "speed_noise", "net_design"}
     for name, sec in rep["sections"].items():
         assert sec["wall_seconds"] > 0 and sec["cpu_seconds"] >= 0, name
         assert f"({name}: " in md, f"{name}: its time is not printed"
@@ -115,12 +129,126 @@ def test_report_quick(tmp_path):
         assert float(line.split()[6]) == pytest.approx(p["fitted"]) and f"{p['fitted']:.5g}" in rows[0][2]
     assert rows[0][3] == str(fit["shots"]) and f"{fit['shots']} shots" in printed
 
+    check_study_sections(out, md)
+
+
+def captured_radius(points):
+    """Independent of report.py's: walk outward from the aim point while every shot is captured."""
+    r = None
+    for off, outcome in sorted(points):
+        if outcome != "captured":
+            break
+        r = off
+    return r
+
+
+def check_study_sections(out, md):
+    """The sections of the issue 9-11 studies: each figure as its own command wrote it."""
+    # contact: one row per benchmarked variant, each case's ratio to the free shot as bench shoot's JSON has it
+    b = json.loads((out / "contact" / "bench_shoot.json").read_text())
+    cost, query = md_tables(md, "Shots at a target: the cost of contact")
+    cases = cost[0][1:]
+    assert cases == list(dict.fromkeys(c["case"] for c in b["cases"]))
+    by = {(c["variant"], c["case"]): c["ratio_cpu"] for c in b["cases"]}
+    assert [r[0] for r in cost[2:]] == list(dict.fromkeys(c["variant"] for c in b["cases"]))
+    for r in cost[2:]:
+        for cell, case in zip(r[1:], cases):
+            assert float(cell.rstrip("x")) == pytest.approx(by[(r[0], case)], abs=5e-3), (r[0], case)
+    assert [r[0] for r in query[2:]] == [x["variant"] for x in b["query"]]
+    assert [float(r[1]) for r in query[2:]] == pytest.approx([x["us_per_query"] for x in b["query"]], abs=0.05)
+
+    # boundary: A's and B's precision / recall / MCC per variant, as their summary.json have them
+    rows = md_table(md, "The sheet test: the boundary-focused draw")
+    sums = {n: json.loads((out / "boundary" / f"validate_{n}" / "summary.json").read_text()) for n in "AB"}
+    assert sums["A"]["draws"] == sums["B"]["draws"] == 6 and sums["A"]["distribution"]["name"] == "boundary"
+    grids = {n: json.loads((out / "boundary" / f"{n}.json").read_text())["axis_order"] for n in "AB"}
+    assert len(grids["A"]) == 4 and len(grids["B"]) == 5, f"A is the default grid and B the loop's: {grids}"
+    scans = [r for r in rows if r[0].endswith("(scan)")]
+    for r in rows:
+        if r in scans:
+            continue
+        key = r[0].split(": ")[1] if r[0].startswith("no skill") else r[0].split()[0]
+        for n, cells in (("A", r[1:4]), ("B", r[4:7])):
+            s = sums[n]["no_skill"][key] if r[0].startswith("no skill") else sums[n]["variants"][key]["skill"]
+            for cell, k in zip(cells, ("precision", "recall", "mcc")):
+                assert cell == "-" if s[k] is None else float(cell.split()[0]) == pytest.approx(s[k], abs=5e-3), (r, n, k)
+    assert [r[0].split()[0] for r in rows if r not in scans and not r[0].startswith("no skill")] == [
+        "static", "tof_corners", "tof", "tof_refit_by_time", "rim", "rim_refit", "sheet", "sheet_refit"]
+    assert [r[0] for r in scans] == ["rim 0 m (scan)", "rim 0.2 m (scan)", "sheet 0 m (scan)", "sheet 0.1 m (scan)"]
+    for r in scans:
+        test, m = r[0].split()[0], float(r[0].split()[1])
+        for n, cells in (("A", r[1:4]), ("B", r[4:7])):
+            x = next(x for x in sums[n][f"{test}_margin_scan"] if x[f"{test}_margin"] == pytest.approx(m))
+            for c, k in zip(cells, ("precision", "recall", "mcc")):
+                assert c == "-" if x[k] is None else float(c) == pytest.approx(x[k], abs=5e-3), (r, n, k)
+
+    # margins: each batch's counts; the pooled row is the sum of its two batches
+    rows = md_table(md, "The loop's margin from the estimate's error")
+    bs = {i: json.loads((out / "margins" / f"batch{i}" / "summary.json").read_text()) for i in (3, 6, 7)}
+    assert len(rows) == 4
+    for r, i in zip(rows, (3, 6, 7)):
+        s = bs[i]
+        seeds = [t["seed"] for t in s["per_trial"]]
+        assert r[0].endswith(f"(seeds {min(seeds)}-{max(seeds)}), {'0.20' if i == 7 else '0.44'}")
+        assert r[1].startswith(f"{s['captures']} / {s['valid_trials']} = ")
+        assert r[3].startswith(f"{s['shots']['captured']} / {s['shots']['scored']} = ")
+        cfg = (out / "margins" / f"batch{i}" / "config.resolved.yaml").read_text()
+        assert f"rim_margin: {0.2 if i == 7 else 0.44}" in cfg and "test: rim" in cfg
+    assert rows[3][0].endswith("0.44 (both)")
+    k = bs[3]["captures"] + bs[6]["captures"]
+    n = bs[3]["valid_trials"] + bs[6]["valid_trials"]
+    assert rows[3][1].startswith(f"{k} / {n} = ")
+
+    # fire_error: one row per run set and the pooled row, fires counted as the study's fires.csv has them
+    rows = md_table(md, "The estimate's error at the fires")
+    s = json.loads((out / "fire_error" / "study" / "summary.json").read_text())
+    with open(out / "fire_error" / "study" / "fires.csv") as fh:
+        fires = list(csv.DictReader(fh))
+    assert [int(r[1]) for r in rows] == [g["fires"] for g in s["groups"].values()] + [len(fires)]
+    assert rows[-1][0] == "pooled" and float(rows[-1][5].split()[0]) == pytest.approx(
+        s["pooled"]["lateral_at_crossing_m"]["median"], abs=5e-4)
+
+    # capture_radii: the radii recomputed from the maps' own map.csv
+    rows = md_table(md, "What the default net does to captures: capture radii")
+    assert [r[0] for r in rows] == ["default (drag-free)", "`air_250g.yaml` (nylon damping)"]
+    for r, stem in zip(rows, ("shoot_default", "shoot_air_250g")):
+        with open(out / "capture_radii" / f"{stem}_5m_y" / "map.csv") as fh:
+            y = [(float(x["offset_m"]), x["outcome"]) for x in csv.DictReader(fh)]
+        with open(out / "capture_radii" / f"{stem}_5m_z" / "map.csv") as fh:
+            z = [(float(x["height_m"]), x["outcome"]) for x in csv.DictReader(fh)]
+        want = [captured_radius(y), captured_radius([(h, o) for h, o in z if h >= 0]),
+                captured_radius([(-h, o) for h, o in z if h <= 0])]
+        got = [c.strip().split()[-1] for c in r[1].removesuffix(" m").split("/")]
+        assert [None if g == "none" else float(g) for g in got] == pytest.approx(want), (r, want)
+
+    # speed_noise: every cell as the sweep's points.parquet has it
+    import pandas as pd
+    pts = pd.read_parquet(out / "speed_noise" / "study" / "points.parquet")
+    rows = md_table(md, "Python: capture rate against target speed and bearing noise")
+    speeds = sorted(pts["target.speed"].unique())
+    assert len(rows) == pts["sensing.noise_sigma"].nunique() and len(rows[0]) == 1 + len(speeds)
+    for r in rows:
+        for cell, v in zip(r[1:], speeds):
+            p = pts[(pts["sensing.noise_sigma"] == float(r[0])) & (pts["target.speed"] == v)].iloc[0]
+            assert float(cell.split()[0]) == pytest.approx(p["capture_rate"], abs=5e-3)
+
+    # net_design: the designs in the study's ranking, the default net marked
+    rows = md_table(md, "Python: net designs ranked")
+    with open(out / "net_design" / "study" / "designs.csv") as fh:
+        designs = list(csv.DictReader(fh))
+    assert [r[0].split()[0] for r in rows] == [d["design"] for d in designs[:len(rows)]]
+    assert sum("(the default net)" in r[0] for r in rows) == 1
+    for r, d in zip(rows, designs):
+        assert r[6].startswith(f"{int(float(d['captures']))} / {int(float(d['valid']))} = ")
+        assert float(r[5]) == pytest.approx(float(d["r5_m"]), abs=5e-3)
+
 
 @pytest.mark.parametrize("args,word", [
     (["--only", "bogus"], "--only"),
     (["--jobs", "0"], "--jobs"),
     (["--bin", "/nonexistent/netcatch"], "--bin"),
-], ids=["only", "jobs", "bin"])
+    (["--only", "net_design", "--pythonpath", "/nonexistent"], "--pythonpath"),
+], ids=["only", "jobs", "bin", "pythonpath"])
 def test_report_bad_arguments(tmp_path, args, word):
     a = list(args)
     if "--bin" not in a:
