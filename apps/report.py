@@ -30,7 +30,8 @@ Sections (README heading -> what runs; the full size is the README's, --quick a 
     fire_error  the estimate's error at the fires (issue 10): apps/study_fire_error.py on 3 x 40 runs
                 (quick: 3 x 2 runs)
     capture_radii "What it does to captures" (issue 9 D7): shoot map crosses (sideways, up, down, 0.15 m
-                steps to 0.9 m) at 3, 5 and 8 m for the default and the air_250g nets (quick: 5 m, 0.3 m)
+                steps to 0.9 m) at 3, 5 and 8 m for the default and the air_250g nets, at the default
+                contact and at 10000 / 40000 rad/s, its convergence rows (quick: 5 m, 0.3 m, default only)
     speed_noise, net_design  the two Dask studies of "Python" (apps/study_speed_noise.py, 3,000 trials;
                 apps/study_net_design.py, 81 designs x 50 trials; quick: their --small size, serially);
                 they import the build's netcatch package (--pythonpath)
@@ -41,8 +42,9 @@ printed and recorded: timings are only comparable at a like load. Exit 0 when ev
 arguments. The full size of every section is the README's: all of them take hours on 2 cores (the
 net design study alone ~1 h, margins ~1 h); run the ones you need with --only. Tables of the README
 left to their own commands: the thread-material figures of "Thread material" (prose), the
-contact-stiffness convergence of "What it does to captures" (maps at 5000-40000 rad/s and their twins,
-apps/study_flips.py), the integrator table's historical rows.
+former default contact's table of "What it does to captures" (5000 rad/s, majorities of 7 twins of
+apps/study_flips.py), the convergence counts over the 81 points and the 243-shot goal map, and the
+integrator table's historical rows.
 """
 
 import argparse
@@ -586,29 +588,36 @@ def cross_radius(points):
 def section_capture_radii(run, d, quick, jobs):
     ranges = [5.0] if quick else [3.0, 5.0, 8.0]
     off, hgt = ("0:0.3:3", "-0.15:0.15:3") if quick else ("0:0.9:7", "-0.9:0.9:13")
+    # contact.frequency (rad/s): the default (the scenarios' own) and, at full size, the convergence rows
+    contacts = [None] if quick else [10000, None, 40000]
     rows, fig = [], {}
     for label, cfg in RADII_NETS:
-        cells, fig[label] = [], {}
-        for r in ranges:
-            got = {}
-            for kind, grid in (("y", ["--offset", off]), ("z", ["--offset", "0", "--height", hgt])):
-                out = d / f"{Path(cfg).stem}_{r:g}m_{kind}"
-                if run.nc("shoot", "map", REPO / "data" / "scenarios" / cfg, "--range", f"{r:g}", *grid, "--jobs", jobs,
-                          "--no-plots", "--quiet", "--out", out) != 0:
-                    return [], {}
-                with open(out / "map.csv", newline="") as fh:
-                    got[kind] = [(float(x["offset_m"]), float(x["height_m"]), x["outcome"]) for x in csv.DictReader(fh)]
-            y = cross_radius([(o, c) for o, h, c in got["y"] if abs(h) < 1e-9])
-            up = cross_radius([(h, c) for o, h, c in got["z"] if h >= -1e-9])
-            down = cross_radius([(-h, c) for o, h, c in got["z"] if h <= 1e-9])
-            cells.append(f"{y[0]} / {up[0]} / {down[0]} m")
-            fig[label][f"{r:g}"] = {"y": y[1], "up": up[1], "down": down[1]}
-        rows.append([label] + cells)
+        for w in contacts:
+            cells, key = [], f"{label}, contact {w or 'default'}"
+            fig[key] = {}
+            for r in ranges:
+                got = {}
+                for kind, grid in (("y", ["--offset", off]), ("z", ["--offset", "0", "--height", hgt])):
+                    out = d / f"{Path(cfg).stem}{f'_w{w}' if w else ''}_{r:g}m_{kind}"
+                    if run.nc("shoot", "map", REPO / "data" / "scenarios" / cfg, "--range", f"{r:g}", *grid,
+                              *(["--set", f"contact.frequency={w}"] if w else []), "--jobs", jobs, "--no-plots",
+                              "--quiet", "--out", out) != 0:
+                        return [], {}
+                    with open(out / "map.csv", newline="") as fh:
+                        got[kind] = [(float(x["offset_m"]), float(x["height_m"]), x["outcome"])
+                                     for x in csv.DictReader(fh)]
+                    if w is None:
+                        w_cfg = yaml.safe_load((out / "config.resolved.yaml").read_text())["contact"]["frequency"]
+                y = cross_radius([(o, c) for o, h, c in got["y"] if abs(h) < 1e-9])
+                up = cross_radius([(h, c) for o, h, c in got["z"] if h >= -1e-9])
+                down = cross_radius([(-h, c) for o, h, c in got["z"] if h <= 1e-9])
+                cells.append(f"{y[0]} / {up[0]} / {down[0]} m")
+                fig[key][f"{r:g}"] = {"y": y[1], "up": up[1], "down": down[1]}
+            rows.append([label, f"{w:g}" if w else f"{w_cfg:g} (default)"] + cells)
     lines = [f"`netcatch shoot map` at a hovering Mavic where the net's centre passes at {', '.join(f'{r:g}' for r in ranges)} "
-             f"m, moved sideways (offset {off}) and up / down (height {hgt}), single shots at the default contact; the "
-             "radius is the largest offset up to which every point is captured (none: the aim point is not; >=: the "
-             "grid's last point is):", ""]
-    lines += table(["net"] + [f"{r:g} m (y / up / down)" for r in ranges], rows)
+             f"m, moved sideways (offset {off}) and up / down (height {hgt}), single shots; the radius is the largest "
+             "offset up to which every point is captured (none: the aim point is not; >=: the grid's last point is):", ""]
+    lines += table(["net", "contact (rad/s)"] + [f"{r:g} m (y / up / down)" for r in ranges], rows)
     return lines, fig
 
 

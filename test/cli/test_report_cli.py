@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 from cli_common import netcatch_bin
 
@@ -218,7 +219,9 @@ def check_study_sections(out, md):
             z = [(float(x["height_m"]), x["outcome"]) for x in csv.DictReader(fh)]
         want = [captured_radius(y), captured_radius([(h, o) for h, o in z if h >= 0]),
                 captured_radius([(-h, o) for h, o in z if h <= 0])]
-        got = [c.strip().split()[-1] for c in r[1].removesuffix(" m").split("/")]
+        w = yaml.safe_load((out / "capture_radii" / f"{stem}_5m_y" / "config.resolved.yaml").read_text())
+        assert r[1] == f"{w['contact']['frequency']:g} (default)", r
+        got = [c.strip().split()[-1] for c in r[2].removesuffix(" m").split("/")]
         assert [None if g == "none" else float(g) for g in got] == pytest.approx(want), (r, want)
 
     # speed_noise: every cell as the sweep's points.parquet has it
