@@ -574,7 +574,7 @@ RADII_NETS = [("default (drag-free)", "shoot_default.yaml"), ("`air_250g.yaml` (
 def cross_radius(points):
     """points: [(|offset|, outcome)] along one direction from the aim point. The largest offset up to which
     every point is captured ('none' if the aim point is not), '>=' when the grid's last point is captured."""
-    pts = sorted(points)
+    pts = sorted((abs(o), c) for o, c in points)
     if not pts or pts[0][0] > 1e-9 or pts[0][1] != "captured":
         return "none", None
     r = 0.0
