@@ -136,6 +136,14 @@ def ci(lo, hi, pct=False):
     return f"[{f(lo)}, {f(hi)}]"
 
 
+def skill_cell(k, sk):
+    """A skill figure of summary.json (precision, recall, mcc, ...) with its 95 % interval, '-' when undefined."""
+    x, lo_hi = sk.get(k), sk.get(f"{k}_ci") or [None, None]
+    if x is None:
+        return "-"
+    return f"{x:.2f}" + ("" if None in lo_hi else f" {ci(*lo_hi)}")
+
+
 def table(head, rows):
     out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     out += ["| " + " | ".join(map(str, r)) + " |" for r in rows]
@@ -280,12 +288,7 @@ def section_decisions(run, d, quick, jobs):
         return [], {}
     s = json.loads((val / "summary.json").read_text())
 
-    def cell(k, sk):
-        x, lo_hi = sk.get(k), sk.get(f"{k}_ci") or [None, None]
-        if x is None:
-            return "-"
-        return f"{x:.2f}" + ("" if None in lo_hi else f" {ci(*lo_hi)}")
-
+    cell = skill_cell
     rows, fig = [], {}
     for name, v in s["variants"].items():
         sk = v["skill"]
@@ -448,11 +451,7 @@ def section_boundary(run, d, quick):
         sums[name] = json.loads((out / "summary.json").read_text())
 
     def cells(sk):
-        out = []
-        for k in ("precision", "recall", "mcc"):
-            x, lohi = sk.get(k), sk.get(f"{k}_ci") or [None, None]
-            out.append("-" if x is None else f"{x:.2f}" + ("" if None in lohi else f" {ci(*lohi)}"))
-        return out
+        return [skill_cell(k, sk) for k in ("precision", "recall", "mcc")]
 
     rows, fig = [], {}
     for key, label in BOUNDARY_VARIANTS:
