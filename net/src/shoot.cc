@@ -704,6 +704,7 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     // once; one still new after that rolls the step back to the multirate substeps.
     std::vector<NetContact> held;        // the contacts taken over the step (depth: at its start)
     std::vector<double> load_i, load_j;  // per held contact: its nodes' aligned loads (mass splitting)
+    std::vector<double> share;           // per held contact: its force scale for the split (kg m)
     std::vector<char> held_thread(m.num_threads(), 0), held_node(N, 0);
     std::vector<double> start_rv;        // per active node: r, v at the step's start (6 each)
     auto weights = [](const NetContact& ct, double* wi, double* wj) {
@@ -715,22 +716,42 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     };
     // The step of the active nodes and the target from the step's start with the contacts in `held`.
     const double max_travel = kMaxTravelOfRadius * cc.contact().contact_radius();
+    const double min_share_depth = 0.01 * cc.contact().contact_radius();
     auto closed_form_step = [&](double hh, const RigidPose& pose0, const RigidPose& pose1) -> bool {
       // Mass splitting (after Tonge, Benevolenskiy, Voroshilov, SIGGRAPH 2012), weighted by the
       // normals' alignment: contact c sees node i through the load L_ic = sum over the held contacts
       // c' on node i of w_ic' max(0, n_c . n_c') (w the force's weight on the node), i.e. node i moves
       // along n_c by L_ic / m_i per unit impulse when its contacts push alike: k equal contacts on
       // one node act as its k parallel springs (frequency w sqrt(k)), contacts pushing across each
-      // other (a corner) do not share the mass, a lone contact keeps its effective mass.
+      // other (a corner) do not share the mass, a lone contact keeps its effective mass. Each
+      // partner c' counts in proportion to its force against c's (issue 11: with equal shares a deep
+      // contact beside a shallow one on the same node took 1 / k of the node's motion it needed and
+      // ended the step several mm deeper than its closed form said, the depth growing step by step
+      // into a pierce: 20 of the first >= 5 mm depths of fcl/analytic's 30 such draws of 2,000). The
+      // force scale is m_eff times the depth at mid-step from the depth and approach rate at its
+      // start (at least R / 100: a contact that starts inside the step still takes a share): a
+      // node's contacts then all see its acceleration under their summed force, and equal contacts
+      // keep the equal split.
       const std::size_t C = held.size();
       load_i.assign(C, 0.0);
       load_j.assign(C, 0.0);
+      share.resize(C);
+      for (std::size_t c = 0; c < C; ++c) {
+        const NetContact& ct = held[c];
+        const int i = ct.node_i, j = ct.node_j;
+        const double di = j >= 0 ? 1 - ct.t_deep : 1.0, dj = j >= 0 ? ct.t_deep : 0.0;
+        Vector3d v_pt;
+        for (int d = 0; d < 3; ++d) v_pt[d] = di * X[(3 + d) * N + i] + (j >= 0 ? dj * X[(3 + d) * N + j] : 0.0);
+        const Vector3d arm0 = ct.point_W - pose0.p_WT;
+        const double rate = -(v_pt - pose0.v_WT - pose0.w_WT.cross(arm0)).dot(ct.normal_W);
+        share[c] = ct.mass * std::max(ct.depth + 0.5 * hh * std::max(0.0, rate), min_share_depth);
+      }
       for (std::size_t c = 0; c < C; ++c)
         for (std::size_t e = 0; e < C; ++e) {
           const NetContact &a = held[c], &o = held[e];
           double wi, wj;
           weights(o, &wi, &wj);
-          const double align = std::max(0.0, a.normal_W.dot(o.normal_W));
+          const double align = std::max(0.0, a.normal_W.dot(o.normal_W)) * (e == c ? 1.0 : share[e] / share[c]);
           if (o.node_i == a.node_i) load_i[c] += wi * align;
           if (o.node_j >= 0 && o.node_j == a.node_i) load_i[c] += wj * align;
           if (a.node_j >= 0 && o.node_i == a.node_j) load_j[c] += wi * align;
