@@ -27,11 +27,16 @@ CLI = os.environ.get("NETCATCH_CLI")
 # Two grid nodes (shooter_vx 0 and 3 m/s) of 0.35 s with a rim of 8 rays: every part of a node's data.
 BUILD = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0], "duration": 0.35,
          "table.rim_angles": 8}
-# Four boundary draws (near the decision boundary: captures and misses) against the shipped table;
-# the twin at the same step (half the cost of the default 0.5: ~1 s of CPU per draw).
+# Four boundary draws (near the decision boundary: captures and misses) against a two-node table
+# of the default net with a rim and a sheet (built by the test: every outcome field of a draw
+# crosses the engine, draws.csv's rim / sheet columns included; the shipped loop table is 16 MB to
+# parse in every worker); the twin at the same step (half the cost of the default 0.5: ~1 s of CPU
+# per draw).
 DRAWS = 4
 VALIDATE = {"validation.draws": DRAWS, "validation.distribution": "boundary", "validation.bootstrap": 200,
             "validation.jobs": 2, "validation.twin_step_factor": 1.0}
+RIM_TABLE = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0],
+             "table.rim_angles": 16, "table.rim_margin": 0.05}
 
 
 def sets(overrides):
@@ -73,10 +78,13 @@ def test_the_table_is_the_same_bytes_on_every_engine(tmp_path, client):
 
 
 def test_the_draws_are_the_same_on_every_engine(tmp_path, client):
+    table = tmp_path / "rim_table.json"
+    netcatch.envelope_build(overrides=RIM_TABLE, out=table, progress=False)
+    validate = {**VALIDATE, "validation.table": str(table)}
     outs = {}
     if CLI:
         outs["cli"] = tmp_path / "cli"
-        r = subprocess.run([CLI, "envelope", "validate", *sets(VALIDATE), "--out", str(outs["cli"]), "--quiet",
+        r = subprocess.run([CLI, "envelope", "validate", *sets(validate), "--out", str(outs["cli"]), "--quiet",
                             "--no-plots"],
                            capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "Agg"})
         assert r.returncode == 0, r.stderr
@@ -85,11 +93,11 @@ def test_the_draws_are_the_same_on_every_engine(tmp_path, client):
                      "two": dict(client=client, chunk=1)}.items():
         outs[name] = tmp_path / name
         if name == "cxx":
-            summaries[name] = netcatch.envelope_validate(overrides=VALIDATE, out=outs[name], progress=False, **kw)
+            summaries[name] = netcatch.envelope_validate(overrides=validate, out=outs[name], progress=False, **kw)
             continue
         # VALIDATE sets validation.jobs: not used on the engine, which says so.
         with pytest.warns(UserWarning, match=r"validation.jobs = 2 is not used by netcatch.envelope_validate"):
-            summaries[name] = netcatch.envelope_validate(overrides=VALIDATE, out=outs[name], progress=False, **kw)
+            summaries[name] = netcatch.envelope_validate(overrides=validate, out=outs[name], progress=False, **kw)
         engines[name] = json.loads((outs[name] / "summary.json").read_text())["engine"]
         assert summaries[name]["engine"] == engines[name], name
     # Where the shots ran (summary.json's "engine", run metadata as wall_seconds; not on the C++ path).
@@ -123,6 +131,15 @@ def test_the_draws_are_the_same_on_every_engine(tmp_path, client):
     truth = [line.split(",")[col] for line in lines[1:]]
     assert len(truth) == DRAWS
     assert len(set(truth)) > 1, f"the truth is constant ({truth}): choose draws with captures and misses"
+    # The rim / sheet columns came through (the loop table stores both): no nan where a crossing exists.
+    head = lines[0].split(",")
+    rows = [dict(zip(head, line.split(","))) for line in lines[1:]]
+    crossed = [r for r in rows if float(r["rim_cross_time"]) >= 0]
+    assert crossed, "no draw with a crossing: the rim / sheet columns are untested"
+    for r in crossed:
+        for c in ("rim_rho", "rim_radius", "sheet_radius", "fire_rim", "fire_sheet", "t_open", "t_close"):
+            assert r[c] != "nan", (c, r)
+    assert "sheet" in ref["variants"] and "sheet_margin_scan" in ref
     assert ref["truth_floor"]["n"] == DRAWS
 
 
