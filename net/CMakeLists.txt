@@ -15,6 +15,7 @@ add_library(netcatch_net
   src/warnings.cc
   src/contact.cc
   src/contact_oscillator.cc
+  src/mass_split.cc
   src/mesh_sdf.cc
   src/capture.cc
   src/shoot.cc

@@ -15,6 +15,7 @@
 #include "netcatch/core/output.h"
 #include "netcatch/net/contact_oscillator.h"
 #include "netcatch/net/fixed_step.h"
+#include "netcatch/net/mass_split.h"
 #include "netcatch/net/mesh_sdf.h"
 #include "netcatch/net/net_dynamics.h"
 #include "netcatch/core/state_bound.h"
@@ -718,23 +719,11 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     const double max_travel = kMaxTravelOfRadius * cc.contact().contact_radius();
     const double min_share_depth = 0.01 * cc.contact().contact_radius();
     auto closed_form_step = [&](double hh, const RigidPose& pose0, const RigidPose& pose1) -> bool {
-      // Mass splitting (after Tonge, Benevolenskiy, Voroshilov, SIGGRAPH 2012), weighted by the
-      // normals' alignment: contact c sees node i through the load L_ic = sum over the held contacts
-      // c' on node i of w_ic' max(0, n_c . n_c') (w the force's weight on the node), i.e. node i moves
-      // along n_c by L_ic / m_i per unit impulse when its contacts push alike: k equal contacts on
-      // one node act as its k parallel springs (frequency w sqrt(k)), contacts pushing across each
-      // other (a corner) do not share the mass, a lone contact keeps its effective mass. Each
-      // partner c' counts in proportion to its force against c's (issue 11: with equal shares a deep
-      // contact beside a shallow one on the same node took 1 / k of the node's motion it needed and
-      // ended the step several mm deeper than its closed form said, the depth growing step by step
-      // into a pierce: 20 of the first >= 5 mm depths of fcl/analytic's 30 such draws of 2,000). The
-      // force scale is m_eff times the depth at mid-step from the depth and approach rate at its
-      // start (at least R / 100: a contact that starts inside the step still takes a share): a
-      // node's contacts then all see its acceleration under their summed force, and equal contacts
-      // keep the equal split.
+      // Mass splitting (mass_split.h): each held contact's loads on its nodes, its partners on a
+      // node counted by their normals' alignment and their force scales.
       const std::size_t C = held.size();
-      load_i.assign(C, 0.0);
-      load_j.assign(C, 0.0);
+      load_i.resize(C);
+      load_j.resize(C);
       share.resize(C);
       for (std::size_t c = 0; c < C; ++c) {
         const NetContact& ct = held[c];
@@ -744,19 +733,9 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
         for (int d = 0; d < 3; ++d) v_pt[d] = di * X[(3 + d) * N + i] + (j >= 0 ? dj * X[(3 + d) * N + j] : 0.0);
         const Vector3d arm0 = ct.point_W - pose0.p_WT;
         const double rate = -(v_pt - pose0.v_WT - pose0.w_WT.cross(arm0)).dot(ct.normal_W);
-        share[c] = ct.mass * std::max(ct.depth + 0.5 * hh * std::max(0.0, rate), min_share_depth);
+        share[c] = SplitForceScale(ct.mass, ct.depth, rate, hh, min_share_depth);
       }
-      for (std::size_t c = 0; c < C; ++c)
-        for (std::size_t e = 0; e < C; ++e) {
-          const NetContact &a = held[c], &o = held[e];
-          double wi, wj;
-          weights(o, &wi, &wj);
-          const double align = std::max(0.0, a.normal_W.dot(o.normal_W)) * (e == c ? 1.0 : share[e] / share[c]);
-          if (o.node_i == a.node_i) load_i[c] += wi * align;
-          if (o.node_j >= 0 && o.node_j == a.node_i) load_i[c] += wj * align;
-          if (a.node_j >= 0 && o.node_i == a.node_j) load_j[c] += wi * align;
-          if (a.node_j >= 0 && o.node_j >= 0 && o.node_j == a.node_j) load_j[c] += wj * align;
-        }
+      SplitLoads(held.data(), C, share.data(), load_i.data(), load_j.data());
       // The depth is measured at the axis point nearest the surface (t_deep), the force applied at
       // the contact point (t: the centroid of the penetration profile) with weights (wi, wj): the
       // depth's own coordinate x then obeys x'' = -mu f_n + b with the mobility

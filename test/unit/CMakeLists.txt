@@ -196,3 +196,5 @@ add_custom_target(netcatch_gtests DEPENDS ${_netcatch_gtest_targets})
 add_custom_target(netcatch_unit_gtests DEPENDS ${_netcatch_unit_gtest_targets})
 # `netcatch_sanitize_gtests`: the validation executables with label-sanitize tests (SANITIZE above).
 add_custom_target(netcatch_sanitize_gtests DEPENDS ${_netcatch_sanitize_gtest_targets})
+# Issue 11: mass splitting of the contacts that share a node (mass_split.h) through the closed form.
+netcatch_gtest(mass_split_test unit mass_split_test.cc)
