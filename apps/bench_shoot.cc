@@ -17,7 +17,8 @@
 //     (positions; velocities by central differences) and every recorded state whose net box
 //     reaches the target is replayed through the narrow phase (NetTargetContact::Compute) of each
 //     variant, timed with the thread CPU clock: microseconds per query for the whole net, with
-//     the primitives it looked at and the contacts it found.
+//     the primitives it looked at and the contacts it found. `--query-only`: part 2 alone (for a
+//     profiler: the recording shot and the replay, no timed shots).
 #include <time.h>
 
 #include <algorithm>
@@ -105,83 +106,85 @@ int RunBenchShoot(const BenchShootArgs& a) {
               load_before[1], load_before[2], reps);
   for (const std::string& k : a.overrides) std::printf("every shot: --set %s\n", k.c_str());
 
-  // 1. Shots. wall/cpu[variant][case] over repetitions, per simulated second.
-  struct Row {
-    std::vector<double> wall, cpu;
-    ShotResult last;
-  };
-  std::vector<std::vector<Row>> rows(variants.size(), std::vector<Row>(cases.size()));
-  for (int r = 0; r < reps; ++r) {
-    for (std::size_t v = 0; v < shot_variants; ++v) {
-      for (std::size_t c = 0; c < cases.size(); ++c) {
-        if (!cases[c].has_target && v > 0) continue;  // one free shot per repetition
-        ShootConfig cfg = configs[v];
-        cfg.target.position = cases[c].position;
-        cfg.capture.stop_at_verdict = cases[c].stop_at_verdict;
-        Row& row = rows[v][c];
-        const double cpu0 = ThreadCpuSeconds();
-        double wall = 0, simulated = 0;
-        if (cases[c].has_target) {
-          row.last = SimulateShot(cfg, mesh);
-          wall = row.last.net.wall_seconds;
-          simulated = row.last.net.status.t_reached;
-        } else {
-          const NetShotResult n = SimulateNet(cfg);
-          wall = n.wall_seconds;
-          simulated = n.status.t_reached;
+  nlohmann::json out;
+  if (!a.query_only) {  // --query-only: part 2 alone
+    // 1. Shots. wall/cpu[variant][case] over repetitions, per simulated second.
+    struct Row {
+      std::vector<double> wall, cpu;
+      ShotResult last;
+    };
+    std::vector<std::vector<Row>> rows(variants.size(), std::vector<Row>(cases.size()));
+    for (int r = 0; r < reps; ++r) {
+      for (std::size_t v = 0; v < shot_variants; ++v) {
+        for (std::size_t c = 0; c < cases.size(); ++c) {
+          if (!cases[c].has_target && v > 0) continue;  // one free shot per repetition
+          ShootConfig cfg = configs[v];
+          cfg.target.position = cases[c].position;
+          cfg.capture.stop_at_verdict = cases[c].stop_at_verdict;
+          Row& row = rows[v][c];
+          const double cpu0 = ThreadCpuSeconds();
+          double wall = 0, simulated = 0;
+          if (cases[c].has_target) {
+            row.last = SimulateShot(cfg, mesh);
+            wall = row.last.net.wall_seconds;
+            simulated = row.last.net.status.t_reached;
+          } else {
+            const NetShotResult n = SimulateNet(cfg);
+            wall = n.wall_seconds;
+            simulated = n.status.t_reached;
+          }
+          const double cpu = ThreadCpuSeconds() - cpu0;
+          simulated = std::max(simulated, 1e-9);
+          row.wall.push_back(wall / simulated);
+          row.cpu.push_back(cpu / simulated);
         }
-        const double cpu = ThreadCpuSeconds() - cpu0;
-        simulated = std::max(simulated, 1e-9);
-        row.wall.push_back(wall / simulated);
-        row.cpu.push_back(cpu / simulated);
       }
     }
-  }
-  const double free_wall = Median(rows[0][0].wall), free_cpu = Median(rows[0][0].cpu);
-  std::printf("free shot of the same net: %.4f s CPU, %.4f s wall per simulated second\n", free_cpu, free_wall);
-  nlohmann::json out;
-  out["repetitions"] = reps;
-  out["overrides"] = a.overrides;
-  out["free_shot"] = {{"cpu_per_simulated_s", free_cpu}, {"wall_per_simulated_s", free_wall}};
-  nlohmann::json jcases = nlohmann::json::array();
-  for (std::size_t v = 0; v < shot_variants; ++v) {
-    std::printf("variant %s (%s)\n", variants[v].label.c_str(),
-                variants[v].sets.empty() ? "the scenario's keys" : [&] {
-                  std::string s;
-                  for (const auto& k : variants[v].sets) s += (s.empty() ? "" : " ") + k;
-                  return s;
-                }().c_str());
-    for (std::size_t c = 1; c < cases.size(); ++c) {
-      const Row& row = rows[v][c];
-      const double cpu = Median(row.cpu), wall = Median(row.wall);
-      const ShotResult& s = row.last;
-      const double active =
-          s.multirate_steps > 0 ? static_cast<double>(s.multirate_active) / static_cast<double>(s.multirate_steps) : 0.0;
-      std::printf("  %-34s CPU %.4f s/s = %5.2fx free, wall %.4f s/s = %5.2fx; %.3f s simulated; %ld steps, %ld queries, "
-                  "%ld culled, %ld near substeps, %.1f active nodes; max penetration %.2f mm; %s\n",
-                  cases[c].name.c_str(), cpu, cpu / free_cpu, wall, wall / free_wall, s.net.status.t_reached,
-                  s.net.stats.steps, s.contact_queries,
-                  s.contact_skipped, s.near_substeps, active, 1e3 * s.max_penetration, OutcomeName(s.verdict.outcome));
-      jcases.push_back({{"variant", variants[v].label},
-                        {"case", cases[c].name},
-                        {"stop_at_verdict", cases[c].stop_at_verdict},
-                        {"cpu_per_simulated_s", cpu},
-                        {"wall_per_simulated_s", wall},
-                        {"ratio_cpu", cpu / free_cpu},
-                        {"ratio_wall", wall / free_wall},
-                        {"simulated_s", s.net.status.t_reached},
-                        {"queries", s.contact_queries},
-                        {"culled", s.contact_skipped},
-                        {"near_substeps", s.near_substeps},
-                        {"steps", s.net.stats.steps},
-                        {"contact_wall_us_per_query",
-                         s.contact_queries > 0 ? 1e6 * s.contact_seconds / static_cast<double>(s.contact_queries) : 0.0},
-                        {"max_penetration", s.max_penetration},
-                        {"multirate_active_nodes_per_step", active},
-                        {"outcome", OutcomeName(s.verdict.outcome)}});
+    const double free_wall = Median(rows[0][0].wall), free_cpu = Median(rows[0][0].cpu);
+    std::printf("free shot of the same net: %.4f s CPU, %.4f s wall per simulated second\n", free_cpu, free_wall);
+    out["repetitions"] = reps;
+    out["overrides"] = a.overrides;
+    out["free_shot"] = {{"cpu_per_simulated_s", free_cpu}, {"wall_per_simulated_s", free_wall}};
+    nlohmann::json jcases = nlohmann::json::array();
+    for (std::size_t v = 0; v < shot_variants; ++v) {
+      std::printf("variant %s (%s)\n", variants[v].label.c_str(),
+                  variants[v].sets.empty() ? "the scenario's keys" : [&] {
+                    std::string s;
+                    for (const auto& k : variants[v].sets) s += (s.empty() ? "" : " ") + k;
+                    return s;
+                  }().c_str());
+      for (std::size_t c = 1; c < cases.size(); ++c) {
+        const Row& row = rows[v][c];
+        const double cpu = Median(row.cpu), wall = Median(row.wall);
+        const ShotResult& s = row.last;
+        const double active =
+            s.multirate_steps > 0 ? static_cast<double>(s.multirate_active) / static_cast<double>(s.multirate_steps) : 0.0;
+        std::printf("  %-34s CPU %.4f s/s = %5.2fx free, wall %.4f s/s = %5.2fx; %.3f s simulated; %ld steps, %ld queries, "
+                    "%ld culled, %ld near substeps, %.1f active nodes; max penetration %.2f mm; %s\n",
+                    cases[c].name.c_str(), cpu, cpu / free_cpu, wall, wall / free_wall, s.net.status.t_reached,
+                    s.net.stats.steps, s.contact_queries,
+                    s.contact_skipped, s.near_substeps, active, 1e3 * s.max_penetration, OutcomeName(s.verdict.outcome));
+        jcases.push_back({{"variant", variants[v].label},
+                          {"case", cases[c].name},
+                          {"stop_at_verdict", cases[c].stop_at_verdict},
+                          {"cpu_per_simulated_s", cpu},
+                          {"wall_per_simulated_s", wall},
+                          {"ratio_cpu", cpu / free_cpu},
+                          {"ratio_wall", wall / free_wall},
+                          {"simulated_s", s.net.status.t_reached},
+                          {"queries", s.contact_queries},
+                          {"culled", s.contact_skipped},
+                          {"near_substeps", s.near_substeps},
+                          {"steps", s.net.stats.steps},
+                          {"contact_wall_us_per_query",
+                           s.contact_queries > 0 ? 1e6 * s.contact_seconds / static_cast<double>(s.contact_queries) : 0.0},
+                          {"max_penetration", s.max_penetration},
+                          {"multirate_active_nodes_per_step", active},
+                          {"outcome", OutcomeName(s.verdict.outcome)}});
+      }
     }
+    out["cases"] = jcases;
   }
-  out["cases"] = jcases;
 
   // 2. Contact queries near the target, replayed from a 10 kHz recording of the centred capture.
   ShootConfig rec = configs[0];

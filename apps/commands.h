@@ -83,6 +83,7 @@ int RunEnvelopeReplay(const EnvelopeReplayArgs& a);
 struct BenchShootArgs {
   std::string json;    // write figures here too
   bool quick = false;  // one repetition
+  bool query_only = false;  // the contact-query replay alone (no timed shots)
   std::vector<std::string> overrides;  // --set key=value, applied to every shot (after the variant's)
 };
 int RunBenchShoot(const BenchShootArgs& a);

@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
   auto* cbshoot = cbench->add_subcommand("shoot", "the cost of contact: shots at a target vs the free flight");
   cbshoot->add_option("--json", bshoot.json, "also write the figures to this JSON file");
   cbshoot->add_flag("--quick", bshoot.quick, "one repetition, the shots of the first variant only (smoke test)");
+  cbshoot->add_flag("--query-only", bshoot.query_only, "only the contact-query replay (part 2), no timed shots");
   cbshoot->add_option("--set", bshoot.overrides, "override a config key of every shot: key.path=value (repeatable)")
       ->allow_extra_args(false);
   auto* cbnet = cbench->add_subcommand("net", "RHS/Jacobian cost and 1 s of the default shot per integrator");

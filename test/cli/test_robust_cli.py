@@ -276,6 +276,14 @@ def test_bench_shoot_quick(tmp_path):
     assert cases["centred capture, stop at verdict"]["simulated_s"] < cases["centred capture"]["simulated_s"]
     q = {x["variant"]: x for x in d["query"]}
     assert q[variant]["us_per_query"] > 0 and q[variant]["states"] > 0
+    # --query-only: the query replay alone, the same recorded states
+    j2 = tmp_path / "query.json"
+    r = nc("bench", "shoot", "--quick", "--query-only", "--json", j2)
+    assert r.returncode == 0, explain(r)
+    d2 = json.loads(j2.read_text())
+    assert "cases" not in d2 and "free_shot" not in d2, sorted(d2)
+    q2 = {x["variant"]: x for x in d2["query"]}
+    assert q2[variant]["states"] == q[variant]["states"] and q2[variant]["us_per_query"] > 0
 
 
 def test_bench_pursuit_quick(tmp_path):
