@@ -182,6 +182,18 @@ TEST(EnvelopeTable, RefusesOtherNetParametersAndBadFiles) {
 namespace netcatch {
 namespace {
 
+// The default build config reduced to a hovering shooter and two axis pitches (45, 65 deg), with
+// the rim and sheet on 16 rays: a one-axis table that builds in seconds.
+EnvelopeBuildConfig LevelPitchRimConfig() {
+  EnvelopeBuildConfig cfg = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
+  cfg.table.shooter_vx = {0.0};
+  cfg.table.shooter_vy = {0.0};
+  cfg.table.shooter_vz = {0.0};
+  cfg.table.axis_pitch_deg = {45.0, 65.0};
+  cfg.table.rim_angles = 16;
+  return cfg;
+}
+
 // The rim test (envelope_table.h) on a one-node table with a pitch axis: the rim's rays are the
 // knot sheet's extent — inside the corner quad, never beyond its corners — a hovering target at
 // the net's centre is caught, one at the centre with a margin wider than the sheet is not, and
@@ -189,12 +201,7 @@ namespace {
 // while the corner quad (tof, fraction 1) fires. A tilted launch (axis pitch 65 deg) is another
 // shot: its stored corners differ from the level one's.
 TEST(EnvelopeTable, RimIsTheKnotSheetNotTheCornerQuad) {
-  EnvelopeBuildConfig cfg = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
-  cfg.table.shooter_vx = {0.0};
-  cfg.table.shooter_vy = {0.0};
-  cfg.table.shooter_vz = {0.0};
-  cfg.table.axis_pitch_deg = {45.0, 65.0};
-  cfg.table.rim_angles = 16;
+  EnvelopeBuildConfig cfg = LevelPitchRimConfig();
   const EnvelopeTable t = EnvelopeTable::Build(cfg);
   ASSERT_TRUE(t.has_rim());
   LaunchConditions c;
@@ -497,12 +504,7 @@ TEST(EnvelopeTable, RimCrossingIsTheReferenceBitForBit) {
   EXPECT_GT(found, 4000);  // both of the search's paths taken
   EXPECT_GT(late, 200);
   std::printf("loop table: %d crossings, %d after half the flight\n", found, late);
-  EnvelopeBuildConfig cfg = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
-  cfg.table.shooter_vx = {0.0};
-  cfg.table.shooter_vy = {0.0};
-  cfg.table.shooter_vz = {0.0};
-  cfg.table.axis_pitch_deg = {45.0, 65.0};
-  cfg.table.rim_angles = 16;
+  EnvelopeBuildConfig cfg = LevelPitchRimConfig();
   const auto [found2, late2] = CompareWithReference(EnvelopeTable::Build(cfg), 5000, 12);
   EXPECT_GT(found2, 1000);
   std::printf("2-node table: %d crossings, %d after half the flight\n", found2, late2);
