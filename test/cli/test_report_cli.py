@@ -50,19 +50,27 @@ def md_table(md, title):
     return md_tables(md, title)[0][2:]
 
 
+SECTIONS = ["envelope", "loop", "paper_field", "integrators", "decisions", "calibration", "contact", "boundary",
+            "margins", "fire_error", "capture_radii", "speed_noise", "net_design"]
+PYTHON_SECTIONS = {"speed_noise", "net_design"}  # they import the build's netcatch package
+
+
 def test_report_quick(tmp_path):
     out = tmp_path / "rep"
-    tests = Path(netcatch_bin()).resolve().parent.parent / "test" / "unit"  # the same build's test programs
-    r = report("--quick", "--bin", netcatch_bin(), "--tests", tests, "--out", out)
+    build = Path(netcatch_bin()).resolve().parent.parent
+    tests = build / "test" / "unit"  # the same build's test programs
+    # A tree configured without the Python module (NETCATCH_BUILD_PYTHON=OFF, e.g. the sanitizer
+    # tree) runs every other section; report.py refuses the Python ones there (test_report_bad_arguments).
+    has_py = (build / "bindings" / "netcatch" / "__init__.py").is_file()
+    sections = [x for x in SECTIONS if has_py or x not in PYTHON_SECTIONS]
+    r = report("--quick", "--bin", netcatch_bin(), "--tests", tests, "--out", out, "--only", ",".join(sections))
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     md = (out / "report.md").read_text()
     rep = json.loads((out / "report.json").read_text())
     assert md.startswith("# netcatch report (quick")
     assert f"{os.cpu_count()} cores" in md and "load before" in md
     assert rep["quick"] is True and rep["failed_commands"] == []
-    assert set(rep["sections"]) == {"envelope", "loop", "paper_field", "integrators", "decisions",
-                                    "calibration", "contact", "boundary", "margins", "fire_error", "capture_radii",
-                                    "speed_noise", "net_design"}
+    assert list(rep["sections"]) == sections
     for name, sec in rep["sections"].items():
         assert sec["wall_seconds"] > 0 and sec["cpu_seconds"] >= 0, name
         assert f"({name}: " in md, f"{name}: its time is not printed"
@@ -130,7 +138,7 @@ def test_report_quick(tmp_path):
         assert float(line.split()[6]) == pytest.approx(p["fitted"]) and f"{p['fitted']:.5g}" in rows[0][2]
     assert rows[0][3] == str(fit["shots"]) and f"{fit['shots']} shots" in printed
 
-    check_study_sections(out, md)
+    check_study_sections(out, md, has_py)
 
 
 def captured_radius(points):
@@ -143,7 +151,7 @@ def captured_radius(points):
     return r
 
 
-def check_study_sections(out, md):
+def check_study_sections(out, md, has_py=True):
     """The sections of the issue 9-11 studies: each figure as its own command wrote it."""
     # contact: one row per benchmarked variant, each case's ratio to the free shot as bench shoot's JSON has it
     b = json.loads((out / "contact" / "bench_shoot.json").read_text())
@@ -224,6 +232,9 @@ def check_study_sections(out, md):
         got = [c.strip().split()[-1] for c in r[2].removesuffix(" m").split("/")]
         assert [None if g == "none" else float(g) for g in got] == pytest.approx(want), (r, want)
 
+    if not has_py:
+        assert "## Python:" not in md
+        return
     # speed_noise: every cell as the sweep's points.parquet has it
     import pandas as pd
     pts = pd.read_parquet(out / "speed_noise" / "study" / "points.parquet")
