@@ -16,6 +16,7 @@ if(TARGET netcatch_render)
 endif()
 install(TARGETS netcatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 netcatch_precompile(netcatch)
+netcatch_unity(netcatch)
 
 # The generator of the shipped vehicle meshes (data/meshes/*.obj): netcatch_make_meshes data/meshes
 add_executable(netcatch_make_meshes make_meshes.cc)

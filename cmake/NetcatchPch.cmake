@@ -55,3 +55,29 @@ function(netcatch_precompile_reuse target from)
     netcatch_require_valid_pch(${target})
   endif()
 endfunction()
+
+# Unity builds (NETCATCH_UNITY, default OFF; `bootstrap.sh` turns them on in its release and
+# sanitizer trees, like the precompiled headers): the sources of each library and of the CLI are
+# compiled NETCATCH_UNITY_BATCH at a time as one translation unit (CMake's UNITY_BUILD), so the
+# templates they share (Eigen expressions, the net shot's types, std containers, nlohmann/yaml-cpp)
+# are instantiated, optimised and emitted once per batch instead of once per file.
+# Measured (2026-12-25, uncached, -j2 at load ~3-4): see README "The test command's time".
+# Not the Python module (its binding files reuse helper names across files with other overloads, an
+# error in one unit) nor the one-source test programs (nothing to share).
+# What it does not change: the code. Each file's anonymous-namespace names must be unique within its
+# batch (a clash is a redefinition error, not a silent change; net/src/calibrate.cc's kNaN was
+# renamed for it); -std=c++20 (no GNU mode) compiles floating point without contraction, so
+# inlining across the files of a batch cannot change a result. GCC's -Wsubobject-linkage is off in
+# these targets: it reports a class of ours with a member of a file-local type when the file is not
+# the main file, which in a unity build none is (net/src/contact.cc's NetTargetContact::Impl);
+# the non-unity builds keep it.
+option(NETCATCH_UNITY "Unity builds of the libraries and the CLI (cold-build time)" OFF)
+set(NETCATCH_UNITY_BATCH 8 CACHE STRING "Sources per unity translation unit (NETCATCH_UNITY)")
+function(netcatch_unity target)
+  if(NETCATCH_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${NETCATCH_UNITY_BATCH})
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+    endif()
+  endif()
+endfunction()

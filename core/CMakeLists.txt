@@ -11,6 +11,7 @@ add_library(netcatch_core
   src/scenarios.cc)
 add_library(netcatch::core ALIAS netcatch_core)
 netcatch_precompile(netcatch_core)
+netcatch_unity(netcatch_core)
 set_target_properties(netcatch_core PROPERTIES EXPORT_NAME core OUTPUT_NAME netcatch_core)
 target_include_directories(netcatch_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

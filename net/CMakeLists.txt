@@ -25,6 +25,7 @@ add_library(netcatch_net
   src/shot_cost.cc)
 add_library(netcatch::net ALIAS netcatch_net)
 netcatch_precompile(netcatch_net)
+netcatch_unity(netcatch_net)
 set_target_properties(netcatch_net PROPERTIES EXPORT_NAME net OUTPUT_NAME netcatch_net)
 target_include_directories(netcatch_net PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

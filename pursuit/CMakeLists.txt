@@ -24,6 +24,7 @@ add_library(netcatch_pursuit
 )
 add_library(netcatch::pursuit ALIAS netcatch_pursuit)
 netcatch_precompile(netcatch_pursuit)
+netcatch_unity(netcatch_pursuit)
 set_target_properties(netcatch_pursuit PROPERTIES EXPORT_NAME pursuit OUTPUT_NAME netcatch_pursuit)
 target_include_directories(netcatch_pursuit PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

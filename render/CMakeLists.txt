@@ -23,6 +23,7 @@ add_library(netcatch_render
   src/vision_scenes.cc)
 add_library(netcatch::render ALIAS netcatch_render)
 netcatch_precompile(netcatch_render)
+netcatch_unity(netcatch_render)
 set_target_properties(netcatch_render PROPERTIES EXPORT_NAME render OUTPUT_NAME netcatch_render)
 target_include_directories(netcatch_render PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

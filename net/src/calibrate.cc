@@ -19,7 +19,7 @@ namespace netcatch {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNoFigure = std::numeric_limits<double>::quiet_NaN();
 // The half-step of the central-difference Jacobian, in units of each parameter's scale (calibrate.h).
 constexpr double kJacobianStep = 0.5;
 // The model of a figure is the mean of an ensemble of kEnsemble shots at offsets spaced by
@@ -492,13 +492,13 @@ CalibrationResult CalibrateLaunch(const NetShotConfig& start, const MeasuredShot
   res.correlation.resize(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
-      res.correlation(i, j) = res.identified ? res.covariance(i, j) / std::sqrt(res.covariance(i, i) * res.covariance(j, j)) : kNaN;
+      res.correlation(i, j) = res.identified ? res.covariance(i, j) / std::sqrt(res.covariance(i, i) * res.covariance(j, j)) : kNoFigure;
 
   const auto fo = prob.Model(zb), so = prob.Model(z0);
   const ShotObservables& shot = prob.Observe(zb);  // the one shot of the calibrated file
   res.chi2 = prob.Residuals(fo).squaredNorm();
   res.consistent = res.chi2 <= res.dof + 4 * std::sqrt(2.0 * std::max(res.dof, 1));
-  const double var_scale = res.dof > 0 ? res.chi2 / res.dof : kNaN;
+  const double var_scale = res.dof > 0 ? res.chi2 / res.dof : kNoFigure;
   res.config = start;
   for (int i = 0; i < n; ++i) {
     CalibratedParameter p;
@@ -529,8 +529,8 @@ CalibrationResult CalibrateLaunch(const NetShotConfig& start, const MeasuredShot
   const Eigen::VectorXd shot_figures = prob.FiguresOf(shot);
   for (int i = 0; i < M; ++i)
     res.residuals.push_back({names[i], i == 2 ? "m^2" : i == 0 ? "s" : "m", prob.y()[i], prob.sigma_measured()[i],
-                             prob.jitter()[i], so.ok ? so.mean[i] : kNaN, fo.ok ? fo.mean[i] : kNaN,
-                             shot.ok ? shot_figures[i] : kNaN, kEnsemble});
+                             prob.jitter()[i], so.ok ? so.mean[i] : kNoFigure, fo.ok ? fo.mean[i] : kNoFigure,
+                             shot.ok ? shot_figures[i] : kNoFigure, kEnsemble});
   if (!fo.peak_inside) res.stop += "; warning: the fitted shot's widest mouth is at the edge of the simulated window";
   res.shots = prob.shots();
   res.seconds = prob.seconds();
