@@ -12,8 +12,8 @@
 # Phases: Debian packages (the install line of the project notes STACK.md; only the missing ones, apt
 # is skipped entirely when all are present) -> Python packages (PIP_PACKAGES below, for the python3 on
 # PATH, only the missing ones) -> configure (Ninja, Release, tests + python + bench; the unit tests
-# only when the sanitizer tree is skipped; both trees with precompiled headers and unity builds of
-# the libraries and the CLI, cmake/NetcatchPch.cmake) ->
+# only when the sanitizer tree is skipped; precompiled headers in both trees, unity builds of the
+# libraries and the CLI in the release tree: cmake/NetcatchPch.cmake) ->
 # build -> run | test. Every phase is idempotent: re-running only redoes what is out of date.
 #
 # Environment (all optional):
@@ -242,12 +242,12 @@ ASAN_EXCLUDE='^(cli\.bench|cli\.vision_bench|cli\.vision_loop_bench|cli\.install
 asan_rc=0
 asan_summary="skipped (NETCATCH_SKIP_ASAN=1)"
 if [[ "${NETCATCH_SKIP_ASAN:-0}" != 1 ]]; then
-  phase "configure $ASAN_DIR (ASan + UBSan, -O1 -g1, precompiled headers, unity builds, python and benchmarks off)"
+  phase "configure $ASAN_DIR (ASan + UBSan, -O1 -g1, precompiled headers, python and benchmarks off)"
   check_generator "$ASAN_DIR"
   cmake -S . -B "$ASAN_DIR" -G Ninja \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-    -DNETCATCH_SANITIZE=ON -DNETCATCH_PCH=ON -DNETCATCH_UNITY=ON \
+    -DNETCATCH_SANITIZE=ON -DNETCATCH_PCH=ON \
     -DNETCATCH_BUILD_TESTS=ON -DNETCATCH_UNIT_TESTS=ON -DNETCATCH_BUILD_PYTHON=OFF -DNETCATCH_BUILD_BENCH=OFF \
     -DPython_EXECUTABLE="$PYTHON" || asan_rc=$?
   phase_done

@@ -56,12 +56,14 @@ function(netcatch_precompile_reuse target from)
   endif()
 endfunction()
 
-# Unity builds (NETCATCH_UNITY, default OFF; `bootstrap.sh` turns them on in its release and
-# sanitizer trees, like the precompiled headers): the sources of each library and of the CLI are
+# Unity builds (NETCATCH_UNITY, default OFF; `bootstrap.sh` turns them on in its release tree; its
+# sanitizer tree not yet: there one build at load ~6 gave no measurable gain, and no same-load
+# baseline was measured): the sources of each library and of the CLI are
 # compiled NETCATCH_UNITY_BATCH at a time as one translation unit (CMake's UNITY_BUILD), so the
 # templates they share (Eigen expressions, the net shot's types, std containers, nlohmann/yaml-cpp)
 # are instantiated, optimised and emitted once per batch instead of once per file.
-# Measured (2026-12-25, uncached, -j2 at load ~3-4): see README "The test command's time".
+# Measured (2026-12-25, uncached release tree, whole `cmake --build` at -j2, user + sys CPU): 472 s
+# with (load 3-5) against 617 s without (load 4-7), the same sources.
 # Not the Python module (its binding files reuse helper names across files with other overloads, an
 # error in one unit) nor the one-source test programs (nothing to share).
 # What it does not change: the code. Each file's anonymous-namespace names must be unique within its
