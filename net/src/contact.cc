@@ -701,6 +701,10 @@ NetTargetContact::NetTargetContact(const NetModel& net, const TriangleMesh& mesh
   if (mesh.triangles.empty()) throw std::invalid_argument("NetTargetContact: target mesh has no triangles");
   if (static_cast<int>(net.mass.size()) != net.num_nodes)
     throw std::invalid_argument("NetTargetContact: the net model has no node masses (needed by the contact law)");
+  if (params.stiffness_mass > 0 && !(params.stiff_depth < radius_))
+    throw ConfigError("contact.stiff_depth", FormatValue(params.stiff_depth),
+                      "a depth below the contact radius R = net.thread_radius + contact.thickness = " +
+                          FormatValue(radius_) + " m (the stiffened skin must start inside it)");
   node_radius_.assign(net.num_nodes, radius_);
   for (int c = 0; c < 4; ++c) {
     const int i = net.corner_node[c];
@@ -871,7 +875,10 @@ ContactResult NetTargetContact::ComputeImpl(const double* r, const double* v, co
     const double vn = v_rel.dot(ct.normal_W);
     const Vector3d vt = v_rel - vn * ct.normal_W;
     const double w = params_.frequency;
-    const double fn = ct.mass * w * (w * ct.depth + 2 * params_.damping_ratio * std::max(0.0, -vn));
+    double fn = ct.mass * w * (w * ct.depth + 2 * params_.damping_ratio * std::max(0.0, -vn));
+    // The stiffened skin beyond d_s (header: m_k = max(m_eff, stiffness_mass)).
+    if (ct.depth > params_.stiff_depth && params_.stiffness_mass > ct.mass)
+      fn += (params_.stiffness_mass - ct.mass) * w * w * (ct.depth - params_.stiff_depth);
     const double vs = params_.friction_velocity;
     const Vector3d ft = (-params_.friction_coefficient * fn / std::sqrt(vt.squaredNorm() + vs * vs)) * vt;
     ct.force_W = fn * ct.normal_W + ft;

@@ -685,8 +685,12 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     };
     // Near the target the step is split so that h w_contact <= contact.step_fraction, and within
     // the contact's stability bound h w sqrt(5) (1 + zeta) < 2 (contact.h) for any step_fraction.
+    // With the stiffened skin (contact.h) the spring beyond stiff_depth is m_k w^2 on a node of
+    // mass m >= the lightest, the damping unchanged: h w sqrt(5) (sqrt(q) + zeta) < 2, q = m_k / m.
+    const double stiff_q = std::max(1.0, cfg.contact.stiffness_mass / *std::min_element(m.mass.begin(), m.mass.end()));
     const double h_near =
-        std::min(cfg.contact.step_fraction, 2.0 / (std::sqrt(5.0) * (1 + cfg.contact.damping_ratio))) /
+        std::min({cfg.contact.step_fraction, 2.0 / (std::sqrt(5.0) * (1 + cfg.contact.damping_ratio)),
+                  2.0 / (std::sqrt(5.0) * (std::sqrt(stiff_q) + cfg.contact.damping_ratio))}) /
         cfg.contact.frequency;
     // The broad phase of a free step of hh from here (shoot.h "Free steps"): the net's box grown by
     // how far any point of the net can move relative to the target's reach centre in the step.
@@ -730,6 +734,16 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     };
     // The step of the active nodes and the target from the step's start with the contacts in `held`.
     const double max_travel = kMaxTravelOfRadius * cc.contact().contact_radius();
+    // The stiffened skin (contact.h): the closed form is the linear spring of the law below
+    // stiff_depth, so a step is taken in closed form only while every contact stays at or below
+    // it (at the step's start, at its closed-form peaks, at the end query); else it is substepped.
+    const bool stiffened = cfg.contact.stiffness_mass > 0;
+    const double stiff_depth = stiffened ? cfg.contact.stiff_depth : std::numeric_limits<double>::infinity();
+    // (Only where the law stiffens: a contact point lighter than m_k; a corner mass's is not.)
+    auto beyond_soft = [&](const NetContact& ct, double depth) {
+      return depth > stiff_depth && ct.mass < cfg.contact.stiffness_mass;
+    };
+    bool too_deep = false;  // a closed-form peak beyond stiff_depth in the last closed_form_step
     const double min_share_depth = 0.01 * cc.contact().contact_radius();
     auto closed_form_step = [&](double hh, const RigidPose& pose0, const RigidPose& pose1) -> bool {
       // Mass splitting (mass_split.h): each held contact's loads on its nodes, its partners on a
@@ -776,7 +790,7 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
         const double mu_x = motion(c, &wi, &wj, &v_pt, &v_cp);
         const Vector3d arm0 = held[c].point_W - pose0.p_WT;
         if (!(mu_x * held[c].mass >= kMinMobilityRatio) ||
-            (v_cp - pose0.v_WT - pose0.w_WT.cross(arm0)).norm() * hh > max_travel)
+            (v_cp - pose0.v_WT - pose0.w_WT.cross(arm0)).norm() * hh > max_travel || beyond_soft(held[c], held[c].depth))
           return false;
       }
       // Every active node's step without contact, as the whole net's symplectic Euler step moved it:
@@ -810,8 +824,11 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
                                                              w * std::sqrt(ratio), zeta * std::sqrt(ratio), hh);
         const double Jn = osc.impulse / mu_x;
         const double M = 1 / (wi * load_i[c] * im[i] + (j >= 0 ? wj * load_j[c] * im[j] : 0.0));  // the contact point's share
-        cc.NotePenetration(osc.peak, ct.kind == NetContact::Kind::kThread ? cc.contact().contact_radius()
-                                                                          : cc.contact().node_radius(ct.index));
+        if (beyond_soft(ct, osc.peak))
+          too_deep = true;  // (not noted: the step is substepped, analytic_step)
+        else
+          cc.NotePenetration(osc.peak, ct.kind == NetContact::Kind::kThread ? cc.contact().contact_radius()
+                                                                            : cc.contact().node_radius(ct.index));
         // Friction: the regularised Coulomb law on the mean normal force, from the slip the step
         // would end with without it, and never more than stops that slip (an impulse cannot
         // reverse it: the explicit law's chatter at h w ~ 1).
@@ -875,9 +892,16 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       const RigidPose pose1 = body.Advanced(t, hh, Vector3d::Zero(), Vector3d::Zero());
       bool accepted = false;
       for (int attempt = 0; attempt < 2 && !accepted; ++attempt) {
+        too_deep = false;
         if (!closed_form_step(hh, pose0, pose1)) break;
         // A contact that started inside the step shows at its end (the next step's start).
         const ContactResult& c1 = cc.ComputeSubset(r.data(), v.data(), body.pose(), near_threads, near_nodes, active);
+        if (stiffened && !too_deep)
+          for (const NetContact& ct : cc.contact().contacts()) too_deep = too_deep || beyond_soft(ct, ct.depth);
+        if (too_deep) {  // the stiffened skin: substepped
+          restore();
+          break;
+        }
         accepted = true;
         const std::size_t num_held = held.size();
         for (const NetContact& ct : cc.contact().contacts()) {

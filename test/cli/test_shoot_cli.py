@@ -59,6 +59,10 @@ BAD = [
     ("unknown_narrow_phase", ["contact.narrow_phase=bvh"], "contact.narrow_phase"),
     ("sdf_cell_too_coarse", ["contact.narrow_phase=sdf", "contact.sdf_cell=0.01"], "contact.sdf_cell"),
     ("sdf_cell_too_fine", ["contact.narrow_phase=sdf", "contact.sdf_cell=1e-5"], "contact.sdf_cell"),
+    # Issue 11 D3: the stiffened skin (contact.h): its mass, and a start that is not inside the skin.
+    ("negative_stiffness_mass", ["contact.stiffness_mass=-0.001"], "contact.stiffness_mass"),
+    ("stiffness_mass_too_large", ["contact.stiffness_mass=0.5"], "contact.stiffness_mass"),
+    ("stiff_depth_beyond_the_skin", ["contact.stiffness_mass=0.008", "contact.stiff_depth=0.006"], "contact.stiff_depth"),
 ]
 
 

@@ -124,6 +124,28 @@ TEST(Allocation, SdfContactAllocatesNothing) {
   }
   EXPECT_EQ(g_allocations.load() - before_subset, 0);
   EXPECT_GT(contacts, 50);
+  // The stiffened skin (contact.stiffness_mass, issue 11 D3) is arithmetic in the force law: the
+  // same calls with it on (beyond 0.5 mm: these knots sit deeper) allocate nothing either, and the
+  // deep contacts push harder.
+  ContactParams ps = p;
+  ps.stiffness_mass = 0.008;
+  ps.stiff_depth = 5e-4;
+  NetTargetContact stiff(m, LoadMesh(DataDir() + "/meshes/target_mavic.obj"), ps);  // (the shared field)
+  std::vector<double> fs(3 * m.num_nodes);
+  std::fill(f.begin(), f.end(), 0.0);
+  const ContactResult soft_result = contact.Compute(r.data(), v.data(), pose, f.data());
+  std::fill(fs.begin(), fs.end(), 0.0);
+  stiff.Compute(r.data(), v.data(), pose, fs.data());  // grows its buffers once
+  const long before_stiff = g_allocations.load();
+  ContactResult stiff_result;
+  for (int k = 0; k < 10; ++k) {
+    std::fill(fs.begin(), fs.end(), 0.0);
+    stiff_result = stiff.Compute(r.data(), v.data(), pose, fs.data());
+    stiff.ComputeSubset(r.data(), v.data(), pose, fs.data(), threads, nodes);
+  }
+  EXPECT_EQ(g_allocations.load() - before_stiff, 0);
+  EXPECT_GT(soft_result.max_penetration, 5e-4);
+  EXPECT_GT(stiff_result.force_W.norm(), soft_result.force_W.norm());
 }
 
 }  // namespace

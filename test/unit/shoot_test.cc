@@ -446,9 +446,12 @@ struct MomentumRun {
   Vector3d p0, p1;  // N s, net + target at launch (target at rest) and at the shot's end
 };
 MomentumRun MomentumShot(const std::string& stepping, const std::string& narrow_phase,
-                         const std::string& damping = "force") {
+                         const std::string& damping = "force", double stiffness_mass = 0.0,
+                         double stiff_depth = 0.0015) {
   ShootConfig cfg = Shot(0.05, -0.2, "free");  // without gravity the net's centre stays at z ~ 0
   cfg.solver.damping = damping;
+  cfg.contact.stiffness_mass = stiffness_mass;
+  cfg.contact.stiff_depth = stiff_depth;
   cfg.gravity = {0, 0, 0};
   cfg.duration = kMomentumShotEnd;
   cfg.contact.stepping = stepping;
@@ -660,6 +663,99 @@ TEST(Shoot, AnalyticPenetrationStaysInTheSkinOnFastShots) {
     }
 }
 
+// Issue 11 D3, the stiffened skin (contact.stiffness_mass, contact.h): validation draws of seed 3
+// (2,000 box draws) on which today's truth, fcl/substep, reaches the thread's axis (315, 885, 1280:
+// 5.5 mm, pierced) or the skin (1433: 5.46 mm), each the default shot with the draw's launch
+// (45 degrees down, the shooter's velocity) and kinematic target (position, velocity, yaw), as
+// `netcatch envelope replay` resolves them, to the verdict: with stiffness_mass 8 g beyond 1.5 mm
+// every one stays inside the 5 mm skin with no pierced query, for fcl/substep (the truth) and
+// sdf/analytic (the fast path). Measured: 4.53, 2.69, 2.32, 3.11 mm (fcl/substep), 3.77, 2.87,
+// 3.15, 2.05 mm (sdf/analytic). Planted: the key off (today's law): 315, 885, 1280 pierce in
+// fcl/substep and 315, 1280 in sdf/analytic, fails; the analytic stepping without its
+// stiffened-skin check (closed form for every contact, shoot.cc): see the issue-11 note.
+struct ValidationDraw {
+  int draw;
+  Vec3d shooter_velocity, target_position, target_velocity;
+  double target_yaw;
+};
+const ValidationDraw kPiercingDraws[] = {
+    {315, {5.845857731543042, -1.4002667988018966, 0.9818176327839891},
+     {9.461572601911813, -1.099682196852051, -7.274400099724694},
+     {-1.3392743288661033, -0.2756502326772567, 3.2471236084256714}, 5.7430275938676685},
+    {885, {5.107840836971788, -1.3974551231328471, -0.2498840523552821},
+     {1.9829814682541498, -1.3308908208967871, -2.1479406656942843},
+     {1.7273054961227787, 1.3617771458559857, -5.541606462969466}, 1.5219964431261102},
+    {1280, {4.068163856576682, 0.377723274772781, -0.48241350615338185},
+     {4.813254201923844, 1.674302631407938, -4.945082459169016},
+     {3.9877695973675555, -2.6779494963423796, 3.2435412518680713}, 1.9424350511036312},
+    {1433, {2.43586755584351, 0.22372635454206957, -0.012978052901379655},
+     {4.079585823596293, -1.088563710393299, -5.642667161746807},
+     {-0.7470038562606834, 0.354133466250292, 2.4479626942315047}, 2.5049754071710204},
+};
+
+ShootConfig DrawShot(const ValidationDraw& d) {
+  ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
+  cfg.launch.direction = {0.7071067811865476, 0.0, -0.7071067811865475};
+  cfg.launch.shooter_velocity = d.shooter_velocity;
+  cfg.target.motion = "kinematic";
+  cfg.target.position = d.target_position;
+  cfg.target.velocity = d.target_velocity;
+  cfg.target.yaw = d.target_yaw;
+  cfg.capture.stop_at_verdict = true;
+  return cfg;
+}
+
+TEST(Shoot, StiffenedSkinKeepsTheTruthsPiercingDrawsInTheSkin) {
+  for (const ValidationDraw& d : kPiercingDraws)
+    for (const auto& [np, stepping] : {std::pair{"fcl", "substep"}, std::pair{"sdf", "analytic"}}) {
+      ShootConfig cfg = DrawShot(d);
+      cfg.contact.narrow_phase = np;
+      cfg.contact.stepping = stepping;
+      cfg.contact.stiffness_mass = 0.008;
+      cfg.contact.stiff_depth = 0.0015;
+      const ShotResult r = SimulateShot(cfg, Mavic());
+      ASSERT_TRUE(r.net.status.ok()) << r.net.status.message;
+      std::printf("[ skin ] draw %d %s/%s: %s, first contact %.4f s, max penetration %.2f mm, %ld pierced queries, "
+                  "%ld analytic steps, %ld rolled back\n",
+                  d.draw, np, stepping, OutcomeName(r.verdict.outcome), r.verdict.first_contact_time,
+                  1e3 * r.max_penetration, r.pierced_queries, r.analytic_steps, r.analytic_rollbacks);
+      EXPECT_GT(r.verdict.first_contact_time, 0.0) << d.draw << " " << np << ": the shot must hit";
+      EXPECT_LT(r.max_penetration, cfg.contact.thickness) << d.draw << " " << np << "/" << stepping;
+      EXPECT_EQ(r.pierced_queries, 0) << d.draw << " " << np << "/" << stepping;
+    }
+}
+
+// The stiffened skin keeps the laws of the other contacts: net + free target conserve momentum
+// through the impact in both steppings (the added spring force is applied equal and opposite like
+// the rest), and it acts: started at 0.2 mm (the momentum shot's contacts stay shallower than the
+// default 1.5 mm) the target's velocity differs from today's law's, and the analytic stepping
+// substeps steps it took in closed form without the key; started below the shot's deepest contact
+// (5 mm) it changes nothing, bit for bit.
+TEST(Shoot, StiffenedSkinConservesMomentum) {
+  for (const char* stepping : {"substep", "analytic"}) {
+    const MomentumRun off = MomentumShot(stepping, "sdf");
+    const MomentumRun run = MomentumShot(stepping, "sdf", "force", 0.008, 2e-4);
+    ASSERT_TRUE(run.r.net.status.ok()) << run.r.net.status.message;
+    ASSERT_GE(run.r.verdict.first_contact_time, 0.0) << stepping;
+    std::printf("[ skin ] momentum shot %s: target %.4f m/s (key off %.4f), max penetration %.2f mm (%.2f), "
+                "%ld analytic steps (%ld), %ld rolled back (%ld), |dp| / |p0| %.2e\n",
+                stepping, run.r.target.v.back().norm(), off.r.target.v.back().norm(), 1e3 * run.r.max_penetration,
+                1e3 * off.r.max_penetration, run.r.analytic_steps, off.r.analytic_steps, run.r.analytic_rollbacks,
+                off.r.analytic_rollbacks, (run.p1 - run.p0).norm() / run.p0.norm());
+    EXPECT_GT(run.r.target.v.back().norm(), 0.5) << stepping;
+    EXPECT_LE((run.p1 - run.p0).norm(), 1e-9 * run.p0.norm()) << stepping << " " << (run.p1 - run.p0).transpose();
+    EXPECT_GT(off.r.max_penetration, 2e-4) << stepping << ": the stiffened part must be reached";
+    EXPECT_NE(run.r.target.v.back(), off.r.target.v.back()) << stepping << ": the stiffened skin must act";
+    if (std::string(stepping) == "analytic") {
+      EXPECT_GT(run.r.analytic_rollbacks, off.r.analytic_rollbacks) << "contacts beyond stiff_depth are substepped";
+    }
+    // Below stiff_depth the law is today's: with it above every depth of the shot, bit for bit.
+    ASSERT_LT(off.r.max_penetration, 0.005) << stepping;
+    const MomentumRun shallow = MomentumShot(stepping, "sdf", "force", 0.008, 0.005);
+    EXPECT_EQ(shallow.r.final_state, off.r.final_state) << stepping;
+  }
+}
+
 TEST(Shoot, BadInputNamesTheKey) {
   auto expect_key = [](const std::function<void()>& f, const std::string& key) {
     try {
@@ -674,6 +770,11 @@ TEST(Shoot, BadInputNamesTheKey) {
   expect_key([&] { LoadConfig<ShootConfig>(path, {"target.inertia=[0.01,0,0.01]"}); }, "target.inertia");
   expect_key([&] { LoadConfig<ShootConfig>(path, {"target.motion=flying"}); }, "target.motion");
   expect_key([&] { LoadTargetMesh("meshes/no_such_mesh.obj"); }, "target.mesh");
+  expect_key([&] { LoadConfig<ShootConfig>(path, {"contact.stiffness_mass=-1e-3"}); }, "contact.stiffness_mass");
+  expect_key([&] { LoadConfig<ShootConfig>(path, {"contact.stiffness_mass=0.5"}); }, "contact.stiffness_mass");
+  expect_key([&] {  // the stiffened skin must start inside the contact radius R (5.5 mm)
+    SimulateShot(LoadConfig<ShootConfig>(path, {"contact.stiffness_mass=0.008", "contact.stiff_depth=0.0055"}), Mavic());
+  }, "contact.stiff_depth");
   // An open mesh (one triangle) cannot bound a volume for contact.
   const std::string open = (test::ScratchPath("open_mesh.obj")).string();
   std::ofstream(open) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";

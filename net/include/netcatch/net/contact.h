@@ -27,6 +27,31 @@
 // whose contact point divides it at t (the force is split (1-t, t), see below).
 //   f_t   = -mu f_n v_t / sqrt(|v_t|^2 + v_s^2)   (regularised Coulomb, |f_t| < mu f_n)
 //   f     = f_n n + f_t
+// Stiffened skin (`stiffness_mass` > 0; issue 11 D3, off by default): beyond the depth d_s
+// (`stiff_depth`) the spring is that of a contact point of mass m_k = max(m_eff, stiffness_mass),
+//   f_n   = m_eff (w^2 d + 2 zeta w max(0, -v_n)) + (m_k - m_eff) w^2 max(0, d - d_s),
+// continuous in d, the damping unchanged. Why: the mass-proportional spring of a light knot
+// (m_eff 0.18-0.33 g) holds only m_eff w^2 R = 400-730 N at full skin depth, while a thread at a
+// net corner, bent over a mesh edge or across a rotor disc, is pulled by the 50 g corner mass with
+// 400-1,080 N (validation draws 315, 1280 of seed 3) and up to 8,000 N (draw 885: the corner
+// thread pinched across a thin part, contacts on both faces): the truth (fcl/substep) reaches
+// the axis (5.5 mm) there. A floor on the whole spring (k = max(m_eff, 1 g) w^2, issue-11 notes of
+// 2026-12-24) kept fcl/substep in the skin on all but 3 of 2,000 draws, but changed every contact
+// and cost 2.2x (a 2.24x shorter substep). Here no impact is touched (u / w = 1.3 mm at 26 m/s):
+// below d_s (default 1.5 mm) the law is today's, so a shot whose contacts stay there is unchanged
+// bit for bit, and only the rare deep, loaded contact pays. Measured on draws 315, 885, 1280, 1433,
+// 307 (fcl and sdf, substep and analytic): m_k = 1 g with d_s 2.5 mm still pierces (315, 885);
+// 2 g pierces 885 and 1433, 4 g 885 (d_s 1.5 or 2.5 mm); 8 g with d_s 1.5 mm keeps all 20 shots
+// below 4.8 mm (with 2.5 mm 885 and 315 pierce again). At 8 g a 0.25 g knot's thread holds
+// 500 + 10,900 N at 5 mm.
+// Stability of the explicit substeps: a node under its sphere and 4 threads sees up to 5 m_k w^2
+// against its mass m with the damping 2 zeta w m: h w sqrt(5) (sqrt(q) + zeta) < 2, q = m_k / m
+// (shoot.cc shortens the substep when needed; with step_fraction 0.1 it does not while q <= 71,
+// i.e. m_k up to ~14 g on the default net's ~0.2 g lightest knot: 8 g costs no extra substep). The
+// analytic stepping takes its closed form (contact_oscillator.h: the linear spring below d_s) only
+// while every stiffened contact of the step stays at or below d_s (at the step's start, its
+// closed-form peaks and the end query; shoot.h); other steps are substepped. stiff_depth must lie
+// below R when the skin is stiffened (a ConfigError naming contact.stiff_depth otherwise).
 // A thread's force is split between its end nodes with linear weights (1 - t, t), t in [0, 1] the
 // contact point's position along the segment; v_net(s) = (1 - t) v_i + t v_j. For a thread lying
 // flat on a face (the closest point is not unique) t is the centroid of the penetration depth
@@ -116,6 +141,8 @@ struct ContactParams {
                                       // shot's impulse 1.7 % off the exact path, 1 mm: 0.56 %)
   std::string stepping = "substep";   // symplectic Euler near the target: substep (the whole net
                                       // at h w <= step_fraction) | multirate | analytic (shoot.h)
+  double stiffness_mass = 0.0;        // kg, m_k of the stiffened skin beyond stiff_depth (0 = off)
+  double stiff_depth = 0.0015;        // m, d_s: depth where the stiffened skin starts
 
   template <class V>
   void Visit(V& v) {
@@ -139,6 +166,11 @@ struct ContactParams {
     v("stepping", stepping,
       Field{"-", "symplectic Euler near the target: substep (whole net) | multirate (contact nodes only) | "
                  "analytic (held contacts in closed form over the step)"}.OneOf({"substep", "multirate", "analytic"}));
+    v("stiffness_mass", stiffness_mass,
+      Field{"kg", "stiffened skin: the spring beyond stiff_depth is max(m_eff, this) w^2 (0 = off)"}.NonNegative().AtMost(
+          0.05, "the corner mass of the default net (50 g): 280 times its lightest knot"));
+    v("stiff_depth", stiff_depth, Field{"m", "depth where the stiffened skin starts"}.NonNegative().AtMost(
+        0.1, "the largest contact.thickness"));
   }
 };
 

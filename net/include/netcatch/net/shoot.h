@@ -61,6 +61,15 @@
 //              would not hold) or one whose force hardly moves its depth's point redoes the step
 //              with the multirate substeps (as a step with no contact at its start). Not seen: a
 //              contact that starts and ends inside one step of a primitive untouched at both ends.
+//              With the stiffened skin (contact.stiffness_mass, contact.h) a step is also
+//              substepped when a stiffened contact lies deeper than contact.stiff_depth at its
+//              start, at a closed-form peak or at the end query: the closed form is the law's
+//              linear part only. Why the end query is needed (issue 11, draw 315 of seed 3 with
+//              a 1 g floor on the whole spring, instrumented): accepted closed-form steps ended
+//              with threads 1-3.5 mm deeper than their closed forms said (a corner thread across
+//              an edge whose contacts' normals turned by 140-150 degrees over the step, dot -0.7
+//              to -0.9; contacts added from the straight path ending 0.5-2 mm deeper than their
+//              redo said), and two such steps took threads from 1.4-1.8 mm to the axis (5.5 mm).
 //   CVODE      the state is [r; v] (6N) for a kinematic target, [r; v; p; v_T; q; w] (6N + 13)
 //              for a free one (q a unit quaternion, renormalised where it is read). The Newton
 //              matrix is the net's analytic Jacobian without the contact terms: a modified Newton
