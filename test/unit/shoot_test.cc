@@ -670,9 +670,10 @@ TEST(Shoot, AnalyticPenetrationStaysInTheSkinOnFastShots) {
 // `netcatch envelope replay` resolves them, to the verdict: with stiffness_mass 8 g beyond 1.5 mm
 // every one stays inside the 5 mm skin with no pierced query, for fcl/substep (the truth) and
 // sdf/analytic (the fast path). Measured: 4.53, 2.69, 2.32, 3.11 mm (fcl/substep), 3.77, 2.87,
-// 3.15, 2.05 mm (sdf/analytic). Planted: the key off (today's law): 315, 885, 1280 pierce in
-// fcl/substep and 315, 1280 in sdf/analytic, fails; the analytic stepping without its
-// stiffened-skin check (closed form for every contact, shoot.cc): see the issue-11 note.
+// 3.15, 2.05 mm (sdf/analytic). Planted: the key off (today's law): 315, 885, 1280 pierce and
+// 1433 reaches 5.46 mm in fcl/substep, 315 and 1280 pierce in sdf/analytic: fails. (The analytic
+// stepping's stiffened-skin check removed, these four still pass: 2.15-3.50 mm; over the 2,000
+// draws it leaves one pierced draw, 187: 6.07 mm, README "Penetration".)
 struct ValidationDraw {
   int draw;
   Vec3d shooter_velocity, target_position, target_velocity;
@@ -729,8 +730,10 @@ TEST(Shoot, StiffenedSkinKeepsTheTruthsPiercingDrawsInTheSkin) {
 // through the impact in both steppings (the added spring force is applied equal and opposite like
 // the rest), and it acts: started at 0.2 mm (the momentum shot's contacts stay shallower than the
 // default 1.5 mm) the target's velocity differs from today's law's, and the analytic stepping
-// substeps steps it took in closed form without the key; started below the shot's deepest contact
-// (5 mm) it changes nothing, bit for bit.
+// substeps most steps it took in closed form without the key (its contacts lie deeper than 0.2 mm
+// most of the time); started below the shot's deepest contact (5 mm) it changes nothing, bit for
+// bit. Planted: the analytic stepping's stiffened-skin check removed: 683 closed-form steps
+// instead of 226 (721 without the key), fails.
 TEST(Shoot, StiffenedSkinConservesMomentum) {
   for (const char* stepping : {"substep", "analytic"}) {
     const MomentumRun off = MomentumShot(stepping, "sdf");
@@ -746,8 +749,8 @@ TEST(Shoot, StiffenedSkinConservesMomentum) {
     EXPECT_LE((run.p1 - run.p0).norm(), 1e-9 * run.p0.norm()) << stepping << " " << (run.p1 - run.p0).transpose();
     EXPECT_GT(off.r.max_penetration, 2e-4) << stepping << ": the stiffened part must be reached";
     EXPECT_NE(run.r.target.v.back(), off.r.target.v.back()) << stepping << ": the stiffened skin must act";
-    if (std::string(stepping) == "analytic") {
-      EXPECT_GT(run.r.analytic_rollbacks, off.r.analytic_rollbacks) << "contacts beyond stiff_depth are substepped";
+    if (std::string(stepping) == "analytic") {  // measured 226 of 721 (planted, no check: 683)
+      EXPECT_LT(run.r.analytic_steps, off.r.analytic_steps / 2) << "contacts beyond stiff_depth are substepped";
     }
     // Below stiff_depth the law is today's: with it above every depth of the shot, bit for bit.
     ASSERT_LT(off.r.max_penetration, 0.005) << stepping;
