@@ -236,9 +236,13 @@ TEST(Contact, ParamsSchema) {
   std::vector<FlatField> rows;
   Flattener flat(rows, "contact");
   p.Visit(flat);
-  ASSERT_EQ(rows.size(), 11u);
+  ASSERT_EQ(rows.size(), 13u);
   EXPECT_EQ(rows[0].key, "contact.frequency");
   EXPECT_EQ(rows[0].unit, "rad/s");
+  EXPECT_EQ(rows[11].key, "contact.stiffness_mass");  // issue 11 D3, the stiffened skin (off: 0)
+  EXPECT_EQ(rows[11].unit, "kg");
+  EXPECT_EQ(rows[12].key, "contact.stiff_depth");
+  EXPECT_EQ(rows[12].unit, "m");
   YamlReader reader(YAML::Load("frequency: -1"), "contact");
   try {
     p.Visit(reader);
