@@ -437,6 +437,22 @@ void EnvelopeTable::ComputePlanes() {
   for (int a = 0; a < kAxes; ++a)
     if (axes_[a].size() > 1) vary_axis_[varying_++] = a;
   const std::size_t ns = times_.size();
+  // The cell's nodes m (bit b: varying axis b at its upper node) as offsets from its first node,
+  // in nodes and in the elements of plane_, corners_, reach_ and ray_pairs_ (the crossing's rows).
+  for (int a = 0; a < kAxes; ++a)
+    inv_step_[a] = axes_[a].size() > 1 ? static_cast<double>(axes_[a].size() - 1) / (axes_[a].back() - axes_[a].front()) : 0.0;
+  for (auto& o : cell_offsets_) o.fill(0);
+  for (int m = 0; m < (1 << varying_); ++m) {
+    std::ptrdiff_t off = 0;
+    for (int b = 0; b < varying_; ++b)
+      if ((m >> b) & 1) off += stride_[vary_axis_[b]];
+    const std::ptrdiff_t per = off * static_cast<std::ptrdiff_t>(ns);
+    cell_offsets_[0][m] = off;
+    cell_offsets_[1][m] = 4 * per;
+    cell_offsets_[2][m] = 12 * per;
+    cell_offsets_[3][m] = 2 * per;
+    cell_offsets_[4][m] = 2 * per * std::max(rim_angles_, 0);
+  }
   plane_.assign(static_cast<std::size_t>(num_nodes()) * ns * 4, 0.0);
   for (int node = 0; node < num_nodes(); ++node)
     for (std::size_t k = 0; k < ns; ++k) {
@@ -453,6 +469,32 @@ void EnvelopeTable::ComputePlanes() {
       p[2] = n.z();
       p[3] = n.dot(0.25 * (q[0] + q[1] + q[2] + q[3]));
     }
+  // The planes of every interpolation cell's 2^varying_ nodes side by side, per sample (the
+  // crossing's distance: one contiguous block a sample), cells row-major over the varying axes.
+  {
+    const int N = 1 << varying_;
+    std::size_t cells = 1;
+    cell_stride_.fill(0);
+    for (int b = varying_ - 1; b >= 0; --b) {
+      cell_stride_[vary_axis_[b]] = static_cast<int>(cells);
+      cells *= axes_[vary_axis_[b]].size() - 1;
+    }
+    plane_blocks_.assign(cells * ns * N * 4, 0.0);
+    for (std::size_t cell = 0; cell < cells; ++cell) {
+      std::ptrdiff_t node0 = 0;
+      std::size_t rest = cell;
+      for (int b = 0; b < varying_; ++b) {
+        const int a = vary_axis_[b];
+        const std::size_t lo = rest / static_cast<std::size_t>(cell_stride_[a]);
+        rest %= static_cast<std::size_t>(cell_stride_[a]);
+        node0 += static_cast<std::ptrdiff_t>(lo) * stride_[a];
+      }
+      for (std::size_t k = 0; k < ns; ++k)
+        for (int m = 0; m < N; ++m)
+          std::copy_n(plane_.data() + (static_cast<std::size_t>(node0 + cell_offsets_[0][m]) * ns + k) * 4, 4,
+                      plane_blocks_.data() + ((cell * ns + k) * N + m) * 4);
+    }
+  }
   // Per sample step, over all nodes: how far the plane's normal turns and how little the plane
   // advances (the rim crossing's search, FallsEveryStep), as range tables: level j, entry k covers
   // the steps k .. k + 2^j - 1.
@@ -502,25 +544,39 @@ void EnvelopeTable::ComputePlanes() {
     const long k_lo = std::lround(*lo / dt * (1 - 1e-12)), k_hi = std::lround(*hi / dt * (1 + 1e-12));
     if (*lo >= 0 && k_lo == k_hi) open_sample_ = std::min(static_cast<long>(ns - 1), k_lo);
   }
-  // Per node and sample k: the least and greatest radius over the rays at samples k and k + 1 (the
-  // decision's bracket; k alone at the last sample), rim and sheet.
-  reach_lo_.clear();
-  reach_hi_.clear();
-  for (const std::vector<double>* radii : {&rim_, &sheet_}) {
-    if (rim_angles_ <= 0 || radii->empty()) continue;
-    std::vector<double> lo(radii->size() / rim_angles_), hi(lo.size());
-    for (std::size_t i = 0; i < lo.size(); ++i) {
-      const auto [l, h] = std::minmax_element(radii->begin() + i * rim_angles_, radii->begin() + (i + 1) * rim_angles_);
+  // Per node and sample k: the least and (negated) greatest radius over the rays at samples k and
+  // k + 1 (the decision's bracket; k alone at the last sample), and per ray the radii at samples k
+  // and k + 1 side by side (the decisions' loads; envelope_table.cc, RaysAt), rim and sheet; the
+  // rays' directions (SectorOf), as the build's (RimRadii).
+  ray_dir_.assign(2 * static_cast<std::size_t>(std::max(rim_angles_, 0)), 0.0);
+  for (int j = 0; j < rim_angles_; ++j) {
+    const double th = 2 * std::numbers::pi * j / rim_angles_;
+    ray_dir_[2 * j] = std::cos(th);
+    ray_dir_[2 * j + 1] = std::sin(th);
+  }
+  for (int w = 0; w < 2; ++w) {
+    const std::vector<double>& radii = w == 0 ? rim_ : sheet_;
+    reach_[w].clear();
+    ray_pairs_[w].clear();
+    if (rim_angles_ <= 0 || radii.empty()) continue;
+    const std::size_t rays = static_cast<std::size_t>(rim_angles_), rows = radii.size() / rays;
+    std::vector<double> lo(rows), hi(rows);
+    for (std::size_t i = 0; i < rows; ++i) {
+      const auto [l, h] = std::minmax_element(radii.begin() + i * rays, radii.begin() + (i + 1) * rays);
       lo[i] = *l;
       hi[i] = *h;
     }
-    for (std::size_t i = 0; i + 1 < lo.size(); ++i)
-      if ((i + 1) % ns != 0) {  // (i + 1 in the same node)
-        lo[i] = std::min(lo[i], lo[i + 1]);
-        hi[i] = std::max(hi[i], hi[i + 1]);
+    reach_[w].resize(2 * rows);
+    ray_pairs_[w].resize(2 * rows * rays);
+    for (std::size_t i = 0; i < rows; ++i) {
+      const std::size_t next = (i + 1) % ns != 0 ? i + 1 : i;  // (i + 1 in the same node)
+      reach_[w][2 * i] = std::min(lo[i], lo[next]);
+      reach_[w][2 * i + 1] = -std::max(hi[i], hi[next]);
+      for (std::size_t j = 0; j < rays; ++j) {
+        ray_pairs_[w][2 * (i * rays + j)] = radii[i * rays + j];
+        ray_pairs_[w][2 * (i * rays + j) + 1] = radii[next * rays + j];
       }
-    reach_lo_.push_back(std::move(lo));
-    reach_hi_.push_back(std::move(hi));
+    }
   }
 }
 
@@ -814,39 +870,62 @@ double EnvelopeTable::CaptureTimeOfFlight(const LaunchConditions& c, const Vecto
   return InsideQuad(qt, p0 + v * t) ? t : -1.0;
 }
 
+// The table's rows as the rim / sheet crossing reads them (a friend of EnvelopeTable: read in
+// place, not copied into each decision's arguments). Layouts: corners_ [node][sample][12];
+// times_; ray_dir_ [ray][2] (cos, sin of 2 pi j / rays); step_turn_ / step_advance_ (range
+// tables, FallsEveryStep); axes_, inv_step_, cell_stride_ (CellWeights); plane_blocks_
+// [cell][sample][m][4] (each cell's nodes' planes side by side); cell_offsets_ (the cell's nodes m
+// as offsets from its first node: nodes, then elements of plane_, corners_, reach_, ray_pairs_).
+struct EnvelopeTableRows {
+  const EnvelopeTable* t;
+  const double* corners() const { return t->corners_.data(); }
+  const double* times() const { return t->times_.data(); }
+  std::size_t ns() const { return t->times_.size(); }
+  int rays() const { return t->rim_angles_; }
+  const double* ray_dir() const { return t->ray_dir_.data(); }
+  const double* turn() const { return t->step_turn_.data(); }
+  const double* advance() const { return t->step_advance_.data(); }
+  double step_max() const { return t->step_max_; }
+  double plane_reach() const { return t->plane_reach_; }
+  const Vector3d& end_normal() const { return t->end_normal_; }
+  double end_spread() const { return t->end_spread_; }
+  double end_offset() const { return t->end_offset_; }
+  const std::array<std::vector<double>, EnvelopeTable::kAxes>* axes() const { return &t->axes_; }
+  const double* inv_step() const { return t->inv_step_.data(); }
+  const int* cell_stride() const { return t->cell_stride_.data(); }
+  const double* plane_blocks() const { return t->plane_blocks_.data(); }
+  const std::ptrdiff_t* cell_nodes() const { return t->cell_offsets_[0].data(); }
+  const std::ptrdiff_t* cell_corners() const { return t->cell_offsets_[2].data(); }
+  const std::ptrdiff_t* cell_reach() const { return t->cell_offsets_[3].data(); }
+  const std::ptrdiff_t* cell_pairs() const { return t->cell_offsets_[4].data(); }
+  const std::array<int, EnvelopeTable::kAxes>* vary_axis() const { return &t->vary_axis_; }
+  const std::array<int, EnvelopeTable::kAxes>* stride() const { return &t->stride_; }
+  const double* t_open() const { return t->t_open_.data(); }
+  long open_sample() const { return t->open_sample_; }
+};
+
 namespace {
 // The rim / sheet crossing with N interpolation nodes known at compile time (N = 2^varying axes):
-// the loops over the nodes unroll and the per-node row pointers are taken once per decision. Every
-// value is computed as by the straightforward code — the same terms, added in node order from 0 —
-// the search ends in the same bracket, and a decision skips work only where bounds prove its
-// outcome, so the crossing, both radii and every decision are bit for bit those of a plain
-// bisection with one loop over w.n nodes (a test compares them on random queries:
-// EnvelopeTable.RimCrossingIsTheReferenceBitForBit).
-struct CrossingData {
-  const double* plane;    // [node][sample][4]
-  const double* corners;  // [node][sample][12]
-  const double* rim;      // [node][sample][rays] or nullptr
-  const double* sheet;    // [node][sample][rays] or nullptr
-  const double* times;
-  std::size_t ns;
-  int rays;
-  const double* turn;     // range tables (EnvelopeTable::step_turn_, step_advance_)
-  const double* advance;
-  double step_max, plane_reach;
-  Vector3d end_normal;
-  double end_spread, end_offset;
-  // A decision (decide_radii non-null): fire when rho + margin <= the radius of decide_radii;
-  // reach_lo / reach_hi: its least / greatest radius over the rays per node and sample.
+// the loops over the nodes unroll and the per-node row pointers are taken once per decision.
+// Since 2026-12-25 (sitting 12) not bit for bit the straightforward code (the reference of
+// envelope_table_test.cc), but the same quantities summed in another order: the target's distance
+// ahead of the net is the distance from the interpolated plane sum_m w_m (n_m, d_m) — one
+// four-lane sum per sample — instead of the weighted sum of the 16 nodes' distances; the radius
+// is (1 - g) R(j0) + g R(j1) with R(j) = sum_m w_m ((1 - f) r_m(a, j) + f r_m(b, j)). Equal in exact
+// arithmetic (the distance is linear in the plane, the radius bilinear), so every value is the
+// reference's within ~1e-15 relative, the search's bracket the same except where a distance at a
+// sample is within that of 0 (then either bracket gives the same time), and a decision the same
+// except where rho + margin - r is within rounding (EnvelopeTable.RimCrossingIsTheReferenceToRounding).
+// One decision's arguments: the table's rows, the radii asked for and the decision's.
+struct CrossingData : EnvelopeTableRows {
+  const double* rim = nullptr;    // [node][sample][ray][2]: the rim's radius at samples k and k + 1 (or nullptr)
+  const double* sheet = nullptr;  // likewise the sheet's (or nullptr)
+  // A decision (decide_radii non-null, in the layout of `rim`): fire when rho + margin <= the
+  // radius; reach: [node][sample][2] its least and (negated) greatest radius over the rays at
+  // samples k and k + 1.
   const double* decide_radii = nullptr;
-  const double* reach_lo = nullptr;
-  const double* reach_hi = nullptr;
+  const double* reach = nullptr;
   double margin = 0;
-  // The grid (CellOf) and t_open.
-  const std::array<std::vector<double>, EnvelopeTable::kAxes>* axes = nullptr;
-  const std::array<int, EnvelopeTable::kAxes>* vary_axis = nullptr;
-  const std::array<int, EnvelopeTable::kAxes>* stride = nullptr;
-  const double* t_open = nullptr;
-  long open_sample = -1;  // the sample every interpolated t_open rounds to (-1: none)
 };
 
 // The slack of every bound below: far above the rounding of the quantities bounded (sums of <= 32
@@ -863,98 +942,125 @@ double Slack(double scale) { return 1e-9 + 1e-12 * scale; }
 bool FallsEveryStep(const CrossingData& d, std::size_t lo, std::size_t hi, const Vector3d& p0, const Vector3d& v) {
   // (|.|_1 >= |.|_2: no square roots)
   const double vn = v.lpNorm<1>();
-  const double x_max = (p0.lpNorm<1>() + vn * d.times[d.ns - 1]) * (1 + 1e-12) + 1e-12;
+  const double x_max = (p0.lpNorm<1>() + vn * d.times()[d.ns() - 1]) * (1 + 1e-12) + 1e-12;
   const std::size_t len = hi - lo, level = static_cast<std::size_t>(std::bit_width(len)) - 1;
-  const std::size_t at = level * d.ns, k2 = hi - (std::size_t{1} << level);
-  const double turn = std::max(d.turn[at + lo], d.turn[at + k2]);
-  const double advance = std::min(d.advance[at + lo], d.advance[at + k2]);
-  const double drift = vn * d.step_max * (1 + 1e-12) + 1e-12 * x_max + Slack(x_max + d.plane_reach);
+  const std::size_t at = level * d.ns(), k2 = hi - (std::size_t{1} << level);
+  const double turn = std::max(d.turn()[at + lo], d.turn()[at + k2]);
+  const double advance = std::min(d.advance()[at + lo], d.advance()[at + k2]);
+  const double drift = vn * d.step_max() * (1 + 1e-12) + 1e-12 * x_max + Slack(x_max + d.plane_reach());
   return turn * (1 + 1e-12) * x_max + drift < advance;  // (NaN: false)
 }
 
 // True when the target is provably behind every node's plane at the last sample (so the
 // interpolated distance there is negative): t_m = n_m . x - d_m <= n . x + |n_m - n| |x| - d_min.
 bool BehindAtEnd(const CrossingData& d, const Vector3d& p0, const Vector3d& v) {
-  const Vector3d x = p0 + v * d.times[d.ns - 1];
+  const Vector3d x = p0 + v * d.times()[d.ns() - 1];
   const double xn = x.lpNorm<1>();  // (>= |x|)
-  return d.end_normal.dot(x) + d.end_spread * (1 + 1e-12) * xn - d.end_offset +
-             Slack(xn + d.plane_reach) < 0;  // (NaN: false)
+  return d.end_normal().dot(x) + d.end_spread() * (1 + 1e-12) * xn - d.end_offset() +
+             Slack(xn + d.plane_reach()) < 0;  // (NaN: false)
 }
 
-using V2 = double __attribute__((vector_size(16)));  // two lanes; each lane's arithmetic is scalar IEEE
-using V4 = double __attribute__((vector_size(32)));  // four lanes (AVX), likewise
+// Lanes of two / four doubles (GCC / clang vector extensions): each lane's arithmetic is scalar
+// IEEE; where the CPU lacks AVX the compiler splits the four-lane operations into SSE2 pairs (the
+// same per-lane operations, hence the same bits on either path: no fused multiply-add, which
+// target("avx") does not enable). Never passed by value across a call (the wrappers below are
+// flattened): no ABI change.
+using V2 = double __attribute__((vector_size(16)));
+using V4 = double __attribute__((vector_size(32)));
 
-// The weighted sum over the cell's N nodes of their 24 corner coordinates at samples a and a + 1
-// (contiguous per node): out[j] = sum_m wt[m] c_m[j], each in node order from 0. In lanes of two
-// (SSE2, every x86-64), or of four where the CPU has AVX (the same per-lane operations, hence the
-// same bits: no fused multiply-add, which target("avx") does not enable). Pointers only across
-// the boundary (no vector passed by value: no ABI change).
-template <int N>
-void WeightedCornersSse(const double* corners, std::size_t ns, std::size_t a, const int* node, const double* wt,
-                        double* out) {
-  V2 acc[12] = {};
+// sum_m wt[m] row_m[0 .. 4 L) into acc (L four-lane groups: L independent sums), row_m = row0 + off[m].
+template <int N, int L>
+inline void WeightedRows(const double* row0, const std::ptrdiff_t* off, const double* wt, V4* acc) {
+  V4 s[L];
+  for (int i = 0; i < L; ++i) s[i] = V4{0, 0, 0, 0};
+#pragma GCC unroll 32
   for (int m = 0; m < N; ++m) {
-    const double* c = corners + (static_cast<std::size_t>(node[m]) * ns + a) * 12;
-    const V2 w2 = {wt[m], wt[m]};
-    for (int i = 0; i < 12; ++i) {
-      V2 ci;
-      std::memcpy(&ci, c + 2 * i, sizeof ci);
-      acc[i] += w2 * ci;
+    const V4 w = {wt[m], wt[m], wt[m], wt[m]};
+    const double* r = row0 + off[m];
+    for (int i = 0; i < L; ++i) {
+      V4 x;
+      std::memcpy(&x, r + 4 * i, sizeof x);
+      s[i] += w * x;
     }
   }
-  std::memcpy(out, acc, sizeof acc);
+  for (int i = 0; i < L; ++i) acc[i] = s[i];
 }
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+
+// The radius along rays j0 and j1 at the crossing (fraction f of the way from sample a to a + 1):
+// R(j) = sum_m wt[m] ((1 - f) r_m(a, j) + f r_m(a + 1, j)), from the pairs [sample k][ray][k, k + 1]
+// of row_m = row0 + off[m] (sample a), two rays at a time (one four-lane product per node).
 template <int N>
-__attribute__((target("avx"))) void WeightedCornersAvx(const double* corners, std::size_t ns, std::size_t a,
-                                                       const int* node, const double* wt, double* out) {
-  V4 acc[6] = {};
+inline void RaysAt(const double* row0, const std::ptrdiff_t* off, const double* wt, int j0, int j1, double f,
+                   double& r0, double& r1) {
+  V4 s0 = {0, 0, 0, 0}, s1 = s0;
+#pragma GCC unroll 32
   for (int m = 0; m < N; ++m) {
-    const double* c = corners + (static_cast<std::size_t>(node[m]) * ns + a) * 12;
-    const V4 w4 = {wt[m], wt[m], wt[m], wt[m]};
-    for (int i = 0; i < 6; ++i) {
-      V4 ci;
-      std::memcpy(&ci, c + 4 * i, sizeof ci);
-      acc[i] += w4 * ci;
-    }
+    const double* p = row0 + off[m];
+    V2 x0, x1;
+    std::memcpy(&x0, p + 2 * j0, sizeof x0);
+    std::memcpy(&x1, p + 2 * j1, sizeof x1);
+    const V4 x = __builtin_shufflevector(x0, x1, 0, 1, 2, 3);
+    const V4 w = {wt[m], wt[m], wt[m], wt[m]};
+    if (m & 1)
+      s1 += w * x;
+    else
+      s0 += w * x;
   }
-  std::memcpy(out, acc, sizeof acc);
+  const V4 r = s0 + s1;
+  r0 = (1 - f) * r[0] + f * r[1];
+  r1 = (1 - f) * r[2] + f * r[3];
 }
-// (NETCATCH_NO_AVX set: the SSE2 lanes, so that the tests also compare that path with the reference)
-bool CpuHasAvx() {
-  if (std::getenv("NETCATCH_NO_AVX") != nullptr) return false;
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx");
-}
-const bool kCpuHasAvx = CpuHasAvx();
-#endif
-template <int N>
-void WeightedCorners(const double* corners, std::size_t ns, std::size_t a, const int* node, const double* wt,
-                     double* out) {
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-  if (kCpuHasAvx) return WeightedCornersAvx<N>(corners, ns, a, node, wt, out);
-#endif
-  WeightedCornersSse<N>(corners, ns, a, node, wt, out);
+
+// The ray sector of in-plane direction (u, s) without atan2: the j with 2 pi j / rays <= theta <
+// 2 pi (j + 1) / rays (to rounding at the sector's edges), by halving over the half plane's rays
+// (rays even; -1 when odd). In a half plane, sin(theta - a_j) = cos a_j s - sin a_j u >= 0 is
+// theta >= a_j, monotone in j.
+inline int SectorOf(const double* ray_dir, int rays, double u, double s) {
+  if (rays % 2 != 0) return -1;
+  int base = 0;
+  if (s < 0 || (s == 0 && u < 0)) {
+    u = -u;
+    s = -s;
+    base = rays / 2;
+  }
+  int lo = 0, hi = rays / 2;
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    if (ray_dir[2 * mid] * s - ray_dir[2 * mid + 1] * u >= 0)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return base + lo;
 }
 
 template <int N>
-RimCrossing CrossingOf(const CrossingData& d, const int* node, const double* wt, std::size_t ko, const Vector3d& p0,
-                       const Vector3d& v) {
+inline RimCrossing CrossingOf(const CrossingData& d, std::size_t node0, const double* block, const double* wt,
+                              std::size_t ko, const Vector3d& p0, const Vector3d& v) {
   RimCrossing out;
-  const std::size_t ns = d.ns, ke = ns - 1;
+  const std::size_t ns = d.ns(), ke = ns - 1;
   if (ke <= ko) return out;
-  std::array<const double*, N> pl;
-  for (int m = 0; m < N; ++m) pl[m] = d.plane + static_cast<std::size_t>(node[m]) * ns * 4;
-  // Signed distance of the target ahead of the net's plane at sample k: the weighted mean of its
-  // distance from each node's plane.
+  const std::size_t row0 = node0 * ns;  // (the cell's first node's sample 0)
+  // Signed distance of the target ahead of the net's plane at sample k: its distance from the
+  // interpolated plane sum_m w_m (n_m, d_m) (the weighted mean of its distances from the nodes'
+  // planes, in exact arithmetic), from the cell's planes side by side (block: [sample][m][4]).
+  const V4 x0 = {p0.x(), p0.y(), p0.z(), -1.0}, v4 = {v.x(), v.y(), v.z(), 0.0};
   auto dist = [&](std::size_t k) {
-    const Vector3d x = p0 + v * d.times[k];
-    double s = 0;
+    const double* bk = block + 4 * N * k;
+    V4 s0 = {0, 0, 0, 0}, s1 = s0;
+#pragma GCC unroll 32
     for (int m = 0; m < N; ++m) {
-      const double* q = pl[m] + 4 * k;
-      s += wt[m] * (q[0] * x.x() + q[1] * x.y() + q[2] * x.z() - q[3]);
+      V4 x;
+      std::memcpy(&x, bk + 4 * m, sizeof x);
+      const V4 w = {wt[m], wt[m], wt[m], wt[m]};
+      if (m & 1)
+        s1 += w * x;
+      else
+        s0 += w * x;
     }
-    return s;
+    const double t = d.times()[k];
+    const V4 e = (s0 + s1) * (x0 + v4 * V4{t, t, t, t});  // (the target at t: (p0 + v t, -1))
+    return (e[0] + e[1]) + (e[2] + e[3]);
   };
   // From t_open to the end of the flight (past t_close: the knot sheet, not the corners, says
   // where it still catches); the net overtakes the target once. The bracket [a, b] is the one of
@@ -1017,11 +1123,13 @@ RimCrossing CrossingOf(const CrossingData& d, const int* node, const double* wt,
   }
   while (b - a > 1) bisect_once();
   need_db();
-  const double f = da / (da - db), t = d.times[a] + f * (d.times[b] - d.times[a]);
-  // The corners at samples a and b = a + 1 (contiguous per node), interpolated over the nodes in
-  // pairs of coordinates.
+  const double f = da / (da - db), t = d.times()[a] + f * (d.times()[b] - d.times()[a]);
+  // The corners at samples a and b = a + 1 (contiguous per node: 24 coordinates, six lanes of
+  // four), interpolated over the nodes, then in time.
+  V4 cv[6];
+  WeightedRows<N, 6>(d.corners() + 12 * (row0 + a), d.cell_corners(), wt, cv);
   double ca[24];
-  WeightedCorners<N>(d.corners, ns, a, node, wt, ca);
+  std::memcpy(ca, cv, sizeof ca);
   std::array<Vector3d, 4> q;
   for (int i = 0; i < 4; ++i)
     for (int e = 0; e < 3; ++e) q[i][e] = (1 - f) * ca[3 * i + e] + f * ca[12 + 3 * i + e];
@@ -1036,12 +1144,15 @@ RimCrossing CrossingOf(const CrossingData& d, const int* node, const double* wt,
     const double o2 = off.squaredNorm(), h = off.dot(fr.n), p2 = o2 - h * h;
     rho_lo = std::sqrt(std::max(0.0, p2 - 1e-10 * o2));
     rho_hi = std::sqrt(std::max(0.0, p2 + 1e-10 * o2));
-    double r_lo = INFINITY, r_hi = -INFINITY;
+    double r_lo = INFINITY, r_nhi = INFINITY;  // (least radius, least negated greatest)
+    const double* r0 = d.reach + 2 * (row0 + a);  // (samples a, a + 1)
+#pragma GCC unroll 32
     for (int m = 0; m < N; ++m) {
-      const std::size_t i = static_cast<std::size_t>(node[m]) * ns + a;  // (samples a and a + 1)
-      r_lo = std::min(r_lo, d.reach_lo[i]);
-      r_hi = std::max(r_hi, d.reach_hi[i]);
+      const double* rr = r0 + d.cell_reach()[m];
+      r_lo = std::min(r_lo, rr[0]);
+      r_nhi = std::min(r_nhi, rr[1]);
     }
+    const double r_hi = -r_nhi;
     const double slack = Slack(rho_hi + std::abs(d.margin) + std::abs(r_lo) + std::abs(r_hi));
     if (rho_hi + d.margin + slack < r_lo) {
       out.time = t;
@@ -1054,21 +1165,39 @@ RimCrossing CrossingOf(const CrossingData& d, const int* node, const double* wt,
   }
   FrameAxes(q, fr);
   const double u = off.dot(fr.e0), s = off.dot(fr.e1);
+  const std::size_t pair_at = 2 * (row0 + a) * static_cast<std::size_t>(d.rays());
+  int j_sec = -1;
+  double rs0 = 0, rs1 = 0;
+  if (d.decide_radii) {
+    // Then from the target's ray sector (no atan2): the radius is linear in the angle between the
+    // sector's two rays, so it lies between their radii (exactly, and to ~1e-15 where the
+    // sector's edge is misjudged by rounding: the radius is continuous across a ray).
+    j_sec = SectorOf(d.ray_dir(), d.rays(), u, s);
+    if (j_sec >= 0) {
+      RaysAt<N>(d.decide_radii + pair_at, d.cell_pairs(), wt, j_sec, (j_sec + 1) % d.rays(), f, rs0, rs1);
+      const double lo = std::min(rs0, rs1), hi = std::max(rs0, rs1);
+      const double slack = Slack(rho_hi + std::abs(d.margin) + std::abs(lo) + std::abs(hi));
+      if (rho_hi + d.margin + slack < lo) {
+        out.time = t;
+        return out;
+      }
+      if (rho_lo + d.margin - slack > hi) {
+        out.time = -1;
+        return out;
+      }
+    }
+  }
   double th = std::atan2(s, u);
   if (th < 0) th += 2 * std::numbers::pi;
-  const double x = th / (2 * std::numbers::pi) * d.rays;
-  const int j0 = std::min(d.rays - 1, static_cast<int>(x)), j1 = (j0 + 1) % d.rays;
+  const double x = th / (2 * std::numbers::pi) * d.rays();
+  const int j0 = std::min(d.rays() - 1, static_cast<int>(x)), j1 = (j0 + 1) % d.rays();
   const double g = x - j0;
   // The radius along the target's direction: linear in the angle between rays and in time between
   // samples, multilinear over the grid's nodes.
-  auto radius = [&](const double* radii) {
-    double r = 0;
-    for (int m = 0; m < N; ++m) {
-      const double* ra = radii + (static_cast<std::size_t>(node[m]) * ns + a) * d.rays;
-      const double* rb = ra + d.rays;
-      r += wt[m] * ((1 - f) * ((1 - g) * ra[j0] + g * ra[j1]) + f * ((1 - g) * rb[j0] + g * rb[j1]));
-    }
-    return r;
+  auto radius = [&](const double* pairs) {
+    double r0 = rs0, r1 = rs1;
+    if (pairs != d.decide_radii || j0 != j_sec) RaysAt<N>(pairs + pair_at, d.cell_pairs(), wt, j0, j1, f, r0, r1);
+    return (1 - g) * r0 + g * r1;
   };
   if (d.decide_radii) {
     // (rho's bounds decide against the exact radius unless it lies within rounding of it)
@@ -1086,54 +1215,122 @@ RimCrossing CrossingOf(const CrossingData& d, const int* node, const double* wt,
   return out;
 }
 
+// The cell of launch conditions x with V varying axes (as CellOf, without the nodes' indices:
+// the crossing takes them from the cell's first node and the table's offsets): its first node and
+// the same weights.
+template <int V>
+inline void CellWeights(const std::array<std::vector<double>, EnvelopeTable::kAxes>& axes,
+                        const std::array<int, EnvelopeTable::kAxes>& vary_axis,
+                        const std::array<int, EnvelopeTable::kAxes>& stride, const double* inv_step,
+                        const int* cell_stride, const std::array<double, EnvelopeTable::kAxes>& x, std::size_t& node0,
+                        std::size_t& cell, double* wt) {
+  int base = 0, cb = 0;
+  std::array<double, EnvelopeTable::kAxes> fr{};
+#pragma GCC unroll 8
+  for (int b = 0; b < V; ++b) {
+    const int a = vary_axis[b];
+    const double* ax = axes[a].data();
+    const int n = static_cast<int>(axes[a].size());
+    const double xa = x[a];
+    int lo = 0;
+    if (xa <= ax[0]) {
+      fr[b] = 0;
+    } else if (xa >= ax[n - 1]) {
+      lo = n - 2;
+      fr[b] = 1;
+    } else {
+      // the last node at or below x: guessed from the mean spacing (exact on an even axis), then
+      // walked to (a node's own value decides, as CellOf's search)
+      lo = std::min(n - 2, static_cast<int>((xa - ax[0]) * inv_step[a]));
+      while (lo > 0 && ax[lo] > xa) --lo;
+      while (ax[lo + 1] <= xa) ++lo;
+      fr[b] = (xa - ax[lo]) / (ax[lo + 1] - ax[lo]);
+    }
+    base += lo * stride[a];
+    cb += lo * cell_stride[a];
+  }
+  node0 = static_cast<std::size_t>(base);
+  cell = static_cast<std::size_t>(cb);
+  wt[0] = 1;
+#pragma GCC unroll 8
+  for (int b = 0; b < V; ++b) {
+    const int n = 1 << b;
+    const double up = fr[b], down = 1 - fr[b];
+#pragma GCC unroll 32
+    for (int m = 0; m < n; ++m) {
+      wt[m + n] = wt[m] * up;
+      wt[m] = wt[m] * down;
+    }
+  }
+}
+
 // The cell of launch conditions x (V varying axes), t_open's sample there, and the crossing.
 template <int V>
-RimCrossing CrossingIn(const CrossingData& d, const std::array<double, EnvelopeTable::kAxes>& x, const Vector3d& p0,
-                       const Vector3d& v) {
+inline RimCrossing CrossingIn(const CrossingData& d, const std::array<double, EnvelopeTable::kAxes>& x,
+                              const Vector3d& p0, const Vector3d& v) {
   constexpr int N = 1 << V;
-  std::array<int, N> node;
+  std::size_t node0, cell;
   std::array<double, N> wt;
-  CellOf<V>(*d.axes, *d.vary_axis, *d.stride, x, node.data(), wt.data());
+  CellWeights<V>(*d.axes(), *d.vary_axis(), *d.stride(), d.inv_step(), d.cell_stride(), x, node0, cell, wt.data());
   std::size_t ko;
-  if (d.open_sample >= 0 && std::isfinite(wt[0]) && std::isfinite(wt[N - 1])) {
+  if (d.open_sample() >= 0 && std::isfinite(wt[0]) && std::isfinite(wt[N - 1])) {
     // (every weight is finite when the first and last are: all are products of the same factors)
-    ko = static_cast<std::size_t>(d.open_sample);
+    ko = static_cast<std::size_t>(d.open_sample());
   } else {
     double to = 0;
-    for (int m = 0; m < N; ++m) to += wt[m] * d.t_open[node[m]];
-    ko = std::min(d.ns - 1, static_cast<std::size_t>(std::lround(to / (d.times[1] - d.times[0]))));
+    for (int m = 0; m < N; ++m) to += wt[m] * d.t_open()[static_cast<std::ptrdiff_t>(node0) + d.cell_nodes()[m]];
+    ko = std::min(d.ns() - 1, static_cast<std::size_t>(std::lround(to / (d.times()[1] - d.times()[0]))));
   }
-  return CrossingOf<N>(d, node.data(), wt.data(), ko, p0, v);
+  return CrossingOf<N>(d, node0, d.plane_blocks() + cell * d.ns() * N * 4, wt.data(), ko, p0, v);
 }
+
+// The whole decision compiled twice, everything inlined (flatten): with AVX's four lanes where the
+// CPU has them, and for every x86-64 (SSE2: the four-lane operations in pairs).
+using CrossingFn = RimCrossing (*)(const CrossingData&, const std::array<double, EnvelopeTable::kAxes>&,
+                                   const Vector3d&, const Vector3d&);
+template <int V>
+__attribute__((flatten)) RimCrossing CrossingPlain(const CrossingData& d,
+                                                   const std::array<double, EnvelopeTable::kAxes>& x,
+                                                   const Vector3d& p0, const Vector3d& v) {
+  return CrossingIn<V>(d, x, p0, v);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+template <int V>
+__attribute__((target("avx"), flatten)) RimCrossing CrossingAvx(const CrossingData& d,
+                                                                const std::array<double, EnvelopeTable::kAxes>& x,
+                                                                const Vector3d& p0, const Vector3d& v) {
+  return CrossingIn<V>(d, x, p0, v);
+}
+// (NETCATCH_NO_AVX set: the SSE2 lanes, so that the tests also compare that path with the reference)
+bool CpuHasAvx() {
+  if (std::getenv("NETCATCH_NO_AVX") != nullptr) return false;
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx");
+}
+const bool kCpuHasAvx = CpuHasAvx();
+const CrossingFn kCrossing[6] = {
+    kCpuHasAvx ? CrossingAvx<0> : CrossingPlain<0>, kCpuHasAvx ? CrossingAvx<1> : CrossingPlain<1>,
+    kCpuHasAvx ? CrossingAvx<2> : CrossingPlain<2>, kCpuHasAvx ? CrossingAvx<3> : CrossingPlain<3>,
+    kCpuHasAvx ? CrossingAvx<4> : CrossingPlain<4>, kCpuHasAvx ? CrossingAvx<5> : CrossingPlain<5>};
+#else
+const CrossingFn kCrossing[6] = {CrossingPlain<0>, CrossingPlain<1>, CrossingPlain<2>,
+                                 CrossingPlain<3>, CrossingPlain<4>, CrossingPlain<5>};
+#endif
 }  // namespace
 
 RimCrossing EnvelopeTable::Crossing(const LaunchConditions& c, const Vector3d& p0, const Vector3d& v, bool want_rim,
                                     bool want_sheet, int decide, double margin) const {
   if (rim_angles_ <= 0) return {};
-  CrossingData d{plane_.data(), corners_.data(), want_rim ? rim_.data() : nullptr,
-                 want_sheet && has_sheet_ ? sheet_.data() : nullptr, times_.data(), times_.size(), rim_angles_,
-                 step_turn_.data(), step_advance_.data(), step_max_, plane_reach_, end_normal_, end_spread_,
-                 end_offset_};
+  CrossingData d;
+  d.t = this;
+  d.rim = want_rim ? ray_pairs_[0].data() : nullptr;
+  d.sheet = want_sheet && has_sheet_ ? ray_pairs_[1].data() : nullptr;
   if (decide >= 0) {
-    d.decide_radii = decide == 0 ? rim_.data() : sheet_.data();
-    d.reach_lo = reach_lo_[decide].data();
-    d.reach_hi = reach_hi_[decide].data();
+    d.decide_radii = ray_pairs_[decide].data();
+    d.reach = reach_[decide].data();
     d.margin = margin;
   }
-  d.axes = &axes_;
-  d.vary_axis = &vary_axis_;
-  d.stride = &stride_;
-  d.t_open = t_open_.data();
-  d.open_sample = open_sample_;
-  const auto x = AxisValues(c);
-  switch (varying_) {
-    case 0: return CrossingIn<0>(d, x, p0, v);
-    case 1: return CrossingIn<1>(d, x, p0, v);
-    case 2: return CrossingIn<2>(d, x, p0, v);
-    case 3: return CrossingIn<3>(d, x, p0, v);
-    case 4: return CrossingIn<4>(d, x, p0, v);
-    default: return CrossingIn<5>(d, x, p0, v);
-  }
+  return kCrossing[std::min(varying_, 5)](d, AxisValues(c), p0, v);
 }
 
 bool EnvelopeTable::CornerSumsUseAvx() {

@@ -147,9 +147,9 @@ netcatch_gtest(envelope_table_test unit envelope_table_test.cc VALIDATION
   "EnvelopeTable.BuildsAreByteReproducibleAndShippedTableIsCurrent")
 # The decisions' corner sums in SSE2 lanes (what a CPU without AVX runs) against the reference too.
 if(NETCATCH_UNIT_TESTS)
-  add_test(NAME EnvelopeTable.RimCrossingIsTheReferenceBitForBit.sse2
-           COMMAND envelope_table_test --gtest_filter=EnvelopeTable.RimCrossingIsTheReferenceBitForBit)
-  set_tests_properties(EnvelopeTable.RimCrossingIsTheReferenceBitForBit.sse2 PROPERTIES LABELS unit
+  add_test(NAME EnvelopeTable.RimCrossingIsTheReferenceToRounding.sse2
+           COMMAND envelope_table_test --gtest_filter=EnvelopeTable.RimCrossingIsTheReferenceToRounding)
+  set_tests_properties(EnvelopeTable.RimCrossingIsTheReferenceToRounding.sse2 PROPERTIES LABELS unit
                        ENVIRONMENT NETCATCH_NO_AVX=1)
 endif()
 # Issue 12: the build and validation in the pieces the Dask engine runs (BuildNode / Assemble,

@@ -11,6 +11,7 @@
 
 #include "netcatch/core/mesh.h"
 #include "netcatch/net/contact.h"
+#include "netcatch/net/envelope_table.h"
 #include "netcatch/net/split_damping.h"
 #include "test_util.h"
 
@@ -124,6 +125,29 @@ TEST(Allocation, SdfContactAllocatesNothing) {
   }
   EXPECT_EQ(g_allocations.load() - before_subset, 0);
   EXPECT_GT(contacts, 50);
+}
+
+// Issue 10: the envelope's decisions (the pursuers' per-step fire test) allocate nothing either:
+// the rim and sheet tests, the crossing with its radii and the time-of-flight test through the
+// loop's table (16 nodes a query), on queries that take every path (crossings early and late,
+// none, decided by the bounds, by the ray sector, by the exact radius).
+TEST(Allocation, EnvelopeDecisionsAllocateNothing) {
+  const EnvelopeTable t = EnvelopeTable::Load(DataDir() + "/envelope/loop.json");
+  double acc = 0;
+  int fired = 0;
+  const long before = g_allocations.load();
+  for (int i = 0; i < 2000; ++i) {
+    const LaunchConditions c{-4.7 + 0.005 * i, 4.5 - 0.0045 * i, 1.2 - 0.0012 * i, 0.0, 28.0 + 0.017 * i};
+    const Eigen::Vector3d p0(1.0 + 0.006 * (i % 1000), -1.5 + 0.0017 * (i % 1700), 1.2 - 0.0013 * (i % 1900));
+    const Eigen::Vector3d v(-2.0 + 0.25 * (i % 17), 1.0 - 0.1 * (i % 13), 0.3 * (i % 5) - 0.6);
+    const double rim = t.CaptureRim(c, p0, v, 0.05), sheet = t.CaptureSheet(c, p0, v, 0.05);
+    fired += (rim >= 0) + (sheet >= 0);
+    const RimCrossing x = t.RimCrossingAt(c, p0, v);
+    acc += x.time + t.CaptureTimeOfFlight(c, p0, v);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(fired, 100) << acc;  // (the queries do reach the fire paths)
+  EXPECT_LT(fired, 3900);
 }
 
 }  // namespace

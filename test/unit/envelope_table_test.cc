@@ -14,6 +14,7 @@
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -456,16 +457,29 @@ struct EnvelopeTableProbe {
 
 namespace {
 
-std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+// Within rounding of the reference: a value's error is ~1e-16 of the sums' scale, far below
+// kTol; a wrong bracket moves the time by a sample's fraction (~1e-3 s), a wrong ray or node the
+// radius by ~1e-3-1e-1 m.
+constexpr double kTol = 1e-12;
+bool Near(double got, double want, double scale = 1) {
+  if (std::isnan(want)) return std::isnan(got);
+  return std::abs(got - want) <= kTol * (scale + std::abs(want));
+}
+
+struct Comparison {
+  int found = 0, late = 0;  // crossings found, of them after half the flight
+  int ambiguous = 0;        // decisions left to rounding: |rho + margin - r| within 1e-9 m
+  double err_time = 0, err_rho = 0, err_radius = 0;  // the largest differences (s, m, m)
+};
 
 // Random queries in and beyond a table's grid: targets ahead of, beside and behind the net's path,
 // hovering or moving up to 8 m/s; crossings early (the search's secant path) and late (its
-// bisection: after the first halving of the flight). Every value and decision bit for bit the
-// reference's. Returns {crossings found, of them after half the flight}.
-std::pair<int, int> CompareWithReference(const EnvelopeTable& t, int queries, unsigned seed) {
+// bisection: after the first halving of the flight). Every value within kTol (relative) of the
+// reference's, every decision the reference's (where rho + margin - r is not within 1e-9 m of 0).
+Comparison CompareWithReference(const EnvelopeTable& t, int queries, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0), ahead(-1.0, 16.0);
-  int found = 0, late = 0;
+  Comparison out;
   const auto& ax = t.axes();
   auto axis = [&](int a) {
     const double lo = ax[a].front(), hi = ax[a].back(), span = std::max(hi - lo, 1.0);
@@ -476,44 +490,76 @@ std::pair<int, int> CompareWithReference(const EnvelopeTable& t, int queries, un
     const Vector3d p0(ahead(rng), 2.5 * u(rng), 2.5 * u(rng));
     const Vector3d v = (i % 5 == 0) ? Vector3d::Zero() : Vector3d(8 * u(rng), 8 * u(rng), 8 * u(rng));
     const RimCrossing want = EnvelopeTableProbe::Reference(t, c, p0, v), got = t.RimCrossingAt(c, p0, v);
-    EXPECT_EQ(Bits(got.time), Bits(want.time)) << i << ": " << got.time << " vs " << want.time;
-    EXPECT_EQ(Bits(got.rho), Bits(want.rho)) << i;
-    EXPECT_EQ(Bits(got.rim), Bits(want.rim)) << i;
-    EXPECT_EQ(Bits(got.sheet), Bits(want.sheet)) << i;
+    EXPECT_EQ(got.time >= 0, want.time >= 0) << i << ": " << got.time << " vs " << want.time;
+    if ((got.time >= 0) != (want.time >= 0)) continue;
+    if (want.time < 0) {
+      EXPECT_TRUE(std::isnan(got.rho) && std::isnan(got.rim) && std::isnan(got.sheet)) << i;
+    } else {
+      EXPECT_TRUE(Near(got.time, want.time)) << i << ": " << got.time << " vs " << want.time;
+      EXPECT_TRUE(Near(got.rho, want.rho)) << i << ": " << got.rho << " vs " << want.rho;
+      EXPECT_TRUE(Near(got.rim, want.rim)) << i << ": " << got.rim << " vs " << want.rim;
+      EXPECT_TRUE(Near(got.sheet, want.sheet)) << i << ": " << got.sheet << " vs " << want.sheet;
+      out.err_time = std::max(out.err_time, std::abs(got.time - want.time));
+      out.err_rho = std::max(out.err_rho, std::abs(got.rho - want.rho));
+      out.err_radius = std::max(out.err_radius, std::abs(got.rim - want.rim));
+      if (!std::isnan(want.sheet)) out.err_radius = std::max(out.err_radius, std::abs(got.sheet - want.sheet));
+    }
     for (double margin : {0.0, 0.05, 0.2}) {
-      const bool rim = want.time >= 0 && want.rho + margin <= want.rim;
-      const bool sheet = want.time >= 0 && want.rho + margin <= want.sheet;
-      EXPECT_EQ(Bits(t.CaptureRim(c, p0, v, margin)), Bits(rim ? want.time : -1.0)) << i << " " << margin;
-      EXPECT_EQ(Bits(t.CaptureSheet(c, p0, v, margin)), Bits(sheet ? want.time : -1.0)) << i << " " << margin;
+      const double rim_t = t.CaptureRim(c, p0, v, margin), sheet_t = t.CaptureSheet(c, p0, v, margin);
+      for (const auto& [fired, radius, what] : {std::tuple{rim_t, want.rim, "rim"}, std::tuple{sheet_t, want.sheet, "sheet"}}) {
+        if (want.time < 0) {
+          EXPECT_LT(fired, 0) << i << " " << what << " " << margin;
+          continue;
+        }
+        if (std::abs(want.rho + margin - radius) <= 1e-9) {
+          ++out.ambiguous;
+          continue;
+        }
+        const bool fire = want.rho + margin <= radius;
+        EXPECT_EQ(fired >= 0, fire) << i << " " << what << " " << margin << ": rho " << want.rho << " r " << radius;
+        if (fire) {
+          EXPECT_TRUE(Near(fired, want.time)) << i << " " << what << ": " << fired << " vs " << want.time;
+        } else {
+          EXPECT_EQ(fired, -1.0) << i << " " << what;
+        }
+      }
     }
     if (want.time >= 0) {
-      ++found;
-      late += want.time > 0.5 * t.times().back();
+      ++out.found;
+      out.late += want.time > 0.5 * t.times().back();
     }
   }
-  return {found, late};
+  return out;
 }
 
 }  // namespace
 
 // The fast crossing (envelope_table.cc: compile-time node count, the secant where the distance
-// provably falls every step, corners in pairs, the frame's norms once) against the reference: the
-// shipped loop table (16 nodes a query) and a 2-node rim table.
-TEST(EnvelopeTable, RimCrossingIsTheReferenceBitForBit) {
-  // (both lane widths of the corner sums: ctest also runs this with NETCATCH_NO_AVX set)
+// provably falls every step, the interpolated plane and radii in four-lane sums, bounds and the
+// ray sector before atan2) against the reference: the shipped loop table (16 nodes a query) and
+// a 2-node rim table. (Until 2026-12-25 bit for bit, RimCrossingIsTheReferenceBitForBit; the sums
+// now run in another order.) Planted and failed (2026-12-25): the bracket one sample late, the
+// sector's second ray = its first (decisions), the exact radius's likewise, the last node's weight on
+// the first node's plane.
+TEST(EnvelopeTable, RimCrossingIsTheReferenceToRounding) {
+  // (both lane widths of the sums: ctest also runs this with NETCATCH_NO_AVX set)
   if (std::getenv("NETCATCH_NO_AVX") != nullptr) {
     EXPECT_FALSE(EnvelopeTable::CornerSumsUseAvx());
   }
-  std::printf("corner sums in %s lanes\n", EnvelopeTable::CornerSumsUseAvx() ? "AVX" : "SSE2");
+  std::printf("sums in %s lanes\n", EnvelopeTable::CornerSumsUseAvx() ? "AVX" : "SSE2");
   const EnvelopeTable loop = EnvelopeTable::Load(DataDir() + "/envelope/loop.json");
-  const auto [found, late] = CompareWithReference(loop, 20000, 11);
-  EXPECT_GT(found, 4000);  // both of the search's paths taken
-  EXPECT_GT(late, 200);
-  std::printf("loop table: %d crossings, %d after half the flight\n", found, late);
+  const Comparison a = CompareWithReference(loop, 20000, 11);
+  EXPECT_GT(a.found, 4000);  // both of the search's paths taken
+  EXPECT_GT(a.late, 200);
+  std::printf("loop table: %d crossings, %d after half the flight, %d decisions within rounding; largest "
+              "differences: time %.3g s, rho %.3g m, radius %.3g m\n",
+              a.found, a.late, a.ambiguous, a.err_time, a.err_rho, a.err_radius);
   EnvelopeBuildConfig cfg = LevelPitchRimConfig();
-  const auto [found2, late2] = CompareWithReference(EnvelopeTable::Build(cfg), 5000, 12);
-  EXPECT_GT(found2, 1000);
-  std::printf("2-node table: %d crossings, %d after half the flight\n", found2, late2);
+  const Comparison b = CompareWithReference(EnvelopeTable::Build(cfg), 5000, 12);
+  EXPECT_GT(b.found, 1000);
+  std::printf("2-node table: %d crossings, %d after half the flight, %d decisions within rounding; largest "
+              "differences: time %.3g s, rho %.3g m, radius %.3g m\n",
+              b.found, b.late, b.ambiguous, b.err_time, b.err_rho, b.err_radius);
 }
 
 }  // namespace netcatch

@@ -257,6 +257,7 @@ class EnvelopeTable {
 
  private:
   friend struct EnvelopeTableProbe;  // the tests' reference implementation (envelope_table_test.cc)
+  friend struct EnvelopeTableRows;   // the rim / sheet crossing's view of the rows (envelope_table.cc)
   struct Weights {
     int n = 0;
     std::array<int, 32> node{};
@@ -291,7 +292,15 @@ class EnvelopeTable {
   double end_spread_ = 0;             // ... the nodes' largest |n - end_normal_| there ...
   double end_offset_ = 0;             // ... and their least d there, m
   long open_sample_ = -1;             // the sample every interpolated t_open rounds to (-1: none)
-  std::vector<std::vector<double>> reach_lo_, reach_hi_;  // [rim, sheet][node][sample]: min / max over the rays
+  std::array<std::vector<double>, 2> reach_;      // [rim, sheet][node][sample][2]: min, -max over the rays
+  std::array<std::vector<double>, 2> ray_pairs_;  // [rim, sheet][node][sample][ray][2]: radius at k, k + 1
+  std::vector<double> ray_dir_;                   // [ray][2]: cos, sin of the ray's angle
+  // The interpolation cell's nodes m < 2^varying_ as offsets from its first node: in nodes, then in
+  // the elements of plane_, corners_, reach_ and ray_pairs_.
+  std::array<std::array<std::ptrdiff_t, 32>, 5> cell_offsets_{};
+  std::array<double, kAxes> inv_step_{};  // per axis (nodes - 1) / (last - first): CellWeights' first guess
+  std::array<int, kAxes> cell_stride_{};  // per axis: the cell index's stride (0: one node)
+  std::vector<double> plane_blocks_;      // [cell][sample][2^varying_][4]: each cell's planes side by side
   void ComputePlanes();  // plane_ and all the above (after the axes, corners, t_open and radii are set)
   std::vector<double> t_open_, t_close_;
   int rim_angles_ = 0;
