@@ -77,11 +77,17 @@
 // (|off|^2 - (off . n)^2) and on the radius (the cell's least and greatest over the rays) decide
 // it with a margin far above rounding. Where a bound does not decide, the exact path runs.
 // Then (2026-12-24, sitting 11): the radius bounds stored per node for the bracket's two samples
-// at once (one load per node instead of two), and the cell's corner sums (24 coordinates x 16
-// nodes, the largest single part) in four lanes where the CPU has AVX, two (SSE2) elsewhere — the
-// same per-lane additions in node order, no fused multiply-add, so bit for bit again (the test
-// runs both paths: NETCATCH_NO_AVX). Callgrind on bench_rhs: rim 2,790 -> 2,537 instructions per
-// decision, sheet 2,825 -> 2,569 (README, "The sheet test").
+// at once, and the cell's corner sums in AVX lanes (rim 2,790 -> 2,537 instructions per decision).
+// Then (2026-12-25, sitting 12), no longer bit for bit but the same quantities summed in another
+// order (within ~1e-15 relative; decisions equal unless rho + margin - r is within rounding,
+// EnvelopeTable.RimCrossingIsTheReferenceToRounding): the distance from the interpolated plane
+// sum_m w_m (n_m, d_m) — one four-lane sum over the cell's planes, stored side by side per cell and
+// sample — instead of 16 scalar distances; the radius as (1 - g) R(j0) + g R(j1) from the radii of
+// samples k and k + 1 stored side by side (two rays, one four-lane product per node); before atan2,
+// the ray sector by halving over the rays' directions, which decides whenever rho + margin clears
+// both of the sector's radii; the cell's nodes as per-table offsets from its first, and the table's
+// rows read in place. Callgrind on bench_rhs: rim 2,537 -> 1,358, sheet 2,570 -> 1,382 (README,
+// "The sheet test"). Where the CPU lacks AVX the four-lane sums run as SSE2 pairs (NETCATCH_NO_AVX).
 #pragma once
 
 #include <array>
