@@ -30,7 +30,7 @@ Sections (README heading -> what runs; the full size is the README's, --quick a 
     fire_error  the estimate's error at the fires (issue 10): apps/study_fire_error.py on 3 x 40 runs
                 (quick: 3 x 2 runs)
     capture_radii "What it does to captures" (issue 9 D7): shoot map crosses (sideways, up, down, 0.15 m
-                steps to 0.9 m) at 3, 5 and 8 m for the default and the air_250g nets, at the default
+                steps to 0.9 m) at 3, 5 and 8 m for the default (air) and the drag-free nets, at the default
                 contact and at 10000 / 40000 rad/s, its convergence rows (quick: 5 m, 0.3 m, default only)
     speed_noise, net_design  the two Dask studies of "Python" (apps/study_speed_noise.py, 3,000 trials;
                 apps/study_net_design.py, 81 designs x 50 trials; quick: their --small size, serially);
@@ -567,7 +567,11 @@ def section_fire_error(run, d, quick, jobs):
 
 
 # Issue 9 D7: the radius round the gun axis within which a hovering Mavic is captured (README crosses).
-RADII_NETS = [("default (drag-free)", "shoot_default.yaml"), ("`air_250g.yaml` (nylon damping)", "shoot_air_250g.yaml")]
+# Since 2026-12-25 the default net is the physical one (air, 250 g, nylon damping; the named set air_250g.yaml
+# until then) and the drag-free net (the default until then) is the named set drag_free.yaml: the "after" and
+# the "before" of the default switch.
+RADII_NETS = [("default (air, 250 g, nylon damping)", "shoot_default.yaml"),
+              ("`drag_free.yaml` (the former default)", "shoot_drag_free.yaml")]
 
 
 def cross_radius(points):

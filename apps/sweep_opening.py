@@ -8,7 +8,10 @@ radius and the ejection angle).
     python3 apps/sweep_opening.py OUT_DIR [--config SCENARIO] [--set key=value ...] [--quick]
 
 Every shot is the full mass-spring model (netcatch.net_shot) from SCENARIO (default
-scenarios/net_default.yaml) with one parameter changed, each sweep run twice: drag-free
+scenarios/net_drag_free.yaml: the drag-free 50 g net at spread 25 deg, the default net until
+2026-12-25, which the figures of README "Thread material" were swept from; the default net of today,
+air drag with 250 g weights and nylon damping, is --config scenarios/net_default.yaml) with one
+parameter changed, each sweep run twice: drag-free
 (net.drag_model=none) and with air drag (net.drag_model=air, drag_coefficient 1.2 unless --set
 says otherwise). Swept: launch.spread_angle_deg, the corner mass ratio (net.corner_mass over the
 knot grid's mass), the launch speed (launch.speed and launch.corner_speed scaled together),
@@ -56,13 +59,16 @@ def sweeps(quick):
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out_dir", type=pathlib.Path)
-    ap.add_argument("--config", default=None, help="scenario YAML (default: scenarios/net_default.yaml)")
+    ap.add_argument("--config", default=None, help="scenario YAML (default: scenarios/net_drag_free.yaml)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override for every shot")
     ap.add_argument("--quick", action="store_true", help="3 values per sweep (a smoke run)")
     ap.add_argument("--duration", type=float, default=1.0, help="s of flight per shot (default 1.0)")
     args = ap.parse_args()
 
     import netcatch  # noqa: E402  (after argparse: --help works without the extension)
+
+    if args.config is None:
+        args.config = "net_drag_free"  # a shipped scenario by name (netcatch.resolve_config)
 
     base = list(args.set) + [f"duration={args.duration}", "output.rate_hz=500"]
     try:

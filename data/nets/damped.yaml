@@ -1,7 +1,7 @@
-# The default net (data/nets/default.yaml) with the thread damping of braided nylon (issue 9 D6).
+# The drag-free net (data/nets/drag_free.yaml, the default until 2026-12-25) with the thread damping of braided nylon (issue 9 D6).
 # Kelvin-Voigt, eq. (3): c_j = 2 xi k_j / omega_n1, so a motion of frequency w has the damping ratio
 # xi w / omega_n1. The paper defines omega_n1 as "the first natural frequency of the net"; xi is set
-# there, at the frequency of the net's own recoil (the default net sets xi = 0.1 at the first axial
+# there, at the frequency of the net's own recoil (the drag-free net sets xi = 0.1 at the first axial
 # mode of one grid thread, 41,900 rad/s: at the recoil that is a damping ratio of 0.0004, an elastic net).
 #  - omega_n1: the breathing mode of the open net on its corner weights. Measured (net_physics_test
 #    `ThreadDamping.*` repeats it): the flat net at rest with its weights fired radially at 1 m/s
@@ -24,7 +24,7 @@
 # (0.9188 of the weights' speed returned; the force law at its own step 0.9189), about 2x the
 # default net's CPU instead of 2.9x (README "Thread material"). solver.damping=force restores the
 # force law (and its step).
-includes: [default.yaml]
+includes: [drag_free.yaml]
 net:
   damping_ratio: 0.025          # -      xi_a at omega_n1: 14.5 % of the work lost per snap taut
   first_natural_frequency: 175  # rad/s  omega_n1: the net's breathing mode on its 50 g weights

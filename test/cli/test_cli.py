@@ -93,8 +93,9 @@ BAD_CONFIGS = [
     ("section_given_a_value", "net: 5\n", ["net=5"], ["net"]),
     ("value_given_a_section", "net:\n  thread_radius:\n    x: 1\n", ["net.thread_radius.x=1"],
      ["net.thread_radius"]),
-    ("bullet_with_paper_drag", "solver:\n  method: bullet\nnet:\n  drag_coefficient: 0.1\n",
-     ["solver.method=bullet", "net.drag_coefficient=0.1"], ["net.drag_model"]),
+    # (the paper's drag form named: the default net flies with the air model, which Bullet has)
+    ("bullet_with_paper_drag", "solver:\n  method: bullet\nnet:\n  drag_model: paper\n  drag_coefficient: 0.1\n",
+     ["solver.method=bullet", "net.drag_model=paper", "net.drag_coefficient=0.1"], ["net.drag_model"]),
     # a quoted number is text, never silently a number (issue 13)
     ("quoted_number_duration", "duration: '1e3'\n", ["duration='1e3'"], ["duration", "quoted"]),
     ("quoted_number_nodes", 'net:\n  nodes_per_side: "1000"\n', ['net.nodes_per_side="1000"'],

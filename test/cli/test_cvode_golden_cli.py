@@ -2,7 +2,10 @@
 
     cli.cvode_golden   one Adams shot (rtol 1e-6) to 0.25 s against test/cli/golden/net_adams_d0.25.json
 
-The shot: the default net and launch (data/scenarios/net_default.yaml), solver.method adams, rtol
+The shot: the drag-free net and launch (data/scenarios/net_drag_free.yaml: the default shot until
+2026-12-25; this is a test of the CVODE path, and the default net's nylon damping, symplectic Euler's
+split stage there, is the force law's dashpot at 80 rad/s for CVODE: a far stiffer system than the
+one the floor below was measured on), solver.method adams, rtol
 1e-6, atol 1e-8 m, 100 Hz output, 0.25 s (the mouth is largest at ~0.21 s). Quantities at t = 0.05,
 0.1, 0.15, 0.2, 0.25 s: the 12 corner coordinates (corners.csv) and mouth_fraction, corner_diagonal_m
 and max_depth_m (opening.csv, net/opening.h); pocket_area_m2 is left out (0 in the nominal shot, up to
@@ -63,6 +66,7 @@ from test_ensemble_cli import BASE_SPEEDS, PERTURBATION, REGEN_MARK, shot, twin_
 
 HERE = Path(__file__).resolve().parent
 GOLDEN = HERE / "golden" / "net_adams_d0.25.json"
+CONFIG = HERE.parents[1] / "data" / "scenarios" / "net_drag_free.yaml"
 
 SHOT = ["solver.method=adams", "solver.rtol=1e-6", "solver.atol=1e-8", "output.rate_hz=100", "duration=0.25"]
 TIMES = (0.05, 0.1, 0.15, 0.2, 0.25)
@@ -82,7 +86,7 @@ def run(extra=(), speeds=(), work=None):
     bin_ = netcatch_bin()
     with tempfile.TemporaryDirectory() as d:
         out = Path(work or d) / "shot"
-        q = shot(bin_, [*SHOT, *extra, *speeds], out, TIMES)
+        q = shot(bin_, [*SHOT, *extra, *speeds], out, TIMES, config=CONFIG)
         stats = json.loads((out / "stats.json").read_text())
     q = {n: v for n, v in q.items() if not n.startswith("pocket_area_m2")}
     return q, stats

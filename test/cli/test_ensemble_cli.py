@@ -1,5 +1,10 @@
 """An ensemble golden of the explicit default net shot through the full opening (issue 13, D3).
 
+The golden is of the default net since 2026-12-25 (issue 9 D2: air drag, 250 g weights, nylon damping
+as the split stage, spread 20 deg; regenerated then). The noise floor and the planted changes below
+were measured on the drag-free net, the default until then (main 139934e and earlier), and were not
+measured again for the new default.
+
     cli.ensemble     the ensemble of K launch twins against test/cli/golden/net_explicit_ensemble_d0.3.json
 
 Why an ensemble: after ~0.06 s the explicit shot amplifies round-off (threads going slack and taut),
@@ -104,9 +109,10 @@ def rows_at(path, times):
     return out
 
 
-def shot(bin_, overrides, work, times=TIMES):
-    """One `netcatch net` shot; its quantities {name: value} at `times` (64 at TIMES)."""
-    cmd = [bin_, "net", "--quiet", "--out", str(work)]
+def shot(bin_, overrides, work, times=TIMES, config=None):
+    """One `netcatch net` shot (config: a scenario, None = the default); its quantities {name: value} at
+    `times` (64 at TIMES)."""
+    cmd = [bin_, "net", *([str(config)] if config else []), "--quiet", "--out", str(work)]
     for s in overrides:
         cmd += ["--set", s]
     r = subprocess.run(cmd, capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=600)

@@ -8,12 +8,14 @@ Run by ctest (test/cli/CMakeLists.txt) as cli.opening: the functions test_openin
     plot            apps/plot_opening.py draws a run headless
     launch.model    an unknown model exits 2 naming the key, nothing written; accordion and packed run
     stats.json      the "opening" summary (new keys; the existing keys are still there), finite;
-                    the drag-free default opens fully between 0.15 and 0.30 s (measured: 90 % of
-                    nominal at 0.21 s, 4.2 m) and is closing again by 6 m
-    air_250g        the physical candidate of D2 (data/scenarios/net_air_250g.yaml) keeps >= 60 % of the
-                    mouth over 4-8 m along the axis (the issue's goal; measured 0.618), and its shot at
-                    a hovering Mavic 8 m out (shoot_air_250g.yaml, the default contact) is captured
-                    with no thread reaching the target's surface
+                    the drag-free net (net_drag_free.yaml, the default until 2026-12-25) opens fully
+                    between 0.15 and 0.30 s (measured: 90 % of nominal at 0.21 s, 4.2 m) and is
+                    closing again by 6 m
+    default net     the physical default of D2 (data/scenarios/net_default.yaml: air, 250 g, nylon
+                    damping, spread 20) keeps >= 60 % of the mouth over 4-8 m along the axis (the
+                    issue's goal; measured 0.613), and its shot at a hovering Mavic 8 m out
+                    (shoot_default.yaml, the default contact) is captured with no thread reaching
+                    the target's surface
 
 By hand: NETCATCH_BIN=build/apps/netcatch python3 -m pytest test/cli/test_opening_cli.py -q
 """
@@ -54,8 +56,10 @@ def read_csv(path):
 @pytest.fixture(scope="module")
 def net_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("opening") / "net"
-    # The default shot (explicit solver, 1 kHz output), 0.5 s: past the maximum and past 8 m.
-    r = run("net", "--set", "duration=0.5", "--out", out, "--quiet")
+    # The drag-free shot (explicit solver, 1 kHz output), 0.5 s: past the maximum and past 8 m. Its
+    # centre flies at the launch speed (no drag), which the summary's figures below rest on.
+    r = run("net", REPO / "data" / "scenarios" / "net_drag_free.yaml", "--set", "duration=0.5", "--out", out,
+            "--quiet")
     assert r.returncode == 0, r.stderr
     return out
 
@@ -101,7 +105,7 @@ def test_opening_csv_matches_numpy_recomputation(net_run):
         assert rows[k, 4] == pytest.approx(com[k, 0] - com[0, 0], rel=1e-9), k
 
 
-def test_opening_stats_summary_of_the_default_shot(net_run):
+def test_opening_stats_summary_of_the_drag_free_shot(net_run):
     s = json.loads((net_run / "stats.json").read_text())
     for k in OLD_NET_KEYS:
         assert k in s, f"existing key {k} missing from stats.json"
@@ -167,11 +171,13 @@ def test_opening_bad_launch_model(tmp_path):
 def test_opening_accordion_launch(tmp_path):
     """launch.model=accordion runs from both commands and opens earlier than the folded launch (its
     knots leave with a share of the corners' sideways speed: net_model.h); packed (knots at rest,
-    paid out by the corner masses) flies slower than folded at the same corner speed."""
+    paid out by the corner masses) flies slower than folded at the same corner speed. On the drag-free
+    net (net_drag_free.yaml, the default until 2026-12-25), where those orders were measured: with the
+    default net (air, 250 g weights) accordion and folded peak together (0.264 / 0.263 s, 2026-12-25)."""
     figures = {}
     for model in ("folded", "accordion", "packed"):
         out = tmp_path / model
-        r = run("net", "--set", "duration=0.3", "--set", f"launch.model={model}", "--set", "output.nodes=false",
+        r = run("net", REPO / "data" / "scenarios" / "net_drag_free.yaml", "--set", "duration=0.3", "--set", f"launch.model={model}", "--set", "output.nodes=false",
                 "--out", out, "--quiet")
         assert r.returncode == 0, r.stderr
         figures[model] = json.loads((out / "stats.json").read_text())["opening"]
@@ -179,22 +185,22 @@ def test_opening_accordion_launch(tmp_path):
     assert figures["accordion"]["t_at_max_s"] < figures["folded"]["t_at_max_s"], figures
     # packed: the maximum comes later (the corner masses share their momentum with the net).
     assert figures["packed"]["t_at_max_s"] > figures["folded"]["t_at_max_s"], figures
-    r = run("shoot", "--set", "launch.model=accordion", "--set", "capture.stop_at_verdict=true",
+    r = run("shoot", REPO / "data" / "scenarios" / "shoot_drag_free.yaml", "--set", "launch.model=accordion",
+            "--set", "capture.stop_at_verdict=true",
             "--out", tmp_path / "shot", "--quiet")
     assert r.returncode == 0, r.stderr
 
 
-def test_opening_air_250g_keeps_the_mouth_open_and_captures(tmp_path):
+def test_opening_default_net_keeps_the_mouth_open_and_captures(tmp_path):
     out = tmp_path / "net"
-    r = run("net", REPO / "data" / "scenarios" / "net_air_250g.yaml", "--set", "output.nodes=false", "--out", out,
-            "--quiet")
+    r = run("net", "--set", "output.nodes=false", "--out", out, "--quiet")
     assert r.returncode == 0, r.stderr
     o = json.loads((out / "stats.json").read_text())["opening"]
-    # The goal: >= 60 % over the pursuers' 4-8 m; the drag-free default keeps it to 5.0 m only.
+    # The goal: >= 60 % over the pursuers' 4-8 m; the drag-free net keeps it to 5.0 m only.
     assert o["window_4_8m_min_fraction"] >= 0.60, o
     assert o["open_60pct_from_m"] <= 4.0 and o["open_60pct_to_m"] >= 8.0, o
     shot = tmp_path / "shot"
-    r = run("shoot", REPO / "data" / "scenarios" / "shoot_air_250g.yaml", "--no-plots", "--out", shot, "--quiet")
+    r = run("shoot", "--no-plots", "--out", shot, "--quiet")
     assert r.returncode == 0, r.stderr
     s = json.loads((shot / "stats.json").read_text())
     assert s["verdict"]["outcome"] == "captured" and s["verdict"]["contact_held"], s["verdict"]

@@ -42,7 +42,8 @@ COMMANDS = [
                    "--perturb", "1"], "map"),
     ("envelope validate", ["envelope", "validate", "--quiet", "--set", "validation.draws=6"], "validate"),
     # A single file: --out FILE (its section names it TABLE.json).
-    ("envelope build", ["envelope", "build", "--quiet"], "build/TABLE.json"),
+    # (without the default table's wind axis: 45 of its 135 nodes; the same file layout)
+    ("envelope build", ["envelope", "build", "--quiet", "--set", "table.wind_x=[0]"], "build/TABLE.json"),
     ("vision eval", ["vision", "eval", "--quiet", "--set", "scenes.sequences=1", "--set", "scenes.frames=2",
                      "--set", "eval.example_frames=0"], "vision"),
 ]

@@ -219,8 +219,8 @@ def check_study_sections(out, md, has_py=True):
 
     # capture_radii: the radii recomputed from the maps' own map.csv
     rows = md_table(md, "What the default net does to captures: capture radii")
-    assert [r[0] for r in rows] == ["default (drag-free)", "`air_250g.yaml` (nylon damping)"]
-    for r, stem in zip(rows, ("shoot_default", "shoot_air_250g")):
+    assert [r[0] for r in rows] == ["default (air, 250 g, nylon damping)", "`drag_free.yaml` (the former default)"]
+    for r, stem in zip(rows, ("shoot_default", "shoot_drag_free")):
         with open(out / "capture_radii" / f"{stem}_5m_y" / "map.csv") as fh:
             y = [(float(x["offset_m"]), x["outcome"]) for x in csv.DictReader(fh)]
         with open(out / "capture_radii" / f"{stem}_5m_z" / "map.csv") as fh:

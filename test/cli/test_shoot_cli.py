@@ -26,7 +26,7 @@ FILES = ("config.resolved.yaml", "corners.csv", "nodes.npz", "stats.json", "targ
          "verdict.json")
 TARGET_COLS = ["t", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"]
 CONTACT_COLS = ["t", "num_contacts", "max_penetration", "fx", "fy", "fz", "tx", "ty", "tz"]
-HIT_POSITION = [8.0, 0.02, -0.79]  # shoot_default.yaml's target: on the net centre's path at 8 m
+HIT_POSITION = [8.0, 0.0, -0.94]  # shoot_default.yaml's target: on the default net centre's path at 8 m
 
 
 def shoot(*args, timeout=300):
@@ -162,7 +162,8 @@ def test_shoot_good_centred_hit_captured(default_runs):
     assert v["outcome"] == "captured" and v["contact_held"], v
     assert "captured" in ra.stdout
     _, rows = read_csv(out / "contacts.csv")
-    assert rows[-1][0] < 0.6, "capture.stop_at_verdict ends the shot at the verdict"
+    # (the default net reaches 8 m at ~0.47 s, its verdict ~0.15 s after first contact: ~0.645 s of 1 s)
+    assert rows[-1][0] < 0.7, "capture.stop_at_verdict ends the shot at the verdict"
     first = next(r for r in rows if r[1] > 0)
     assert first[0] >= v["first_contact_time"] - 1e-12 and first[3] > 0  # pushed along +x
 
@@ -190,17 +191,18 @@ def test_shoot_good_pierce_warning(default_runs, tmp_path):
 
 
 def test_shoot_good_full_window_same_verdict(default_runs, tmp_path):
-    """--full-window runs the whole duration (here 0.7 s, 141 outputs at 200 Hz) and its verdict is the
-    one the default shot (duration 1 s), stopped at the verdict (window end ~0.54 s), gave: nothing after
-    the judgement enters it. (0.7 s, not the default 1 s: 0.16 s of the held net past the verdict show
-    it as well, and the contact after it is the shot's dearest part at the default 20000 rad/s.)"""
+    """--full-window runs the whole duration (here 0.8 s, 161 outputs at 200 Hz) and its verdict is the
+    one the default shot (duration 1 s), stopped at the verdict (window end ~0.64 s with the default net
+    in air), gave: nothing after the judgement enters it. (0.8 s, not the default 1 s: 0.16 s of the
+    held net past the verdict show it as well, and the contact after it is the shot's dearest part at
+    the default 20000 rad/s.)"""
     _, _, a, _ = default_runs
     out = tmp_path / "full"
-    r = shoot("--full-window", "--set", "duration=0.7", "--no-plots", "--out", out, "--quiet")
+    r = shoot("--full-window", "--set", "duration=0.8", "--no-plots", "--out", out, "--quiet")
     assert r.returncode == 0, r.stderr
     _, rows = read_csv(out / "target.csv")
-    assert len(rows) == 141 and rows[-1][0] == pytest.approx(0.7)
-    assert json.loads((a / "verdict.json").read_text())["window_end"] < 0.7 - 0.1
+    assert len(rows) == 161 and rows[-1][0] == pytest.approx(0.8)
+    assert json.loads((a / "verdict.json").read_text())["window_end"] < 0.8 - 0.1
     full = json.loads((out / "verdict.json").read_text())
     stopped = json.loads((a / "verdict.json").read_text())
     for k in ("outcome", "first_contact_time", "contact_held", "enclosure_depth", "contact_time", "window_end"):

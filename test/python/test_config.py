@@ -54,9 +54,14 @@ def test_describe_matches_defaults():
     assert units["output.rate_hz"] == "Hz"
 
 
-def test_default_net_matches_the_data_folder():
-    # data/nets/default.yaml equals the in-class NetParams defaults.
-    assert netcatch.resolve_config()["net"] == netcatch.defaults()["net"]
+def test_drag_free_net_matches_the_in_class_defaults():
+    # data/nets/drag_free.yaml (the default net until 2026-12-25) equals the in-class NetParams defaults;
+    # the default net (data/nets/default.yaml, issue 9 D2) is it in air with 250 g weights and nylon damping.
+    assert netcatch.resolve_config("net_drag_free")["net"] == netcatch.defaults()["net"]
+    got, base = netcatch.resolve_config()["net"], netcatch.defaults()["net"]
+    assert {k for k in got if got[k] != base[k]} == {"drag_model", "drag_coefficient", "corner_mass", "corner_radius",
+                                                     "damping_ratio", "first_natural_frequency"}, got
+    assert got["drag_model"] == "air" and got["corner_mass"] == 0.25
 
 
 def test_defaults_dict_is_a_valid_config():

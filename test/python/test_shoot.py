@@ -1,6 +1,8 @@
 """netcatch.shoot: a net shot at a target from Python (same code as `netcatch shoot`).
 
-A centred hit is captured (the default launch's bunched centre passes (8, 0.02, -0.79) at ~0.40 s),
+On the drag-free shot (data/scenarios/shoot_drag_free.yaml, the default until 2026-12-25: a net whose
+centre is ballistic, so a miss is proven early; these are tests of the binding, not of the default net):
+a centred hit is captured (the drag-free launch's bunched centre passes (8, 0.02, -0.79) at ~0.40 s),
 a target 3 m off the axis is missed and its net is the free flight of netcatch.net_shot (ended early
 once the miss is proven, the whole of it with capture.stop_at_verdict false), a bad key or
 mesh raises ConfigError naming it, the verdict equals the CLI's, and the GIL is released."""
@@ -17,13 +19,15 @@ import pytest
 import netcatch
 
 HIT = {"target.position": [8.0, 0.02, -0.79], "capture.stop_at_verdict": True}
+SCENARIOS = Path(__file__).resolve().parents[2] / "data" / "scenarios"
+SHOT = str(SCENARIOS / "shoot_drag_free.yaml")
 
 
 def shoot_in_a_thread(**kw):
     """netcatch.shoot(**kw) on a worker thread while this thread counts: the result, the number of
     counts and the seconds it took (the GIL test's evidence)."""
     box = {}
-    worker = threading.Thread(target=lambda: box.update(r=netcatch.shoot(**kw)))
+    worker = threading.Thread(target=lambda: box.update(r=netcatch.shoot(SHOT, **kw)))
     n = 0
     start = time.perf_counter()
     worker.start()
@@ -73,37 +77,36 @@ def test_centred_hit_is_captured(hit):
 
 
 def test_far_miss_is_missed_and_net_flies_free():
-    r = netcatch.shoot(overrides={"target.position": [8.0, 3.0, -0.75]}, duration=0.5)
+    r = netcatch.shoot(SHOT, overrides={"target.position": [8.0, 3.0, -0.75]}, duration=0.5)
     assert r["verdict"]["outcome"] == "missed" and r["verdict"]["first_contact_time"] == -1
     assert np.all(r["contacts"]["num_contacts"] == 0)
     assert r["stats"]["contact"]["queries"] == 0
-    net_default = Path(__file__).resolve().parents[2] / "data" / "scenarios" / "net_default.yaml"
-    free = netcatch.net_shot(str(net_default), {"duration": 0.5, "output.rate_hz": 200})
+    free = netcatch.net_shot(str(SCENARIOS / "net_drag_free.yaml"), {"duration": 0.5, "output.rate_hz": 200})
     # The shot ends at its verdict (capture.stop_at_verdict): a miss once the net provably cannot
     # reach the target before `duration` (shoot.h); until then it is the free flight, bit for bit.
     n = len(r["corners"])
     assert 1 < n < len(free["corners"]) and "cannot reach" in r["verdict"]["note"]
     assert r["verdict"]["window_end"] == 0.5
     np.testing.assert_array_equal(r["corners"], free["corners"][:n])
-    full = netcatch.shoot(overrides={"target.position": [8.0, 3.0, -0.75], "capture.stop_at_verdict": False},
+    full = netcatch.shoot(SHOT, overrides={"target.position": [8.0, 3.0, -0.75], "capture.stop_at_verdict": False},
                           duration=0.5)
     np.testing.assert_array_equal(full["corners"], free["corners"])
 
 
 def test_bad_key_and_mesh_raise_config_error():
     with pytest.raises(netcatch.ConfigError) as e:
-        netcatch.shoot(overrides={"target.positon": [1, 2, 3]})
+        netcatch.shoot(SHOT, overrides={"target.positon": [1, 2, 3]})
     assert e.value.key == "target.positon"
     with pytest.raises(netcatch.ConfigError) as e:
-        netcatch.shoot(target__mesh="meshes/no_such.obj")
+        netcatch.shoot(SHOT, target__mesh="meshes/no_such.obj")
     assert e.value.key == "target.mesh" and "no_such" in str(e.value)
     with pytest.raises(netcatch.ConfigError) as e:
-        netcatch.shoot(overrides=["solver.method=bullet"])
+        netcatch.shoot(SHOT, overrides=["solver.method=bullet"])
     assert e.value.key == "solver.method"
 
 
 def test_nodes_optional():
-    r = netcatch.shoot(overrides={"output.nodes": False, "target.position": [8.0, 3.0, 0.0]}, duration=0.05)
+    r = netcatch.shoot(SHOT, overrides={"output.nodes": False, "target.position": [8.0, 3.0, 0.0]}, duration=0.05)
     assert "nodes" not in r and r["corners"].shape[0] == r["t"].shape[0]
 
 
@@ -113,7 +116,7 @@ def test_verdict_equals_cli(hit, tmp_path):
         pytest.skip("NETCATCH_CLI not set (the netcatch program is not built)")
     out = tmp_path / "shot"
     sets = ["--set", "target.position=[8.0, 0.02, -0.79]", "--set", "capture.stop_at_verdict=true"]
-    p = subprocess.run([cli, "shoot", *sets, "--out", str(out), "--quiet"], capture_output=True, text=True, timeout=120)
+    p = subprocess.run([cli, "shoot", SHOT, *sets, "--out", str(out), "--quiet"], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     assert json.loads((out / "verdict.json").read_text()) == hit["verdict"]
 

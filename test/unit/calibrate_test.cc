@@ -213,8 +213,15 @@ TEST(ObserveShot, RefinedPeakAgreesWithTheSameShotSampledTenTimesFiner) {
     const auto k = static_cast<std::size_t>(std::lround(times[j] * 10000));
     EXPECT_NEAR(oc.centre_distance[j], MouthDistance(centre, r.trajectory.at(k), fine.launch), 2e-3) << times[j];
   }
-  const ShotObservables early = ObserveTrajectory(r.model, r.trajectory, fine.launch, {}, {0.01});
-  EXPECT_NEAR(early.centre_distance[0], fine.launch.speed * 0.01, 5e-4);
+  // That check needs a net without air drag (the default net's drag slows its light netting by
+  // ~0.7 % in 10 ms): the same launch with the drag-free set (net_drag_free.yaml), 20 ms of it.
+  NetShotConfig vacuum = LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_drag_free.yaml", {});
+  vacuum.duration = 0.02;
+  vacuum.output.rate_hz = 10000;
+  const NetShotResult rv = SimulateNet(vacuum);
+  ASSERT_TRUE(rv.status.ok());
+  const ShotObservables early = ObserveTrajectory(rv.model, rv.trajectory, vacuum.launch, {}, {0.01});
+  EXPECT_NEAR(early.centre_distance[0], vacuum.launch.speed * 0.01, 5e-4);
   // An even grid: the four middle knots.
   NetShotConfig even = DefaultShot();
   even.net.nodes_per_side = 8;

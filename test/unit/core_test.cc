@@ -14,12 +14,28 @@
 namespace netcatch {
 namespace {
 
-TEST(ConfigSchema, DefaultNetFileEqualsInClassDefaults) {
-  // data/nets/default.yaml documents the default parameter set; it must not drift from the code.
-  const NetShotConfig c = ReadConfig<NetShotConfig>(LoadYamlWithIncludes(DataDir() + "/nets/default.yaml"));
+TEST(ConfigSchema, DragFreeNetFileEqualsInClassDefaults) {
+  // data/nets/drag_free.yaml documents the in-class parameter set (the default net until
+  // 2026-12-25); it must not drift from the code.
+  const NetShotConfig c = ReadConfig<NetShotConfig>(LoadYamlWithIncludes(DataDir() + "/nets/drag_free.yaml"));
   EXPECT_TRUE(DiffFromDefaults(c).empty());
-  const NetShotConfig d = ReadConfig<NetShotConfig>(LoadYamlWithIncludes(DataDir() + "/scenarios/net_default.yaml"));
-  EXPECT_TRUE(DiffFromDefaults(d).empty()) << "the default scenario should be the defaults";
+  const NetShotConfig d = ReadConfig<NetShotConfig>(LoadYamlWithIncludes(DataDir() + "/scenarios/net_drag_free.yaml"));
+  EXPECT_TRUE(DiffFromDefaults(d).empty()) << "the drag-free scenario should be the in-class defaults";
+  // The default net (data/nets/default.yaml, issue 9 D2) is the drag-free set in air with 250 g
+  // weights and nylon damping as the split stage, nothing else; its scenario adds spread 20 deg.
+  const NetShotConfig p = ReadConfig<NetShotConfig>(LoadYamlWithIncludes(DataDir() + "/nets/default.yaml"));
+  NetShotConfig q;
+  q.net.drag_model = "air";
+  q.net.drag_coefficient = 1.0;
+  q.net.corner_mass = 0.25;
+  q.net.corner_radius = 0.0197;
+  q.net.damping_ratio = 0.025;
+  q.net.first_natural_frequency = AutoDouble::Of(80);
+  q.solver.damping = "split";
+  EXPECT_EQ(ToYaml(p), ToYaml(q));
+  const NetShotConfig s = ReadConfig<NetShotConfig>(LoadYamlWithIncludes(DataDir() + "/scenarios/net_default.yaml"));
+  q.launch.spread_angle_deg = 20;
+  EXPECT_EQ(ToYaml(s), ToYaml(q)) << "the default scenario: the default net at spread 20 deg";
 }
 
 TEST(ConfigSchema, ResolvedYamlRoundTrips) {
@@ -111,7 +127,7 @@ TEST(ConfigSchema, ExplicitStepFloorNamesTheKeysThatSetIt) {
   ExpectError({"solver.fixed_step=1e-300"}, "solver.fixed_step", "floor");
   EXPECT_NO_THROW(test::Config({"net.first_natural_frequency=1e-9", "solver.method=bdf-klu"}));
   EXPECT_NO_THROW(test::Config({"solver.fixed_step=1e-8"}));
-  for (const char* scenario : {"net_default", "net_air", "net_air_250g"}) {
+  for (const char* scenario : {"net_default", "net_air", "net_drag_free"}) {
     const std::string path = DataDir() + "/scenarios/" + scenario + ".yaml";
     EXPECT_NO_THROW(LoadConfig<NetShotConfig>(path, {"solver.method=explicit"})) << path;
   }

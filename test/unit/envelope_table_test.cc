@@ -28,8 +28,23 @@ namespace {
 
 using Eigen::Vector3d;
 
-EnvelopeBuildConfig SmallSpec() {
+// The default table's build config with the drag-free net (net_drag_free.yaml: the default until
+// 2026-12-25, no wind axis): these tests are of the table's mechanics (decoding, interpolation,
+// hashing, the rim and sheet), not of the default net; their figures (the recoiled rim) were
+// measured on this net, and it builds 3x fewer nodes at ~1/3 of the air net's cost per shot.
+EnvelopeBuildConfig DragFreeTableConfig() {
   EnvelopeBuildConfig cfg = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
+  const NetShotConfig d = LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_drag_free.yaml", {});
+  cfg.net = d.net;
+  cfg.launch.spread_angle_deg = d.launch.spread_angle_deg;
+  cfg.solver.damping = d.solver.damping;
+  cfg.table.wind_x = {0.0};
+  cfg.table.capture_fraction = 0.5;  // the drag-free net's calibration (2026-12-24)
+  return cfg;
+}
+
+EnvelopeBuildConfig SmallSpec() {
+  EnvelopeBuildConfig cfg = DragFreeTableConfig();
   cfg.table.shooter_vx = {0.0, 4.0};
   cfg.table.shooter_vy = {0.0};
   cfg.table.shooter_vz = {-2.0, 2.0};
@@ -187,7 +202,7 @@ namespace {
 // The default build config reduced to a hovering shooter and two axis pitches (45, 65 deg), with
 // the rim and sheet on 16 rays: a one-axis table that builds in seconds.
 EnvelopeBuildConfig LevelPitchRimConfig() {
-  EnvelopeBuildConfig cfg = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
+  EnvelopeBuildConfig cfg = DragFreeTableConfig();
   cfg.table.shooter_vx = {0.0};
   cfg.table.shooter_vy = {0.0};
   cfg.table.shooter_vz = {0.0};
@@ -247,7 +262,7 @@ TEST(EnvelopeTable, RimIsTheKnotSheetNotTheCornerQuad) {
 // The sheet survives Write / Load; a table file without it loads with has_sheet() false and the
 // sheet test holding.
 TEST(EnvelopeTable, SheetReachesWhereTheRecoiledRimDoesNot) {
-  EnvelopeBuildConfig cfg = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
+  EnvelopeBuildConfig cfg = DragFreeTableConfig();
   cfg.table.shooter_vx = {0.0};
   cfg.table.shooter_vy = {0.0};
   cfg.table.shooter_vz = {0.0};

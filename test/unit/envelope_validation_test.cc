@@ -84,16 +84,15 @@ TEST(EnvelopeValidation, TofHasSkillTheNoSkillRulesLack) {
   for (const auto& s : shortfalls) ADD_FAILURE() << "tof: " << s;
   for (const auto& s : SkillShortfalls(sheet->skill, req)) ADD_FAILURE() << "sheet: " << s;
   // The sheet test (envelope_table.h) is the rim test plus the cloth the recoiled edge no longer
-  // outlines: it finds more captures than the rim on the same draws, and (the long run, 500
-  // draws, seed 3: measured MCC 0.815 [0.76, 0.86], rim 0.72 [0.66, 0.78], tof 0.67) its MCC's
-  // lower 95 % bound is above 0.7, which the rim's (0.66) and tof's (0.61) are not.
-  EXPECT_GT(sheet->skill.recall, rim->skill.recall);
+  // outlines: it finds at least the rim's captures on the same draws. On the drag-free net (the
+  // default until 2026-12-25) the edge recoils inside the working range and the sheet found more
+  // (the long run, 500 draws, seed 3: MCC 0.815 [0.76, 0.86], rim 0.72 [0.66, 0.78], tof 0.67).
+  // The default net in air keeps its mouth open over 4-8 m (issue 9 D2) and on this draw the two
+  // decide alike (measured 2026-12-25: recall 0.901, MCC 0.688 both), so only "at least" holds for
+  // it; the sheet's gain where the rim has recoiled is EnvelopeTable.SheetReachesWhereTheRecoiledRimDoesNot's
+  // (on the drag-free net).
+  EXPECT_GE(sheet->skill.recall, rim->skill.recall);
   EXPECT_GE(sheet->skill.mcc, rim->skill.mcc);
-  if (env && cfg.validation.draws >= 500) {
-    const SkillRequirement strict{0.4, 0.7};
-    EXPECT_TRUE(SkillShortfalls(sheet->skill, strict).empty()) << "sheet MCC lower bound " << sheet->skill.mcc_ci.lo;
-    EXPECT_FALSE(SkillShortfalls(rim->skill, strict).empty()) << "the rim meets the sheet's bar: it says nothing";
-  }
   // The same assertion fails for every rule without skill, on the same draws.
   for (const auto& [name, k] : {std::pair<const char*, const BinarySkill*>{"never", &r.no_skill.never},
                                 {"always", &r.no_skill.always},

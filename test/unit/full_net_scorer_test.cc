@@ -31,7 +31,9 @@ ShotVerdict::Kind Map(CaptureVerdict::Outcome o) {
                                                  : ShotVerdict::Kind::kMissed;
 }
 
-NetShotConfig BaseNet() { return LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_default.yaml", {}); }
+// The drag-free net (net_drag_free.yaml, the default until 2026-12-25): these are tests of the
+// scorer's geometry and plumbing, and the Galilean check needs a net without air drag.
+NetShotConfig BaseNet() { return LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_drag_free.yaml", {}); }
 
 FullNetScorer MakeScorer() {
   return FullNetScorer(BaseNet(), ScorerParams{}, SharedTargetMesh("meshes/target_mavic.obj", "scorer.mesh"));
@@ -123,7 +125,7 @@ TEST(FullNetScorer, SameShotAsByHandAndGalilean) {
   const ShotVerdict v = scorer.Score(rec);
   ASSERT_GE(v.t_contact, rec.t_fire) << v.detail;
 
-  ShootConfig hand = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
+  ShootConfig hand = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_drag_free.yaml", {});
   static_cast<NetShotConfig&>(hand) = SmallNet();
   for (int d = 0; d < 3; ++d) {
     hand.launch.muzzle_position[d] = rec.frame.muzzle_W[d];

@@ -89,9 +89,11 @@ TEST(Capture, VerdictRules) {
   EXPECT_EQ(EvaluateCapture(e, p).outcome, CaptureVerdict::Outcome::kMissed);
 }
 
-// The default shot (data/scenarios/shoot_default.yaml) with the target placed at (8, y, z).
+// The drag-free shot (data/scenarios/shoot_drag_free.yaml: the default shot until 2026-12-25) with
+// the target placed at (8, y, z). These tests are of the contact and its stepping; their target
+// positions were measured on this net's path (its centre passes 8 m at (8, 0.02, -0.79)).
 ShootConfig Shot(double y, double z, const std::string& motion, double mass = 0.9, double inertia = 0.008) {
-  ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
+  ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_drag_free.yaml", {});
   cfg.target.position = {8.0, y, z};
   cfg.target.motion = motion;
   cfg.target.mass = mass;
@@ -694,8 +696,9 @@ const ValidationDraw kPiercingDraws[] = {
      {-0.7470038562606834, 0.354133466250292, 2.4479626942315047}, 2.5049754071710204},
 };
 
+// The draws were found in a validation of the drag-free truth (the default net until 2026-12-25).
 ShootConfig DrawShot(const ValidationDraw& d) {
-  ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
+  ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_drag_free.yaml", {});
   cfg.launch.direction = {0.7071067811865476, 0.0, -0.7071067811865475};
   cfg.launch.shooter_velocity = d.shooter_velocity;
   cfg.target.motion = "kinematic";

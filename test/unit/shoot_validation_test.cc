@@ -3,7 +3,7 @@
 // 2.5 us step through the whole flight so that both reach the impact with the same net state). Slow (CVODE takes small steps through the stiff penalty
 // contact: seconds), hence the `validation` label.
 // The contact's stiffness against the pierce (issue 9, README "What it does to captures"): centred
-// captures of both nets at contact.frequency 5000 (the default until 2026-12-24) have threads
+// captures of both nets (the default and the drag-free) at contact.frequency 5000 (the default until 2026-12-24) have threads
 // reaching the target's surface; at the default (20000) none does.
 #include <gtest/gtest.h>
 
@@ -18,7 +18,10 @@ namespace netcatch {
 namespace {
 
 TEST(ShootValidation, AdamsAgreesWithRk4ThroughContact) {
-  ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
+  // The drag-free net (the default until 2026-12-25): the property is the integrators' coupling
+  // through the contact; the default net's split damping is symplectic Euler's alone (Adams and
+  // RK4 would take its dashpot in the force law, far stiffer: net/split_damping.h).
+  ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_drag_free.yaml", {});
   // At contact.frequency 5000 (the default until 2026-12-24): Adams is an explicit multistep method,
   // its steps limited by the contact's frequency, and at the default 20000 this shot did not finish
   // within ctest's 900 s (load ~8). The property (CVODE through the contact agrees with RK4) is the
@@ -74,13 +77,13 @@ ShotResult CentredShot(const std::string& scenario, double range, double w, cons
 // 1-4 mm.
 // The scenarios' contact is the default (one value: ContactParams), checked first.
 // The verdict of one shot is chaotic at the rim of the wrapped pocket: since issue 11's free steps
-// take the net's own step (108d560), the nominal drag-free 8 m shot springs off the kinematic target
+// take the net's own step (108d560), the nominal drag-free (shoot_drag_free.yaml) 8 m shot springs off the kinematic target
 // inside its hold window (grazed, deepest 2.37 mm; the 5 m one too, 1.80 mm) while their 1e-9
 // corner-speed twins capture; so the nominal shot and two twins are shot, none may pierce and the
 // majority must capture and hold.
 TEST(ShootValidation, StiffContactDoesNotPierceCentredCaptures) {
   const TriangleMesh mesh = LoadTargetMesh("meshes/target_mavic.obj");
-  for (const char* s : {"shoot_default.yaml", "shoot_air_250g.yaml"})
+  for (const char* s : {"shoot_drag_free.yaml", "shoot_default.yaml"})
     EXPECT_EQ(LoadConfig<ShootConfig>(DataDir() + "/scenarios/" + s, {}).contact.frequency, ContactParams{}.frequency)
         << s;
   ASSERT_GE(ContactParams{}.frequency, 20000.0) << "the default contact pierces below 20000 (README)";
@@ -88,8 +91,8 @@ TEST(ShootValidation, StiffContactDoesNotPierceCentredCaptures) {
     const char* scenario;
     double range;
   };
-  for (const Case& k : {Case{"shoot_default.yaml", 5.0}, Case{"shoot_default.yaml", 8.0},
-                        Case{"shoot_air_250g.yaml", 5.0}}) {
+  for (const Case& k : {Case{"shoot_drag_free.yaml", 5.0}, Case{"shoot_drag_free.yaml", 8.0},
+                        Case{"shoot_default.yaml", 5.0}}) {
     const std::string what = std::string(k.scenario) + " at " + std::to_string(k.range) + " m";
     const ShotResult soft = CentredShot(k.scenario, k.range, 5000, mesh);
     ASSERT_TRUE(soft.net.status.ok()) << what << ": " << soft.net.status.message;

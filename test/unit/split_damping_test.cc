@@ -4,7 +4,7 @@
 //  * one thread alone: its stretch rate scaled by R(h c / mu) in [0, 1], 1 - h c / mu to first order,
 //    and on a shortening thread never more push than the spring's pull over the step (T >= 0);
 //  * the auto step does not shrink for damping (the undamped 2 / w), and the key is validated;
-//  * a damped flight (damped.yaml, air_250g.yaml) with the split at its step against eq. (3)'s
+//  * a damped flight (damped.yaml, the default net default.yaml) with the split at its step against eq. (3)'s
 //    force law at its own (short) step: node positions and mouth area within the gap between the
 //    reference and the reference at half its step, times a stated factor;
 //  * the same config gives the same output, bit for bit.
@@ -249,7 +249,7 @@ TEST(SplitDamping, OneThreadIsFilteredAndNeverPushes) {
 }
 
 TEST(SplitDamping, AutoStepIsTheUndampedOneAndTheKeyIsValidated) {
-  for (const char* net : {"damped.yaml", "air_250g.yaml"}) {
+  for (const char* net : {"damped.yaml", "default.yaml"}) {
     const NetShotConfig s = LoadConfig<NetShotConfig>(DataDir() + "/nets/" + net, {"solver.damping=split"});
     const NetModel m = BuildNetModel(s.net, s.gravity);
     const double w = MaxAngularFrequencyBound(m);
@@ -268,9 +268,9 @@ TEST(SplitDamping, AutoStepIsTheUndampedOneAndTheKeyIsValidated) {
   // Split is symplectic Euler's: RK4 and the CVODE methods keep the dashpot in the force.
   EXPECT_FALSE(UsesSplitDamping(test::Config({"solver.damping=split", "solver.explicit_scheme=rk4"}).solver));
   EXPECT_FALSE(UsesSplitDamping(test::Config({"solver.damping=split", "solver.method=bdf-klu"}).solver));
-  EXPECT_FALSE(UsesSplitDamping(test::Config({}).solver)) << "the default stays force";
-  // The named sets select it.
-  for (const char* file : {"nets/damped.yaml", "nets/air_250g.yaml", "scenarios/net_air_250g.yaml"})
+  EXPECT_FALSE(UsesSplitDamping(test::Config({}).solver)) << "the in-class default (the drag-free set) stays force";
+  // The named set and the default net select it.
+  for (const char* file : {"nets/damped.yaml", "nets/default.yaml", "scenarios/net_default.yaml"})
     EXPECT_EQ(LoadConfig<NetShotConfig>(DataDir() + "/" + file, {}).solver.damping, "split") << file;
   try {
     test::Config({"solver.damping=implicit"});
@@ -315,13 +315,13 @@ Gap Between(const NetShotResult& a, const NetShotResult& b, const NetShotConfig&
 // the chaos floor). The split is a different first-order discretisation (its dashpot is exact, its
 // coupling to the spring lagged by a step, at a step 6-14x longer), so its gap to the reference is
 // allowed a stated multiple of the floor: 3x on node positions and 0.03 + 3x on the mouth fraction.
-// Over the opening and the working range (0.45 s: 8.5 m along the axis for air_250g).
+// Over the opening and the working range (0.45 s: 8.5 m along the axis for the default net).
 TEST(SplitDamping, DampedFlightAgreesWithTheForceLaw) {
   struct Case {
     const char* file;
     std::vector<std::string> sets;
   };
-  for (const Case& c : {Case{"nets/damped.yaml", {}}, Case{"scenarios/net_air_250g.yaml", {}}}) {
+  for (const Case& c : {Case{"nets/damped.yaml", {}}, Case{"scenarios/net_default.yaml", {}}}) {
     std::vector<std::string> base = c.sets;
     base.insert(base.end(), {"duration=0.45", "output.rate_hz=200", "solver.method=explicit"});
     auto run = [&](const std::string& damping, double step_factor) {
@@ -351,8 +351,8 @@ TEST(SplitDamping, DampedFlightAgreesWithTheForceLaw) {
 
 TEST(SplitDamping, SameConfigSameShot) {
   const std::vector<std::string> sets = {"solver.damping=split", "duration=0.1"};
-  const NetShotResult a = SimulateNet(LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_air_250g.yaml", sets));
-  const NetShotResult b = SimulateNet(LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_air_250g.yaml", sets));
+  const NetShotResult a = SimulateNet(LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_default.yaml", sets));
+  const NetShotResult b = SimulateNet(LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_default.yaml", sets));
   ASSERT_TRUE(a.status.ok()) << a.status.message;
   EXPECT_EQ(a.trajectory.positions, b.trajectory.positions);
 }
