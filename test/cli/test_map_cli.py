@@ -297,7 +297,9 @@ def test_warnings_a_pierced_map_point_is_counted_and_named(tmp_path):
     # rad/s the centred 8 m shot's threads reach the target's surface (the depth then equals the
     # skin R: the penalty pushes no harder, net/contact.h "Limits"); at the default it does not.
     point = ("--range", "8", "--offset", "0", "--height", "0", "--no-plots", "--quiet")
-    r = nc("shoot", "map", *point, "--set", "contact.frequency=5000", "--out", tmp_path / "soft")
+    # (5000 rad/s with the law of its time: the stiffened skin, the default since 2026-12-25, off)
+    r = nc("shoot", "map", *point, "--set", "contact.frequency=5000", "--set", "contact.stiffness_mass=0",
+           "--out", tmp_path / "soft")
     assert r.returncode == 0, r.stderr
     _, rows = read_rows(tmp_path / "soft" / "map.csv")
     assert len(rows) == 1 and int(rows[0]["pierced_queries"]) > 0, rows

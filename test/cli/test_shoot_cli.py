@@ -182,7 +182,9 @@ def test_shoot_good_pierce_warning(default_runs, tmp_path):
         c = json.loads((d / "stats.json").read_text())["contact"]
         assert c["pierced_queries"] == 0 and 0 < c["max_penetration"] < skin, (d, c)
     soft = tmp_path / "soft"
-    r = shoot("--set", "contact.frequency=5000", "--out", soft, "--quiet", "--no-plots")
+    # (5000 rad/s with the law of its time: the stiffened skin, the default since 2026-12-25, off)
+    r = shoot("--set", "contact.frequency=5000", "--set", "contact.stiffness_mass=0", "--out", soft, "--quiet",
+              "--no-plots")
     assert r.returncode == 0, r.stderr
     c = json.loads((soft / "stats.json").read_text())["contact"]
     assert c["pierced_queries"] > 0 and c["max_penetration"] >= skin - 1e-9, c  # a pierce is d >= R

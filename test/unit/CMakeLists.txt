@@ -131,7 +131,7 @@ add_dependencies(mesh_test netcatch_make_meshes)
 netcatch_gtest(envelope_test unit envelope_test.cc WHOLE)
 # The full-net shots through an impact: release tree (label validation), see VALIDATION above.
 netcatch_gtest(shoot_test unit shoot_test.cc VALIDATION
-  "Shoot.CentredHitIsCaptured:Shoot.EdgeOrCornerThreadHitIsNotCaptured:Shoot.SdfNarrowPhaseAgreesWithExact:Shoot.TabulatedPathReplacesTheParabola:Shoot.MultirateMatchesRk4ThroughAnImpact:Shoot.MultirateVerdictsMatchSubsteps:Shoot.MissStopsEarlyWithTheSameVerdict:Shoot.CouplingConverges:Shoot.AnalyticPenetrationStaysInTheSkinOnFastShots:Shoot.StiffenedSkinKeepsTheTruthsPiercingDrawsInTheSkin")
+  "Shoot.CentredHitIsCaptured:Shoot.EdgeOrCornerThreadHitIsNotCaptured:Shoot.SdfNarrowPhaseAgreesWithExact:Shoot.TabulatedPathReplacesTheParabola:Shoot.MultirateMatchesRk4ThroughAnImpact:Shoot.MultirateVerdictsMatchSubsteps:Shoot.MissStopsEarlyWithTheSameVerdict:Shoot.CouplingConverges:Shoot.AnalyticPenetrationStaysInTheSkinOnFastShots:Shoot.StiffenedSkinKeepsTheTruthsPiercingDrawsInTheSkin:Shoot.SkinOffIsTheFormerLawBitForBit")
 netcatch_gtest(shoot_validation_test validation shoot_validation_test.cc)
 # The pursuit loop (issue 4): vehicles, control, formation, safety, modes, scenario checks.
 netcatch_gtest(pursuit_loop_test unit pursuit_loop_test.cc)

@@ -243,6 +243,8 @@ TEST(Contact, ParamsSchema) {
   EXPECT_EQ(rows[11].unit, "kg");
   EXPECT_EQ(rows[12].key, "contact.stiff_depth");
   EXPECT_EQ(rows[12].unit, "m");
+  EXPECT_EQ(p.stiffness_mass, 0.008);  // the default contact since 2026-12-25: 8 g beyond 1.5 mm
+  EXPECT_EQ(p.stiff_depth, 0.0015);
   YamlReader reader(YAML::Load("frequency: -1"), "contact");
   try {
     p.Visit(reader);

@@ -202,7 +202,7 @@ struct Throw {
 };
 
 Throw ThrowAt(const std::string& narrow_phase, const Vector3d& a0, const Vector3d& b0, const Vector3d& dir,
-              double mid_plane, bool thread, double w) {
+              double mid_plane, bool thread, double w, double stiffness_mass) {
   NetModel net;
   net.num_nodes = 2;
   net.thread_radius = 0.0005;
@@ -217,6 +217,7 @@ Throw ThrowAt(const std::string& narrow_phase, const Vector3d& a0, const Vector3
   p.sdf_cell = kCell;
   p.node_spheres = !thread;
   p.frequency = w;
+  p.stiffness_mass = stiffness_mass;
   NetTargetContact contact(net, Mavic(), p);
   std::vector<double> r = {a0.x(), a0.y(), a0.z(), b0.x(), b0.y(), b0.z()}, v(6), f(6);
   for (int i = 0; i < 2; ++i)
@@ -262,12 +263,14 @@ TEST(MeshSdf, NoThreadPassesThroughAThinPartAt26MetresPerSecond) {
       {"knot onto a rotor disc from above", {0.142, 0.062, 0.055}, {0.142, 0.062, 0.055}, -Vector3d::UnitZ(),
        {0, 0, 0.042}, false},
   };
-  // At 5000 rad/s (the default until 2026-12-24) the throws go deepest (> 2 mm into a 4 mm disc):
-  // the hard case for the grid's thin parts; at the default (20000) ~0.7 mm.
+  // At 5000 rad/s (the default until 2026-12-24) with the law of its time (the stiffened skin off)
+  // the throws go deepest (> 2 mm into a 4 mm disc): the hard case for the grid's thin parts; at
+  // the default contact (20000, the skin on) ~0.7 mm.
   for (const double w : {5000.0, ContactParams{}.frequency})
     for (const Case& c : cases) {
-      const Throw sdf = ThrowAt("sdf", c.a, c.b, c.dir, c.plane.dot(c.dir), c.thread, w);
-      const Throw fcl = ThrowAt("fcl", c.a, c.b, c.dir, c.plane.dot(c.dir), c.thread, w);
+      const double m_k = w == 5000.0 ? 0.0 : ContactParams{}.stiffness_mass;
+      const Throw sdf = ThrowAt("sdf", c.a, c.b, c.dir, c.plane.dot(c.dir), c.thread, w, m_k);
+      const Throw fcl = ThrowAt("fcl", c.a, c.b, c.dir, c.plane.dot(c.dir), c.thread, w, m_k);
       std::printf("[ sdf ] w %g, %s: max depth %.2f mm (fcl %.2f), closest to the mid-plane %.2f mm (fcl %.2f), "
                   "rebound %.2f m/s (fcl %.2f)\n",
                   w, c.name, 1e3 * sdf.max_depth, 1e3 * fcl.max_depth, 1e3 * sdf.min_progress, 1e3 * fcl.min_progress,

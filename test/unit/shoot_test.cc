@@ -446,8 +446,8 @@ struct MomentumRun {
   Vector3d p0, p1;  // N s, net + target at launch (target at rest) and at the shot's end
 };
 MomentumRun MomentumShot(const std::string& stepping, const std::string& narrow_phase,
-                         const std::string& damping = "force", double stiffness_mass = 0.0,
-                         double stiff_depth = 0.0015) {
+                         const std::string& damping = "force", double stiffness_mass = ContactParams{}.stiffness_mass,
+                         double stiff_depth = ContactParams{}.stiff_depth) {
   ShootConfig cfg = Shot(0.05, -0.2, "free");  // without gravity the net's centre stays at z ~ 0
   cfg.solver.damping = damping;
   cfg.contact.stiffness_mass = stiffness_mass;
@@ -501,7 +501,12 @@ Vector3d TargetVelocity(ShootConfig c, const std::string& scheme, double step_fr
 }
 
 TEST(Shoot, CouplingConverges) {
-  const ShootConfig cfg = NearShot();
+  // The stiffened skin off: its stability bound (contact.h: h w sqrt(5) (sqrt(q) + zeta) < 2, q =
+  // m_k / m_min = 40 on the default net) caps h w at 0.131, so the coarse run at 0.4 would be one at
+  // 0.131 (measured with the skin on: 0.4 -> -2.1 %, 0.1 -> -2.2 % against RK4 at 0.0125). The law is
+  // the same: this impact stays below stiff_depth (0.54 mm).
+  ShootConfig cfg = NearShot();
+  cfg.contact.stiffness_mass = 0.0;
   const Vector3d ref = TargetVelocity(cfg, "rk4", 0.025);
   EXPECT_GT(ref.norm(), 0.3);  // the impact moved the target
   EXPECT_LT((TargetVelocity(cfg, "rk4", 0.05) - ref).norm(), 0.01 * ref.norm());
@@ -637,10 +642,12 @@ TEST(Shoot, SplitDampingMissIsTheFreeFlightAndConservesMomentum) {
 // at 8 m (0.40 s, README "Aiming") at three offsets, to the verdict, for both narrow phases: the
 // largest depth over every query and closed-form step (ShotResult::max_penetration, the closed
 // form's peaks included) below contact.thickness, and no query with an axis on the surface.
-// Measured: the centred shot captured at 2.63 mm (fcl) / 2.07 mm (sdf), the two offsets graze at
-// 0.4-0.7 mm after a few closed-form steps. (Over the 2,000-draw validation fcl/substep itself
-// pierces on 10 draws and analytic on 16-21: the issue-11 note.) Planted: the closed form's
-// contact frequency quartered: 7.16 / 6.21 mm, pierced, fails (halved: 3.45 / 3.60 mm, passes).
+// Measured with the default contact (the stiffened skin, 2026-12-25): the centred shot captured at
+// 1.92 mm (fcl) / 2.43 mm (sdf), the two offsets graze at 0.4-0.7 mm after a few closed-form steps
+// (with the skin off: 2.63 / 2.07 mm, the same offsets). (Over the 2,000-draw validation with the
+// skin off fcl/substep itself pierced on 10 draws and analytic on 13-21; with it, none: README
+// "Penetration".) Planted with the skin off (2026-12-24): the closed form's contact frequency
+// quartered: 7.16 / 6.21 mm, pierced, fails (halved: 3.45 / 3.60 mm, passes).
 TEST(Shoot, AnalyticPenetrationStaysInTheSkinOnFastShots) {
   for (const char* np : {"fcl", "sdf"})
     for (const auto& [y, z] : {std::pair{0.02, -0.79}, std::pair{0.3, -0.79}, std::pair{0.02, -0.5}}) {
@@ -667,9 +674,9 @@ TEST(Shoot, AnalyticPenetrationStaysInTheSkinOnFastShots) {
 // (2,000 box draws) on which today's truth, fcl/substep, reaches the thread's axis (315, 885, 1280:
 // 5.5 mm, pierced) or the skin (1433: 5.46 mm), each the default shot with the draw's launch
 // (45 degrees down, the shooter's velocity) and kinematic target (position, velocity, yaw), as
-// `netcatch envelope replay` resolves them, to the verdict: with stiffness_mass 8 g beyond 1.5 mm
-// every one stays inside the 5 mm skin with no pierced query, for fcl/substep (the truth) and
-// sdf/analytic (the fast path). Measured: 4.53, 2.69, 2.32, 3.11 mm (fcl/substep), 3.77, 2.87,
+// `netcatch envelope replay` resolves them, to the verdict: with the default contact (since
+// 2026-12-25 the stiffened skin, stiffness_mass 8 g beyond 1.5 mm) every one stays inside the 5 mm
+// skin with no pierced query, for fcl/substep (the truth) and sdf/analytic (the fast path). Measured: 4.53, 2.69, 2.32, 3.11 mm (fcl/substep), 3.77, 2.87,
 // 3.15, 2.05 mm (sdf/analytic). Planted: the key off (today's law): 315, 885, 1280 pierce and
 // 1433 reaches 5.46 mm in fcl/substep, 315 and 1280 pierce in sdf/analytic: fails. (The analytic
 // stepping's stiffened-skin check removed, these four still pass: 2.15-3.50 mm; over the 2,000
@@ -711,9 +718,7 @@ TEST(Shoot, StiffenedSkinKeepsTheTruthsPiercingDrawsInTheSkin) {
     for (const auto& [np, stepping] : {std::pair{"fcl", "substep"}, std::pair{"sdf", "analytic"}}) {
       ShootConfig cfg = DrawShot(d);
       cfg.contact.narrow_phase = np;
-      cfg.contact.stepping = stepping;
-      cfg.contact.stiffness_mass = 0.008;
-      cfg.contact.stiff_depth = 0.0015;
+      cfg.contact.stepping = stepping;  // the default contact: the stiffened skin, 8 g beyond 1.5 mm
       const ShotResult r = SimulateShot(cfg, Mavic());
       ASSERT_TRUE(r.net.status.ok()) << r.net.status.message;
       std::printf("[ skin ] draw %d %s/%s: %s, first contact %.4f s, max penetration %.2f mm, %ld pierced queries, "
@@ -736,7 +741,7 @@ TEST(Shoot, StiffenedSkinKeepsTheTruthsPiercingDrawsInTheSkin) {
 // instead of 226 (721 without the key), fails.
 TEST(Shoot, StiffenedSkinConservesMomentum) {
   for (const char* stepping : {"substep", "analytic"}) {
-    const MomentumRun off = MomentumShot(stepping, "sdf");
+    const MomentumRun off = MomentumShot(stepping, "sdf", "force", 0.0);
     const MomentumRun run = MomentumShot(stepping, "sdf", "force", 0.008, 2e-4);
     ASSERT_TRUE(run.r.net.status.ok()) << run.r.net.status.message;
     ASSERT_GE(run.r.verdict.first_contact_time, 0.0) << stepping;
@@ -756,6 +761,58 @@ TEST(Shoot, StiffenedSkinConservesMomentum) {
     ASSERT_LT(off.r.max_penetration, 0.005) << stepping;
     const MomentumRun shallow = MomentumShot(stepping, "sdf", "force", 0.008, 0.005);
     EXPECT_EQ(shallow.r.final_state, off.r.final_state) << stepping;
+  }
+}
+
+// The skin off (`contact.stiffness_mass` 0) is the contact law that was the default until
+// 2026-12-25 (main 8f6c12c), bit for bit: draw 1433 of seed 3 (kPiercingDraws), whose contacts go
+// beyond stiff_depth (5.46 mm in fcl/substep, 2.41 mm in sdf/analytic), gives with the key at 0
+// exactly what main 4528a2a's `netcatch shoot` (contact code of 8f6c12c) wrote for it with the key
+// at 0 (stats.json contact, nodes.npz's last positions: /work/out/skin/old1433_* of 2026-12-25).
+// And the default is the stiffened skin: the same shot with the defaults differs (measured: 3.11 mm
+// fcl/substep, 2.05 mm sdf/analytic).
+TEST(Shoot, SkinOffIsTheFormerLawBitForBit) {
+  struct Former {
+    const char* np;
+    const char* stepping;
+    double max_penetration;
+    long queries, near_substeps;
+    Vec3d node0, node364;  // m, world, at the last output (0.425 s)
+  };
+  const Former former[] = {
+      {"fcl", "substep", 0.005457586395165457, 23873, 23955,
+       {4.8896900384059645, -0.13047772409509295, -4.913654374539006},
+       {6.159465457524785, -0.3157780958594405, -6.795709734208374}},
+      {"sdf", "analytic", 0.0024086893833091803, 10939, 9525,
+       {4.949785827493921, -0.22338929736972854, -4.840656865601581},
+       {6.180435403258481, -0.31562658380753755, -6.770942256171427}},
+  };
+  const ValidationDraw& d = kPiercingDraws[3];
+  ASSERT_EQ(d.draw, 1433);
+  EXPECT_EQ(ContactParams{}.stiffness_mass, 0.008) << "the stiffened skin is the default contact";
+  EXPECT_EQ(ContactParams{}.stiff_depth, 0.0015);
+  for (const Former& f : former) {
+    ShootConfig cfg = DrawShot(d);
+    cfg.contact.narrow_phase = f.np;
+    cfg.contact.stepping = f.stepping;
+    const ShotResult on = SimulateShot(cfg, Mavic());  // the default: the skin on
+    cfg.contact.stiffness_mass = 0.0;
+    const ShotResult off = SimulateShot(cfg, Mavic());
+    ASSERT_TRUE(off.net.status.ok()) << off.net.status.message;
+    ASSERT_TRUE(on.net.status.ok()) << on.net.status.message;
+    const auto node = [&](int i) {
+      return Vec3d{off.final_state[3 * i], off.final_state[3 * i + 1], off.final_state[3 * i + 2]};
+    };
+    std::printf("[ skin ] draw 1433 %s/%s key 0: max penetration %.17g m, %ld queries, %ld substeps, "
+                "node 0 (%.17g, %.17g, %.17g), node 364 (%.17g, %.17g, %.17g); default: %.17g m\n",
+                f.np, f.stepping, off.max_penetration, off.contact_queries, off.near_substeps, node(0)[0],
+                node(0)[1], node(0)[2], node(364)[0], node(364)[1], node(364)[2], on.max_penetration);
+    EXPECT_EQ(off.max_penetration, f.max_penetration) << f.np << "/" << f.stepping;
+    EXPECT_EQ(off.contact_queries, f.queries) << f.np << "/" << f.stepping;
+    EXPECT_EQ(off.near_substeps, f.near_substeps) << f.np << "/" << f.stepping;
+    EXPECT_EQ(node(0), f.node0) << f.np << "/" << f.stepping;
+    EXPECT_EQ(node(364), f.node364) << f.np << "/" << f.stepping;
+    EXPECT_NE(on.max_penetration, off.max_penetration) << f.np << "/" << f.stepping << ": the default must be the skin";
   }
 }
 

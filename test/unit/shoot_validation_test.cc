@@ -22,8 +22,10 @@ TEST(ShootValidation, AdamsAgreesWithRk4ThroughContact) {
   // At contact.frequency 5000 (the default until 2026-12-24): Adams is an explicit multistep method,
   // its steps limited by the contact's frequency, and at the default 20000 this shot did not finish
   // within ctest's 900 s (load ~8). The property (CVODE through the contact agrees with RK4) is the
-  // coupling's, not the stiffness's.
+  // coupling's, not the stiffness's. The law of that time, too: the stiffened skin (the default
+  // since 2026-12-25) is off, its 8 g spring beyond 1.5 mm being what Adams' steps would follow.
   cfg.contact.frequency = 5000;
+  cfg.contact.stiffness_mass = 0.0;
   cfg.target.position = {2.0, 0.0, -0.02};
   cfg.target.motion = "free";
   cfg.duration = 0.1;
@@ -50,7 +52,8 @@ TEST(ShootValidation, AdamsAgreesWithRk4ThroughContact) {
 
 // A kinematic hovering Mavic on the net centre's path at `range` (m along the gun axis; the path of
 // the scenario's own free flight, as `netcatch shoot --aim`), contact.frequency w (w <= 0: the
-// scenario's own, i.e. the default), ended at the verdict.
+// scenario's own, i.e. the default; w > 0: that frequency with the law of its time, the
+// stiffened skin off), ended at the verdict.
 ShotResult CentredShot(const std::string& scenario, double range, double w, const TriangleMesh& mesh,
                        double corner_speed_change = 0) {
   ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/" + scenario, {});
@@ -61,7 +64,10 @@ ShotResult CentredShot(const std::string& scenario, double range, double w, cons
   EXPECT_TRUE(c.reached) << scenario << " " << range;
   cfg.target.position = {c.p_W.x(), c.p_W.y(), c.p_W.z()};
   cfg.target.motion = "kinematic";
-  if (w > 0) cfg.contact.frequency = w;
+  if (w > 0) {
+    cfg.contact.frequency = w;
+    cfg.contact.stiffness_mass = 0.0;  // the mass-proportional law alone (the default until 2026-12-25)
+  }
   cfg.capture.stop_at_verdict = true;
   return SimulateShot(cfg, mesh);
 }

@@ -27,8 +27,9 @@
 // whose contact point divides it at t (the force is split (1-t, t), see below).
 //   f_t   = -mu f_n v_t / sqrt(|v_t|^2 + v_s^2)   (regularised Coulomb, |f_t| < mu f_n)
 //   f     = f_n n + f_t
-// Stiffened skin (`stiffness_mass` > 0; issue 11 D3, off by default): beyond the depth d_s
-// (`stiff_depth`) the spring is that of a contact point of mass m_k = max(m_eff, stiffness_mass),
+// Stiffened skin (issue 11 D3; the default since 2026-12-25: m_k = 8 g, d_s = 1.5 mm;
+// `stiffness_mass` 0 turns it off, the mass-proportional law alone, the default before, bit for
+// bit; Shoot.SkinOffIsTheFormerLawBitForBit): beyond the depth d_s (`stiff_depth`) the spring is that of a contact point of mass m_k = max(m_eff, stiffness_mass),
 //   f_n   = m_eff (w^2 d + 2 zeta w max(0, -v_n)) + (m_k - m_eff) w^2 max(0, d - d_s),
 // continuous in d, the damping unchanged. Why: the mass-proportional spring of a light knot
 // (m_eff 0.18-0.33 g) holds only m_eff w^2 R = 400-730 N at full skin depth, while a thread at a
@@ -38,12 +39,13 @@
 // the axis (5.5 mm) there. A floor on the whole spring (k = max(m_eff, 1 g) w^2, issue-11 notes of
 // 2026-12-24) kept fcl/substep in the skin on all but 3 of 2,000 draws, but changed every contact
 // and cost 2.2x (a 2.24x shorter substep). Here no impact is touched (u / w = 1.3 mm at 26 m/s):
-// below d_s (default 1.5 mm) the law is today's, so a shot whose contacts stay there is unchanged
-// bit for bit, and only the rare deep, loaded contact pays. Measured on draws 315, 885, 1280, 1433,
+// below d_s (default 1.5 mm) the law is the mass-proportional one, so a shot whose contacts stay
+// there is unchanged bit for bit, and only the rare deep, loaded contact pays. Measured on draws 315, 885, 1280, 1433,
 // 307 (fcl and sdf, substep and analytic): m_k = 1 g with d_s 2.5 mm still pierces (315, 885);
 // 2 g pierces 885 and 1433, 4 g 885 (d_s 1.5 or 2.5 mm); 8 g with d_s 1.5 mm keeps all 20 shots
 // below 4.8 mm (with 2.5 mm 885 and 315 pierce again). At 8 g a 0.25 g knot's thread holds
-// 500 + 10,900 N at 5 mm.
+// 500 + 10,900 N at 5 mm. Over the 2,000 box draws of seed 3 (README "Penetration"): fcl/substep
+// pierced on 10 draws without the skin, on none with it (deepest 4.53 mm), 3 verdicts moved.
 // Stability of the explicit substeps: a node under its sphere and 4 threads sees up to 5 m_k w^2
 // against its mass m with the damping 2 zeta w m: h w sqrt(5) (sqrt(q) + zeta) < 2, q = m_k / m
 // (shoot.cc shortens the substep when needed; with step_fraction 0.1 it does not while q <= 71,
@@ -141,7 +143,8 @@ struct ContactParams {
                                       // shot's impulse 1.7 % off the exact path, 1 mm: 0.56 %)
   std::string stepping = "substep";   // symplectic Euler near the target: substep (the whole net
                                       // at h w <= step_fraction) | multirate | analytic (shoot.h)
-  double stiffness_mass = 0.0;        // kg, m_k of the stiffened skin beyond stiff_depth (0 = off)
+  double stiffness_mass = 0.008;      // kg, m_k of the stiffened skin beyond stiff_depth (0 = off:
+                                      // the mass-proportional law alone, the default until 2026-12-25)
   double stiff_depth = 0.0015;        // m, d_s: depth where the stiffened skin starts
 
   template <class V>
