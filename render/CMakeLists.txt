@@ -29,9 +29,22 @@ target_include_directories(netcatch_render PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # OpenCV is PUBLIC: detector.h and the image helpers take cv::Mat.
+# libOSMesa is not linked but loaded by src/osmesa_context.cc on the first OSMesa context (dlopen:
+# as a link dependency it costs every process start ~20 ms of CPU, libLLVM-15 behind it): its
+# headers only, and its run-time name (the SONAME, major version of the file pkg-config links)
+# with the file itself as the fallback.
+list(GET OSMESA_LINK_LIBRARIES 0 _osmesa_file)
+file(REAL_PATH "${_osmesa_file}" _osmesa_real)
+get_filename_component(_osmesa_real_name "${_osmesa_real}" NAME)
+if(NOT _osmesa_real_name MATCHES "^(lib[^.]+\\.so\\.[0-9]+)")
+  message(FATAL_ERROR "render: cannot tell libOSMesa's run-time name from ${_osmesa_real} (${_osmesa_file})")
+endif()
+target_compile_definitions(netcatch_render PRIVATE
+  NETCATCH_OSMESA_SONAME="${CMAKE_MATCH_1}" NETCATCH_OSMESA_FILE="${_osmesa_file}")
+target_include_directories(netcatch_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_link_libraries(netcatch_render
   PUBLIC netcatch_core ${OpenCV_LIBS}
-  PRIVATE PkgConfig::OSMESA PkgConfig::EGL $<BUILD_INTERFACE:netcatch_warnings>)
+  PRIVATE PkgConfig::EGL ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:netcatch_warnings>)
 target_include_directories(netcatch_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 install(TARGETS netcatch_render EXPORT netcatchTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
