@@ -23,7 +23,7 @@ add_library(netcatch_pursuit
   src/stream.cc
 )
 add_library(netcatch::pursuit ALIAS netcatch_pursuit)
-netcatch_precompile(netcatch_pursuit)
+netcatch_precompile_reuse(netcatch_pursuit netcatch_core)  # the same headers and flags (core/CMakeLists.txt)
 netcatch_unity(netcatch_pursuit)
 set_target_properties(netcatch_pursuit PROPERTIES EXPORT_NAME pursuit OUTPUT_NAME netcatch_pursuit)
 target_include_directories(netcatch_pursuit PUBLIC

@@ -22,7 +22,7 @@ add_library(netcatch_render
   src/vision_pipeline.cc
   src/vision_scenes.cc)
 add_library(netcatch::render ALIAS netcatch_render)
-netcatch_precompile(netcatch_render)
+netcatch_precompile_reuse(netcatch_render netcatch_core)  # the same headers and flags (core/CMakeLists.txt)
 netcatch_unity(netcatch_render)
 set_target_properties(netcatch_render PROPERTIES EXPORT_NAME render OUTPUT_NAME netcatch_render)
 target_include_directories(netcatch_render PUBLIC
@@ -39,6 +39,8 @@ get_filename_component(_osmesa_real_name "${_osmesa_real}" NAME)
 if(NOT _osmesa_real_name MATCHES "^(lib[^.]+\\.so\\.[0-9]+)")
   message(FATAL_ERROR "render: cannot tell libOSMesa's run-time name from ${_osmesa_real} (${_osmesa_file})")
 endif()
+# (The target's precompiled header is core's, built without these two: GCC accepts a header whose
+# text never names a macro the user defines; -Winvalid-pch would stop the build otherwise.)
 target_compile_definitions(netcatch_render PRIVATE
   NETCATCH_OSMESA_SONAME="${CMAKE_MATCH_1}" NETCATCH_OSMESA_FILE="${_osmesa_file}")
 target_include_directories(netcatch_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIRS})
