@@ -82,7 +82,7 @@ def test_aim_puts_a_hovering_target_on_the_centre_path(free_flight, tmp_path):
     assert r.returncode == 0, r.stderr
     t6, c6 = centre_at(free_flight, 6.0)
     assert np.allclose(resolved_target_position(out), c6, rtol=0, atol=1e-9), (resolved_target_position(out), c6)
-    assert 0.29 < t6 < 0.31  # 6 m at ~20 m/s
+    assert 0.30 < t6 < 0.33  # 6 m at 19-20 m/s: the default net in air, 0.314 s (2026-12-25; the drag-free net 0.30 s)
     # The report: the centre's path with its drop, and the line of the aim.
     assert "--aim 6 m" in r.stdout and "drop_m" in r.stdout and "reach" in r.stdout, r.stdout
     v = json.loads((out / "verdict.json").read_text())
