@@ -8,7 +8,7 @@ import netcatch
 
 def test_table_queries():
     t = netcatch.EnvelopeTable()
-    assert t.num_nodes == 45
+    assert t.num_nodes == 135  # 5 x 3 x 3 shooter velocities x 3 winds (the default net flies in air, 2026-12-25)
     assert len(t.hash) == 16
     tr = t.track(shooter_vx=1.0)
     assert tr.shape == (len(t.times), 4, 3)
