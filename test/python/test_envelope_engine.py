@@ -25,7 +25,8 @@ import netcatch
 
 CLI = os.environ.get("NETCATCH_CLI")
 # Two grid nodes (shooter_vx 0 and 3 m/s) of 0.35 s with a rim of 8 rays: every part of a node's data.
-BUILD = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0], "duration": 0.35,
+BUILD = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0], "table.wind_x": [0.0],
+         "duration": 0.35,
          "table.rim_angles": 8}
 # Four boundary draws (near the decision boundary: captures and misses) against a two-node table
 # of the default net with a rim and a sheet (built by the test: every outcome field of a draw
@@ -35,7 +36,7 @@ BUILD = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shoot
 DRAWS = 4
 VALIDATE = {"validation.draws": DRAWS, "validation.distribution": "boundary", "validation.bootstrap": 200,
             "validation.jobs": 2, "validation.twin_step_factor": 1.0}
-RIM_TABLE = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0],
+RIM_TABLE = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0], "table.wind_x": [0.0],
              "table.rim_angles": 16, "table.rim_margin": 0.05}
 
 

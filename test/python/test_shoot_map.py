@@ -100,7 +100,9 @@ def test_flip_study_reproduces_the_map_and_counts_its_flips(tmp_path):
     if not cli:
         pytest.skip("NETCATCH_CLI not set (the netcatch program)")
     m = tmp_path / "map"
-    r = subprocess.run([cli, "shoot", "map", "--range", "5", "--offset", "0:0.75:2", "--jobs", "1", "--no-plots",
+    # (the drag-free shot, where 0.75 m off at 5 m grazes; the default net in air captures there, 2026-12-25)
+    drag_free = Path(__file__).resolve().parents[2] / "data" / "scenarios" / "shoot_drag_free.yaml"
+    r = subprocess.run([cli, "shoot", "map", str(drag_free), "--range", "5", "--offset", "0:0.75:2", "--jobs", "1", "--no-plots",
                         "--quiet", "--out", str(m)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     study = Path(__file__).resolve().parents[2] / "apps" / "study_flips.py"
