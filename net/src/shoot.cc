@@ -212,15 +212,16 @@ class ContactCoupling {
     return last_;
   }
   // Contact forces of the listed primitives only (NetTargetContact::ComputeSubset); `active` the
-  // nodes they involve: only their entries of forces() are cleared and written.
+  // nodes they involve: only their entries of forces() are cleared and written. `trial`: the query
+  // of a state the step may still discard (the analytic stepping's end query): its depth is left to
+  // NoteQuery, called once the state is kept.
   const ContactResult& ComputeSubset(const double* r, const double* v, const RigidPose& pose,
                                      const std::vector<int>& threads, const std::vector<int>& nodes,
-                                     const std::vector<int>& active) {
+                                     const std::vector<int>& active, bool trial = false) {
     const auto start = std::chrono::steady_clock::now();
     for (int i : active) f_[3 * i] = f_[3 * i + 1] = f_[3 * i + 2] = 0.0;
     last_ = contact_.ComputeSubset(r, v, pose, f_.data(), threads, nodes);
-    max_penetration_ = std::max(max_penetration_, last_.max_penetration);
-    if (last_.pierced > 0) ++pierced_queries_;
+    if (!trial) NoteQuery(last_);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++queries_;
     return last_;
@@ -233,11 +234,17 @@ class ContactCoupling {
     last_ = ContactResult{};
     ++skipped_;
   }
-  // A depth reached between two queries (the analytic stepping's peak inside a step), counted as
-  // the queries' (max_penetration; a depth >= the primitive's radius as one pierced query).
-  void NotePenetration(double depth, double radius) {
+  // A query's depth (max_penetration; a query with an axis on the surface as one pierced query):
+  // every query's but a trial one's (above).
+  void NoteQuery(const ContactResult& c) {
+    max_penetration_ = std::max(max_penetration_, c.max_penetration);
+    if (c.pierced > 0) ++pierced_queries_;
+  }
+  // The depths reached between two queries (the analytic stepping's peaks inside a kept step),
+  // counted as the queries': the deepest, and how many reached their primitive's radius.
+  void NotePeaks(double depth, long pierced) {
     max_penetration_ = std::max(max_penetration_, depth);
-    if (depth >= radius - 1e-9) ++pierced_queries_;
+    pierced_queries_ += pierced;
   }
   // Notes the first contact (time and approach axis: the net's mean velocity relative to the
   // target's, from AoS velocities v).
@@ -744,8 +751,12 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       return depth > stiff_depth && ct.mass < cfg.contact.stiffness_mass;
     };
     bool too_deep = false;  // a closed-form peak beyond stiff_depth in the last closed_form_step
+    double peak_depth = 0;  // the last closed_form_step's deepest peak, and its peaks at their radius
+    long peak_pierced = 0;
     const double min_share_depth = 0.01 * cc.contact().contact_radius();
     auto closed_form_step = [&](double hh, const RigidPose& pose0, const RigidPose& pose1) -> bool {
+      peak_depth = 0;
+      peak_pierced = 0;
       // Mass splitting (mass_split.h): each held contact's loads on its nodes, its partners on a
       // node counted by their normals' alignment and their force scales.
       const std::size_t C = held.size();
@@ -824,11 +835,14 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
                                                              w * std::sqrt(ratio), zeta * std::sqrt(ratio), hh);
         const double Jn = osc.impulse / mu_x;
         const double M = 1 / (wi * load_i[c] * im[i] + (j >= 0 ? wj * load_j[c] * im[j] : 0.0));  // the contact point's share
-        if (beyond_soft(ct, osc.peak))
+        if (beyond_soft(ct, osc.peak)) {
           too_deep = true;  // (not noted: the step is substepped, analytic_step)
-        else
-          cc.NotePenetration(osc.peak, ct.kind == NetContact::Kind::kThread ? cc.contact().contact_radius()
-                                                                            : cc.contact().node_radius(ct.index));
+        } else {  // noted if the step is kept (analytic_step)
+          peak_depth = std::max(peak_depth, osc.peak);
+          const double radius =
+              ct.kind == NetContact::Kind::kThread ? cc.contact().contact_radius() : cc.contact().node_radius(ct.index);
+          if (osc.peak >= radius - 1e-9) ++peak_pierced;
+        }
         // Friction: the regularised Coulomb law on the mean normal force, from the slip the step
         // would end with without it, and never more than stops that slip (an impulse cannot
         // reverse it: the explicit law's chatter at h w ~ 1).
@@ -895,7 +909,8 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
         too_deep = false;
         if (!closed_form_step(hh, pose0, pose1)) break;
         // A contact that started inside the step shows at its end (the next step's start).
-        const ContactResult& c1 = cc.ComputeSubset(r.data(), v.data(), body.pose(), near_threads, near_nodes, active);
+        const ContactResult& c1 =
+            cc.ComputeSubset(r.data(), v.data(), body.pose(), near_threads, near_nodes, active, /*trial=*/true);
         if (stiffened && !too_deep)
           for (const NetContact& ct : cc.contact().contacts()) too_deep = too_deep || beyond_soft(ct, ct.depth);
         if (too_deep) {  // the stiffened skin: substepped
@@ -933,7 +948,17 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
         }
       }
       for (const NetContact& ct : held) is_held(ct) = 0;
-      if (!accepted) ++out.analytic_rollbacks;
+      // Only a kept step's depths count (ShotResult::max_penetration: the depths of the shot's
+      // states): its closed-form peaks and its end query. A discarded trial (redone in closed form,
+      // or substepped from the step's start) is no state of the shot; counting it reported depths
+      // the shot never had (issue 11, draw 473 of seed 3 with the stiffened skin: 5.22 mm counted
+      // with the trials, 1.93 mm over the states kept, the same shot).
+      if (accepted) {
+        cc.NoteQuery(cc.last());
+        cc.NotePeaks(peak_depth, peak_pierced);
+      } else {
+        ++out.analytic_rollbacks;
+      }
       have_next = accepted && cc.last().num_contacts > 0;
       if (have_next) next_held = cc.contact().contacts();
       return accepted;

@@ -13,7 +13,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <vector>
 
 #include "netcatch/core/config.h"
 #include "netcatch/net/shoot.h"
@@ -671,16 +673,20 @@ TEST(Shoot, AnalyticPenetrationStaysInTheSkinOnFastShots) {
 }
 
 // Issue 11 D3, the stiffened skin (contact.stiffness_mass, contact.h): validation draws of seed 3
-// (2,000 box draws) on which today's truth, fcl/substep, reaches the thread's axis (315, 885, 1280:
-// 5.5 mm, pierced) or the skin (1433: 5.46 mm), each the default shot with the draw's launch
-// (45 degrees down, the shooter's velocity) and kinematic target (position, velocity, yaw), as
-// `netcatch envelope replay` resolves them, to the verdict: with the default contact (since
-// 2026-12-25 the stiffened skin, stiffness_mass 8 g beyond 1.5 mm) every one stays inside the 5 mm
-// skin with no pierced query, for fcl/substep (the truth) and sdf/analytic (the fast path). Measured: 4.53, 2.69, 2.32, 3.11 mm (fcl/substep), 3.77, 2.87,
-// 3.15, 2.05 mm (sdf/analytic). Planted: the key off (today's law): 315, 885, 1280 pierce and
-// 1433 reaches 5.46 mm in fcl/substep, 315 and 1280 pierce in sdf/analytic: fails. (The analytic
-// stepping's stiffened-skin check removed, these four still pass: 2.15-3.50 mm; over the 2,000
-// draws it leaves one pierced draw, 187: 6.07 mm, README "Penetration".)
+// (2,000 box draws) on which the truth without the skin, fcl/substep, reaches the thread's axis
+// (315, 885, 1280: 5.5 mm, pierced) or the skin (1433: 5.46 mm), each the default shot with the
+// draw's launch (45 degrees down, the shooter's velocity) and kinematic target (position, velocity,
+// yaw), as `netcatch envelope replay` resolves them, to the verdict: with the default contact
+// (since 2026-12-25 the stiffened skin, stiffness_mass 8 g beyond 1.5 mm) every one stays inside
+// the 5 mm skin with no pierced query, for fcl/substep (the truth) and sdf/analytic (the fast
+// path). Measured: 2.69, 4.53, 2.32, 3.11 mm (fcl/substep), 2.64, 1.80, 2.12, 1.69 mm
+// (sdf/analytic over the states it keeps; 2.87, 3.77, 3.15, 2.05 mm with its discarded trials
+// counted, as before 2026-12-25). Planted: the skin off: 315, 885, 1280 pierce and 1433 reaches
+// 5.46 mm in fcl/substep, 315 and 1280 pierce in sdf/analytic: fails. Draw 473 (kFastPathDeepDraw,
+// below) too: 1.69 mm fcl/substep, 1.93 mm sdf/analytic; with the analytic stepping's discarded
+// trials counted in max_penetration (the code before 2026-12-25): 5.22 mm, fails. (The analytic
+// stepping's stiffened-skin check removed, the four still passed on 2026-12-25 01:00: 2.15-3.50 mm;
+// over the 2,000 draws it left one pierced draw, 187: 6.07 mm, README "Penetration".)
 struct ValidationDraw {
   int draw;
   Vec3d shooter_velocity, target_position, target_velocity;
@@ -701,6 +707,14 @@ const ValidationDraw kPiercingDraws[] = {
      {-0.7470038562606834, 0.354133466250292, 2.4479626942315047}, 2.5049754071710204},
 };
 
+// Draw 473 of the same validation: sdf/analytic with the stiffened skin reported 5.22 mm (the only
+// draw of the 2,000 at >= 5 mm), a depth of trial states the analytic stepping then discarded; over
+// the states it keeps, 1.93 mm (fcl/substep 1.69 mm).
+const ValidationDraw kFastPathDeepDraw = {
+    473, {-0.05046884114989769, 1.517855978522801, 1.2658431586523218},
+    {4.498885769633562, -0.39080613666059505, -1.8678505251249422},
+    {-3.43637002727112, -1.2932078927007449, -2.4211883676052306}, 1.09457606299675};
+
 ShootConfig DrawShot(const ValidationDraw& d) {
   ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
   cfg.launch.direction = {0.7071067811865476, 0.0, -0.7071067811865475};
@@ -714,7 +728,9 @@ ShootConfig DrawShot(const ValidationDraw& d) {
 }
 
 TEST(Shoot, StiffenedSkinKeepsTheTruthsPiercingDrawsInTheSkin) {
-  for (const ValidationDraw& d : kPiercingDraws)
+  std::vector<ValidationDraw> draws(std::begin(kPiercingDraws), std::end(kPiercingDraws));
+  draws.push_back(kFastPathDeepDraw);
+  for (const ValidationDraw& d : draws)
     for (const auto& [np, stepping] : {std::pair{"fcl", "substep"}, std::pair{"sdf", "analytic"}}) {
       ShootConfig cfg = DrawShot(d);
       cfg.contact.narrow_phase = np;
@@ -770,7 +786,7 @@ TEST(Shoot, StiffenedSkinConservesMomentum) {
 // exactly what main 4528a2a's `netcatch shoot` (contact code of 8f6c12c) wrote for it with the key
 // at 0 (stats.json contact, nodes.npz's last positions: /work/out/skin/old1433_* of 2026-12-25).
 // And the default is the stiffened skin: the same shot with the defaults differs (measured: 3.11 mm
-// fcl/substep, 2.05 mm sdf/analytic).
+// fcl/substep, 1.69 mm sdf/analytic over the states it keeps).
 TEST(Shoot, SkinOffIsTheFormerLawBitForBit) {
   struct Former {
     const char* np;

@@ -228,7 +228,9 @@ struct ShotResult {
                                // contact: how deep the contact had got before it was first seen
                                // (symplectic Euler: at most one substep's travel, "Free steps")
   double max_penetration = 0;  // m, largest penetration over every contact query (every substep /
-                               // RHS call, CVODE's trial stages included), not just at the outputs
+                               // RHS call, CVODE's trial stages included), not just at the outputs;
+                               // contact.stepping analytic: over the steps it keeps (their closed-form
+                               // peaks and end queries), not the trials it redoes or substeps
   long pierced_queries = 0;    // contact queries (same count as max_penetration's) in which some
                                // primitive's axis reached the target's surface (ContactResult::pierced):
                                // > 0 means the net may have passed through the target, and the verdict
