@@ -53,14 +53,17 @@ inline std::vector<double> LoadAverages() {
   return {a, b, c};
 }
 
-/// Prints the keys whose values differ from the defaults (or that every key is at its default).
+/// Prints the keys whose values differ from the code's built-in values (or that every key is at its
+/// built-in value). "built-in", not "default": the built-in net is the drag-free one (data/nets/drag_free.yaml)
+/// while the default net file, data/nets/default.yaml, is the physical net in air (README "Configuration"),
+/// so a default run lists the physical net's keys.
 template <class C>
 void PrintDiffFromDefaults(const C& cfg) {
   const auto diff = DiffFromDefaults(cfg);
-  if (diff.empty()) std::cout << "  (every key at its default)\n";
+  if (diff.empty()) std::cout << "  (every key at its built-in value)\n";
   for (const auto& [f, def] : diff)
     std::cout << "  " << f.key << ": " << f.value << (f.unit.empty() || f.unit == "-" ? "" : " " + f.unit)
-              << "   (default " << def << ")\n";
+              << "   (built-in " << def << ")\n";
   std::cout << std::flush;
 }
 

@@ -440,7 +440,11 @@ def section_boundary(run, d, quick):
     sums = {}
     for name, (cfg, path) in tables.items():
         rim = ["--set", "table.rim_angles=16"] if name == "A" else []
-        if run.nc("envelope", "build", *cfg, *rim, "--set", "table.rim_margin=0.05", "--quiet", "--out", path) != 0:
+        # --quick: one node of each grid (the shooter at rest, no wind): the section's plumbing, not its figures
+        # (the full tables take ~30 s of CPU each for the default net in air).
+        grid = [x for k in ("shooter_vx", "shooter_vy", "shooter_vz", "wind_x") for x in ("--set", f"table.{k}=[0]")]
+        if run.nc("envelope", "build", *cfg, *rim, *(grid if quick else []), "--set", "table.rim_margin=0.05",
+                  "--quiet", "--out", path) != 0:
             return [], {}
         out = d / f"validate_{name}"
         if run.nc("envelope", "validate", "--no-plots", "--quiet", "--out", out, "--set", "seed=3", "--set",

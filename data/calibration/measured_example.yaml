@@ -10,12 +10,15 @@
 # measured.centre_distance, m along the axis, with sigma.centre_distance: the middle knot's
 # distance; it pins the knot speed, README) and fit.max_shots.
 #
-# These figures are a synthetic film: a netcatch shot of the drag-free default net (issue 9,
-# December 2026: data/scenarios/net_default.yaml) with spread_angle_deg 28, corner_speed 23.3 m/s
-# and speed 19 m/s, recorded at 10 kHz (a 10,000-frame/s camera), read off and rounded as a person
-# would. Fitted from the default launch (25 deg, 22 m/s, 20 m/s) it gives back about 28.4 deg,
-# 23.1 m/s and 19.5 m/s: the knot speed is the least determined (about +-0.5 m/s here), see the
-# README.
+# These figures are a synthetic film: a netcatch shot of the drag-free net (issue 9, December 2026:
+# data/scenarios/net_drag_free.yaml, the default until 2026-12-25) with spread_angle_deg 28,
+# corner_speed 23.3 m/s and speed 19 m/s, recorded at 10 kHz (a 10,000-frame/s camera), read off and
+# rounded as a person would. Fit it with that net:
+#   netcatch net calibrate data/calibration/measured_example.yaml data/scenarios/net_drag_free.yaml
+# From its launch (25 deg, 22 m/s, 20 m/s) it gives back about 28.4 deg, 23.1 m/s and 19.5 m/s: the
+# knot speed is the least determined (about +-0.5 m/s here), see the README. (Fitted with the default net in
+# air, no launch of these three keys films like this: the fit converges to chi^2 307 on 8 degrees of
+# freedom, residuals up to 12.7 sigma, and exits 3, inconsistent.)
 measured:
   time_to_max_opening: 0.1776       # s    launch to the widest mouth
   distance_to_max_opening: 3.571    # m    the mouth (centroid of the net's edge) from the muzzle then

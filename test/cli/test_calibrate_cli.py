@@ -190,9 +190,14 @@ def test_calibrate_good_file_runs_and_reproduces_the_fit(fitted, tmp_path):
 
 
 def test_calibrate_good_shipped_example_runs(tmp_path):
-    # The shipped example (its header: a film of the drag-free default net of December 2026) is
-    # accepted and fitted whatever the default net is now; the numbers are checked above.
+    # The shipped example is a film of the drag-free net (its header): fitted with that net's
+    # scenario, as its header says, it converges (exit 0) near the launch it was filmed at.
     out = tmp_path / "ex"
-    r = run("net", "calibrate", EXAMPLE, "--out", out, "--quiet")
-    assert r.returncode in (0, 3), r.stderr
-    assert (out / "calibrated.yaml").is_file() and (out / "fit.json").is_file()
+    r = run("net", "calibrate", EXAMPLE, REPO / "data" / "scenarios" / "net_drag_free.yaml", "--out", out, "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert (out / "calibrated.yaml").is_file()
+    fit = json.loads((out / "fit.json").read_text())
+    assert fit["converged"], fit["stop"]
+    got = {p["key"]: p["value"] for p in fit["parameters"]}
+    assert abs(got["launch.spread_angle_deg"] - 28.0) < 1.0, got
+    assert abs(got["launch.corner_speed"] - 23.3) < 0.02 * 23.3, got

@@ -42,8 +42,9 @@ COMMANDS = [
                    "--perturb", "1"], "map"),
     ("envelope validate", ["envelope", "validate", "--quiet", "--set", "validation.draws=6"], "validate"),
     # A single file: --out FILE (its section names it TABLE.json).
-    # (without the default table's wind axis: 45 of its 135 nodes; the same file layout)
-    ("envelope build", ["envelope", "build", "--quiet", "--set", "table.wind_x=[0]"], "build/TABLE.json"),
+    # (one node of the default grid, 0.2 s of CPU: the same file layout as the 135-node table)
+    ("envelope build", ["envelope", "build", "--quiet", "--set", "table.shooter_vx=[0]", "--set", "table.shooter_vy=[0]",
+                        "--set", "table.shooter_vz=[0]", "--set", "table.wind_x=[0]"], "build/TABLE.json"),
     ("vision eval", ["vision", "eval", "--quiet", "--set", "scenes.sequences=1", "--set", "scenes.frames=2",
                      "--set", "eval.example_frames=0"], "vision"),
 ]

@@ -140,11 +140,15 @@ def test_pursuit_default_run(tmp_path):
 
 # ----------------------------------------------------------------------------------------------
 # cli.envelope
+# A table of one node of the default grid (shooter at rest, no wind): 0.2 s of CPU, 35 KB.
+ONE_NODE = ("table.shooter_vx=[0]", "table.shooter_vy=[0]", "table.shooter_vz=[0]", "table.wind_x=[0]")
+
+
 def test_envelope_build_and_validate(tmp_path):
     table = tmp_path / "tables" / "t.json"
-    # The default build without its wind axis (45 of its 135 nodes, a third of the CPU; the axes are not
-    # in the hash): the command's plumbing, not the table (the shipped table's rebuild is envelope_table_test's).
-    r = nc("envelope", "build", *sets("table.wind_x=[0]"), "--out", table, "--quiet")
+    # One node of the default grid (the axes are not in the hash): the command's plumbing, not the table
+    # (the shipped table's rebuild is envelope_table_test's).
+    r = nc("envelope", "build", *sets(*ONE_NODE), "--out", table, "--quiet")
     assert r.returncode == 0, explain(r)
     t = json.loads(table.read_text())
     shipped = json.loads((REPO / "data" / "envelope" / "default.json").read_text())
@@ -335,8 +339,8 @@ WRITERS = {
              "--out", "mnt/shot"], "16k"),
     "run": (["run", *sets("duration=3"), "--quiet", "--no-plots", "--out", "mnt/run"], "16k"),
     "batch": (["batch", "--trials", "2", *sets("duration=3"), "--quiet", "--out", "mnt/batch"], "4k"),
-    # without the default table's wind axis (45 nodes, as before the default net flew in air: 1/3 of the CPU)
-    "envelope_build": (["envelope", "build", *sets("table.wind_x=[0]"), "--quiet", "--out", "mnt/table.json"], "16k"),
+    # one node of the default grid (35 KB, 0.2 s of CPU against 45 nodes' ~11 s in air): the write faults, not the table
+    "envelope_build": (["envelope", "build", *sets(*ONE_NODE), "--quiet", "--out", "mnt/table.json"], "16k"),
 }
 
 
