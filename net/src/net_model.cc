@@ -31,31 +31,75 @@ std::string Num(double v) {
 // an auto step (the stability limit, fixed_step.h) that parameters no net has push below it, is
 // refused naming the keys that set it. fuzz_cli.py hung on net.first_natural_frequency 1e-9 (a step
 // of 1.4e-17 s), net.corner_thread_length 1e-9 (1.1e-11 s), net.damping_ratio 50000 (1.2e-9 s).
+//
+// solver.damping split (split_damping.h) takes the undamped step whatever the damping, and pays for
+// the damping in its stage instead: 2 s x repeats applications of C per step, each ~half a step's
+// work (shot_cost.h kSplitStageApplicationCost), s <= 64 and repeats ~ zeta_max / 4,000 beyond
+// zeta_max ~ 4,000 (CountSplitStages). The floor counts that work: a step of h with A applications
+// costs 1 + 0.5 A steps, so it is refused when h / (1 + 0.5 A) < kMinExplicitStep, the same 1e8
+// steps' work per simulated second. On the physical net (air_250g.yaml, the default net of issue 9)
+// net.first_natural_frequency 1e-9 left the step at 7.6e-5 s with 1.6e8 repeats (2.1e10
+// applications per step), and net.corner_thread_length 1e-9 put the step at 1.03e-8 s, just above
+// the floor, with 1,900 applications: fuzz_cli.py cases #4192 and #5904 hung (> 30 s for 0.01 s of
+// flight). The physical default itself: h 7.6e-5 s, 6 applications, 4 steps' work per step.
 void CheckExplicitStep(const NetShotConfig& c) {
   const bool fixed = c.solver.method == "explicit" || c.solver.method == "bullet";
   if (!fixed) return;
   const std::string floor = Num(kMinExplicitStep) + " s (" + Num(1 / kMinExplicitStep) +
                             " steps per simulated second)";
+  // The keys that set the step or the stage's work (shot_cost.h ExplicitStepCause), the one changed
+  // from its default first.
+  auto cause_text = [&](bool split_stage, std::string* key, std::string* value) {
+    const StepCause cause = ExplicitStepCause(c, split_stage);
+    const auto& keys = cause.keys;
+    std::string others;
+    for (std::size_t i = 1; i < keys.size(); ++i) others += (i > 1 ? ", " : "") + keys[i].name + " = " + keys[i].value;
+    *key = keys[0].name;
+    *value = keys[0].value;
+    return "(with " + others + ") " + cause.why;
+  };
   if (!c.solver.fixed_step.is_auto) {
     if (!(c.solver.fixed_step.value >= kMinExplicitStep))
       throw ConfigError("solver.fixed_step", FormatValue(c.solver.fixed_step.value),
                         "must be >= the explicit step's floor " + floor + ", or auto (the stability limit)");
-    return;
+  } else {
+    if (c.solver.method != "explicit") return;  // bullet's auto step is a constant 0.5 ms
+    const NetModel m = BuildNetModel(c.net, c.gravity);
+    const double h = AutoFixedStep(m, c.solver.explicit_scheme, UsesSplitDamping(c.solver));
+    if (!(h >= kMinExplicitStep)) {
+      std::string key, value;
+      const std::string why = cause_text(false, &key, &value);
+      throw ConfigError(key, value,
+                        why + ", which puts the explicit step (the stability limit) at " + Num(h) +
+                            " s, below its floor " + floor + ": no net has such values; change them, or use a CVODE "
+                            "solver.method");
+    }
   }
-  if (c.solver.method != "explicit") return;  // bullet's auto step is a constant 0.5 ms
-  const NetModel m = BuildNetModel(c.net, c.gravity);
-  const double h = AutoFixedStep(m, c.solver.explicit_scheme, UsesSplitDamping(c.solver));
-  if (h >= kMinExplicitStep) return;
-  // The keys that set the step (shot_cost.h ExplicitStepCause), the one changed from its default first.
-  const StepCause cause = ExplicitStepCause(c);
-  const auto& keys = cause.keys;
-  const std::string& why = cause.why;
-  std::string others;
-  for (std::size_t i = 1; i < keys.size(); ++i) others += (i > 1 ? ", " : "") + keys[i].name + " = " + keys[i].value;
-  throw ConfigError(keys[0].name, keys[0].value,
-                    "(with " + others + ") " + why + ", which puts the explicit step (the stability limit) at " +
-                        Num(h) + " s, below its floor " + floor +
-                        ": no net has such values; change them, or use a CVODE solver.method");
+  if (!UsesSplitDamping(c.solver)) return;
+  double h = 0;
+  const SplitStageCount stage = SplitStageWork(c, &h);
+  const double per_step = 1 + kSplitStageApplicationCost * stage.applications;  // plain steps' work
+  const double h_equivalent = h / per_step;
+  if (h_equivalent >= kMinExplicitStep) return;
+  const std::string stage_text =
+      "makes solver.damping split's stage apply the dashpot " + Num(stage.applications) + " times per step of " +
+      Num(h) + " s (2 x " + std::to_string(stage.stages) + " Chebyshev stages x " + Num(stage.repeats) +
+      " repeats, split_damping.h), the work of " + Num(per_step) + " steps: as costly as explicit steps of " +
+      Num(h_equivalent) + " s, below the explicit step's floor " + floor;
+  if (!c.solver.fixed_step.is_auto) {
+    // A fixed step above the stability limit (where the shot is not stable anyway) is the fault
+    // before the net's parameters: the stage's X = h lambda_max grows with it.
+    const double h_auto = AutoFixedStep(BuildNetModel(c.net, c.gravity), c.solver.explicit_scheme, true);
+    if (!(c.solver.fixed_step.value <= h_auto))
+      throw ConfigError("solver.fixed_step", FormatValue(c.solver.fixed_step.value),
+                        "is above the stability limit " + Num(h_auto) + " s and " + stage_text +
+                            ": lower it (or auto), or use solver.damping force");
+  }
+  std::string key, value;
+  const std::string why = cause_text(true, &key, &value);
+  throw ConfigError(key, value,
+                    why + ", which " + stage_text + ": no net has such values; change them, or use a CVODE "
+                          "solver.method");
 }
 }  // namespace
 

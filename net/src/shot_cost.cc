@@ -30,12 +30,13 @@ std::string Num(double v) {
 
 }  // namespace
 
-StepCause ExplicitStepCause(const NetShotConfig& c) {
+StepCause ExplicitStepCause(const NetShotConfig& c, bool split_stage) {
   const NetModel m = BuildNetModel(c.net, c.gravity);
   int node = 0;
   const double w = MaxAngularFrequencyBound(m, &node);
   // The split damping stage (split_damping.h) does not bound the step: the stiffness alone does.
-  const double beta = UsesSplitDamping(c.solver) ? 0.0 : RayleighStiffnessFactor(m);
+  // Its work per step (split_stage) grows with zeta = beta w / 2: damping and stiffness both.
+  const double beta = UsesSplitDamping(c.solver) && !split_stage ? 0.0 : RayleighStiffnessFactor(m);
   const NetParams d;
   const NetParams& p = c.net;
   auto num = [](double v) { return FormatValue(v); };
@@ -74,7 +75,26 @@ StepCause ExplicitStepCause(const NetShotConfig& c) {
   }
   std::stable_partition(s.keys.begin(), s.keys.end(),
                         [](const StepKey& k) { return k.value != k.default_value; });
+  // Both damping keys changed (a named net sets both, e.g. air_250g.yaml's 0.025 at 80 rad/s): the
+  // one further from its default (by the factor it puts on beta = 2 xi / omega_n1) first.
+  if (s.keys.size() == 2 && s.keys[0].name == "net.damping_ratio" && s.keys[1].value != s.keys[1].default_value) {
+    const double xi_factor = std::fabs(std::log(p.damping_ratio / d.damping_ratio));
+    const double omega_factor = std::fabs(std::log(md.omega_n1 / m.omega_n1));
+    if (omega_factor > xi_factor) std::swap(s.keys[0], s.keys[1]);
+  }
   return s;
+}
+
+SplitStageCount SplitStageWork(const NetShotConfig& cfg, double* h) {
+  const NetModel m = BuildNetModel(cfg.net, cfg.gravity);
+  const double h_max = cfg.solver.fixed_step.is_auto
+                           ? AutoFixedStep(m, cfg.solver.explicit_scheme, UsesSplitDamping(cfg.solver))
+                           : cfg.solver.fixed_step.value;
+  double h_used = h_max;
+  FixedSteps(cfg.duration, cfg.output.rate_hz, h_max, &h_used);
+  if (h) *h = h_used;
+  if (!UsesSplitDamping(cfg.solver)) return {};
+  return CountSplitStages(h_used, SplitDampingLambdaMax(m));
 }
 
 ShotCost EstimateShotCost(const NetShotConfig& cfg) {
@@ -88,9 +108,16 @@ ShotCost EstimateShotCost(const NetShotConfig& cfg) {
   c.nodes = m.num_nodes;
   c.steps = FixedSteps(cfg.duration, cfg.output.rate_hz, h_max, &c.step);
   const double node_step = (m.num_nodes > 100000 ? 24e-9 : 11e-9) * (cfg.solver.explicit_scheme == "rk4" ? 4 : 1);
-  c.cpu_seconds = m.num_nodes * c.steps * node_step;
-  char what[120];
-  std::snprintf(what, sizeof what, "shot: %d nodes x %.3g steps of %.3g s", m.num_nodes, c.steps, c.step);
+  // The split damping stage's applications of C, each ~kSplitStageApplicationCost of a step.
+  if (UsesSplitDamping(cfg.solver)) c.stage_applications = CountSplitStages(c.step, SplitDampingLambdaMax(m)).applications;
+  const double stage_factor = 1 + kSplitStageApplicationCost * c.stage_applications;
+  c.cpu_seconds = m.num_nodes * c.steps * node_step * stage_factor;
+  char what[200];
+  if (c.stage_applications > 0)
+    std::snprintf(what, sizeof what, "shot: %d nodes x %.3g steps of %.3g s, each with %.3g applications of the split damping stage",
+                  m.num_nodes, c.steps, c.step, c.stage_applications);
+  else
+    std::snprintf(what, sizeof what, "shot: %d nodes x %.3g steps of %.3g s", m.num_nodes, c.steps, c.step);
   c.what = what;
   // The largest factor against the default shot.
   const NetShotConfig d;
@@ -112,8 +139,13 @@ ShotCost EstimateShotCost(const NetShotConfig& cfg) {
     c.value = FormatValue(h_max);
   }
   if (r_output > r) {
+    r = r_output;
     c.factor = "output.rate_hz";
     c.value = FormatValue(cfg.output.rate_hz);
+  }
+  if (stage_factor > r) {
+    c.factor = "solver.damping";
+    c.value = cfg.solver.damping;
   }
   return c;
 }
@@ -131,12 +163,15 @@ void CheckQuietShotCost(const NetShotConfig& cfg, const ShotCostKeys& keys) {
     key = keys.net;
     what += " (its " + c.factor + " = " + c.value + ")";
     value = keys.net_value;
-  } else if (c.factor == "net") {
-    // The auto step: named by the key that sets its stability limit, as the step's floor does.
-    const StepCause cause = ExplicitStepCause(cfg);
+  } else if (c.factor == "net" || c.factor == "solver.damping") {
+    // The auto step: named by the key that sets its stability limit, as the step's floor does; the
+    // split stage's work: by the key that sets its damping ratio zeta (damping or stiffness).
+    const bool stage = c.factor == "solver.damping";
+    const StepCause cause = ExplicitStepCause(cfg, stage);
     key = cause.keys[0].name;
     value = cause.keys[0].value;
-    what += " (the auto step, the stability limit: " + key + " " + cause.why + ")";
+    what += stage ? " (the split damping stage's work: " + key + " " + cause.why + ")"
+                  : " (the auto step, the stability limit: " + key + " " + cause.why + ")";
   }
   char cost[300];
   std::snprintf(cost, sizeof cost,

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace netcatch {
 
@@ -110,12 +111,7 @@ SplitDamping::SplitDamping(const NetModel& m) : m_(m) {
   for (int n = 0; n < count_[1]; ++n) mask_[base_[1] + n] = 1.0;
   // Gershgorin: every eigenvalue of M^-1 C lies within max_i 2 sum_{j at i} c_j / m_i (as
   // MaxAngularFrequencyBound bounds M^-1 K).
-  std::vector<double> csum(N, 0.0);
-  for (int t = 0; t < m.num_threads(); ++t) {
-    csum[m.ti[t]] += m.c[t];
-    csum[m.tj[t]] += m.c[t];
-  }
-  for (int n = 0; n < N; ++n) lambda_max_ = std::max(lambda_max_, 2.0 * csum[n] * m.inv_mass[n]);
+  lambda_max_ = SplitDampingLambdaMax(m);
   for (auto* a : {&ex_, &ey_, &ez_, &ce_, &jmin_}) a->assign(slots_, 0.0);
   for (auto& g : g_) g.assign(slots_, 0.0);
   for (auto& j : j_) j.assign(slots_, 0.0);
@@ -125,32 +121,72 @@ SplitDamping::SplitDamping(const NetModel& m) : m_(m) {
   ones_.assign(N, 1.0);
 }
 
+namespace {
+
+constexpr int kMaxStages = 64;     // SplitDamping::kMaxStages
+constexpr double kEps = 0.05;      // the usual RKC damping (Verwer et al.): |P| <= 1 - O(eps) inside
+
+// w0 = 1 + eps / s^2, w1 = T_s(w0) / T_s'(w0) of the damped Chebyshev polynomial with s stages.
+void Coefficients(int s, double* w0, double* w1) {
+  *w0 = 1 + kEps / (s * s);
+  double T, dT;
+  Chebyshev(s, *w0, &T, &dT);
+  *w1 = T / dT;
+}
+
+}  // namespace
+
+double SplitDampingLambdaMax(const NetModel& m) {
+  // Gershgorin: every eigenvalue of M^-1 C lies within max_i 2 sum_{j at i} c_j / m_i (as
+  // MaxAngularFrequencyBound bounds M^-1 K).
+  const int N = m.num_nodes;
+  std::vector<double> csum(N, 0.0);
+  for (int t = 0; t < m.num_threads(); ++t) {
+    csum[m.ti[t]] += m.c[t];
+    csum[m.tj[t]] += m.c[t];
+  }
+  double lambda_max = 0;
+  for (int n = 0; n < N; ++n) lambda_max = std::max(lambda_max, 2.0 * csum[n] * m.inv_mass[n]);
+  return lambda_max;
+}
+
+SplitStageCount CountSplitStages(double h, double lambda_max) {
+  // The smallest s whose P covers [0, X], X = h lambda_max: w0 - (w1 / 2) X >= -1; past
+  // kMaxStages, the most stages over h / repeats.
+  SplitStageCount n;
+  double w0 = 1, w1 = 1;
+  Coefficients(kMaxStages, &w0, &w1);
+  const double cover_max = 2 * (1 + w0) / w1;  // the widest interval kMaxStages cover
+  n.repeats = std::max(1.0, std::ceil(h * lambda_max / cover_max));
+  const double X = h / n.repeats * lambda_max;
+  int s = 1;
+  for (; s < kMaxStages; ++s) {
+    Coefficients(s, &w0, &w1);
+    if (w0 - 0.5 * w1 * X >= -1) break;
+  }
+  n.stages = s;
+  // Stage() returns before the recurrence when no thread has a dashpot.
+  n.applications = lambda_max > 0 ? 2.0 * s * n.repeats : 0.0;
+  return n;
+}
+
 const SplitDamping::Plan& SplitDamping::PlanFor(double h) {
   for (Plan& p : plans_)
     if (p.h == h) return p;
   Plan& p = plans_[next_plan_];
   next_plan_ = 1 - next_plan_;
   p.h = h;
-  // The smallest s whose P covers [0, X], X = h lambda_max: w0 - (w1 / 2) X >= -1; past
-  // kMaxStages, the most stages over h / repeats.
-  constexpr double kEps = 0.05;  // the usual RKC damping (Verwer et al.): |P| <= 1 - O(eps) inside
-  auto coefficients = [&](int s, double* w0, double* w1) {
-    *w0 = 1 + kEps / (s * s);
-    double T, dT;
-    Chebyshev(s, *w0, &T, &dT);
-    *w1 = T / dT;
-  };
+  static_assert(kMaxStages == netcatch::kMaxStages);
+  const SplitStageCount n = CountSplitStages(h, lambda_max_);
+  // NetShotConfig::Validate refuses nets whose stage would take ~1e8 steps' work per simulated
+  // second (net_model.cc); a count beyond an int is never run.
+  if (!(n.repeats <= 1e9))
+    throw std::invalid_argument("SplitDamping: " + std::to_string(n.repeats) + " repeats of the damping stage per step");
+  p.repeats = static_cast<int>(n.repeats);
+  const double hs = h / p.repeats;
+  const int s = n.stages;
   double w0 = 1, w1 = 1;
-  coefficients(kMaxStages, &w0, &w1);
-  const double cover_max = 2 * (1 + w0) / w1;  // the widest interval kMaxStages cover
-  p.repeats = static_cast<int>(std::max(1.0, std::ceil(h * lambda_max_ / cover_max)));
-  const double hs = h / p.repeats, X = hs * lambda_max_;
-  int s = 1;
-  for (; s < kMaxStages; ++s) {
-    coefficients(s, &w0, &w1);
-    if (w0 - 0.5 * w1 * X >= -1) break;
-  }
-  coefficients(s, &w0, &w1);
+  Coefficients(s, &w0, &w1);
   p.stages = s;
   p.kappa = 0.5 * w1 * hs / w0;
   p.mu[1] = 1;

@@ -126,7 +126,8 @@ add_test(NAME fuzz.replay
 set_tests_properties(fuzz.replay PROPERTIES LABELS fuzz TIMEOUT 1800
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;${NETCATCH_LSAN_OPTIONS}")
 # Every case an earlier fuzz_cli.py run failed (test/fuzz/regressions.json: the 44 of the 10,000-case
-# run of 2026-12-24 and 4 of the 9-command list; 32 were hangs > 120 s): each must now end with exit
+# run of 2026-12-24, 4 of the 9-command list, and #4192 / #5904 again on issue 9's physical net, where the
+# split damping stage's work hung them, 2026-12-25; 34 were hangs): each must now end with exit
 # 0/3, or 2 naming its key with nothing written, within 30 s (60 s under the sanitizers). ~2-5 s of
 # CPU; in the default suite (label regression) and in the sanitizer tree.
 if(NETCATCH_SANITIZE)

@@ -7,6 +7,7 @@
 #include "netcatch/core/output.h"
 #include "netcatch/core/rng.h"
 #include "netcatch/net/envelope_validation.h"
+#include "netcatch/net/fixed_step.h"
 #include "netcatch/net/shot_cost.h"
 #include "test_util.h"
 #include "scratch.h"
@@ -117,6 +118,68 @@ TEST(ConfigSchema, ExplicitStepFloorNamesTheKeysThatSetIt) {
   }
 }
 
+// The physical net of issue 9 (data/nets/air_250g.yaml, the default net on branch switch) as keys
+// over the in-class defaults, so that the test reads the same on either branch.
+const std::vector<std::string> kPhysicalNet = {
+    "net.drag_model=air",       "net.drag_coefficient=1.0", "net.corner_mass=0.25",
+    "net.corner_radius=0.0197", "net.damping_ratio=0.025",  "net.first_natural_frequency=80",
+    "solver.damping=split",     "launch.spread_angle_deg=20"};
+std::vector<std::string> Physical(std::vector<std::string> sets) {
+  sets.insert(sets.begin(), kPhysicalNet.begin(), kPhysicalNet.end());
+  return sets;
+}
+
+// solver.damping split takes the undamped step and pays for the damping in its stage (2 s x
+// repeats applications of C per step, split_damping.h CountSplitStages); the explicit step's floor
+// counts that work (net_model.cc CheckExplicitStep). fuzz_cli.py's #4192 and #5904 (test/fuzz/
+// regressions.json) hung on the physical net (> 30 s for 0.01 s of flight) and are refused here
+// naming their key; the physical net itself, the largest legal damping ratio on it and the same
+// values under CVODE pass.
+TEST(ConfigSchema, ExplicitStepFloorCountsTheSplitStagesWork) {
+  ExpectError(Physical({"net.first_natural_frequency=1e-9"}), "net.first_natural_frequency", "split's stage");
+  ExpectError(Physical({"net.first_natural_frequency=1e-9"}), "net.first_natural_frequency", "x 64 Chebyshev stages");
+  ExpectError(Physical({"net.first_natural_frequency=1e-9"}), "net.first_natural_frequency",
+              "net.damping_ratio = 0.025");
+  ExpectError(Physical({"net.corner_thread_length=1e-9"}), "net.corner_thread_length", "split's stage");
+  ExpectError(Physical({"net.corner_thread_length=1e-9"}), "net.corner_thread_length", "below the explicit step's floor");
+  // A net that would take 1e-4 rad/s for its first mode (zeta_max 5e5): refused through the net at a
+  // fixed step below the stability limit, naming solver.fixed_step above it.
+  ExpectError(Physical({"net.first_natural_frequency=1e-4", "solver.fixed_step=1e-5"}),
+              "net.first_natural_frequency", "split's stage");
+  ExpectError(Physical({"net.first_natural_frequency=1e-4", "solver.fixed_step=1e-3", "output.rate_hz=100"}),
+              "solver.fixed_step", "above the stability limit");
+  // The force law's step still has its own floor (the stage does not hide it).
+  ExpectError(Physical({"net.first_natural_frequency=1e-9", "solver.damping=force"}), "net.first_natural_frequency",
+              "puts the explicit step");
+  EXPECT_NO_THROW(test::Config(Physical({})));
+  EXPECT_NO_THROW(test::Config(Physical({"net.damping_ratio=100"})));  // the schema's largest: expensive, legal
+  EXPECT_NO_THROW(test::Config(Physical({"net.first_natural_frequency=1e-9", "solver.method=bdf-klu"})));
+  EXPECT_NO_THROW(test::Config(Physical({"net.corner_thread_length=1e-9", "solver.explicit_scheme=rk4",
+                                         "solver.fixed_step=1e-8"})));  // rk4 keeps the dashpot in the force
+  // The bound is the stated one: the stage's work per step, 1 + 0.5 A steps of h, against 1e-8 s.
+  for (const double f : {1e-2, 1e-3, 3e-4, 1e-4}) {
+    const std::vector<std::string> sets = Physical({"net.first_natural_frequency=" + std::to_string(f)});
+    YAML::Node root(YAML::NodeType::Map);
+    ApplyOverrides(root, sets);
+    NetShotConfig c;
+    YamlReader reader(root, "");
+    c.Visit(reader);  // the schema without Validate
+    double h = 0;
+    const SplitStageCount n = SplitStageWork(c, &h);
+    const bool refused = h / (1 + kSplitStageApplicationCost * n.applications) < kMinExplicitStep;
+    bool threw = false;
+    try {
+      c.Validate();
+    } catch (const ConfigError& e) {
+      threw = true;
+      EXPECT_EQ(e.key(), "net.first_natural_frequency") << e.what();
+    }
+    std::printf("[ stage floor ] first_natural_frequency %g: h %.3g s, %.3g applications, refused %d\n", f, h,
+                n.applications, threw);
+    EXPECT_EQ(threw, refused) << f;
+  }
+}
+
 // The explicit shot's cost estimate (net/shot_cost.h) against the integrator's own count: the
 // steps and the step DriveFixedSteps takes, for the auto step, a fixed step that does not divide
 // the output interval, and an output rate above the step's own rate.
@@ -137,6 +200,20 @@ TEST(ShotCost, StepsAndStepAreTheIntegratorsOwn) {
                 1e-12);
   }
   EXPECT_FALSE(EstimateShotCost(test::Config({"solver.method=adams"})).predictable);  // CVODE: no step count
+  // solver.damping split: the stage's applications of C per step count at half a step each
+  // (shot_cost.h kSplitStageApplicationCost); the steps are still the integrator's.
+  {
+    const NetShotConfig c = test::Config(Physical({"duration=0.01"}));
+    const ShotCost e = EstimateShotCost(c);
+    const NetShotResult r = SimulateNet(c);
+    EXPECT_EQ(e.steps, double(r.stats.steps));
+    EXPECT_NEAR(e.step, r.stats.fixed_step, 1e-15);
+    SplitDamping stage(r.model);
+    EXPECT_EQ(e.stage_applications, 2.0 * stage.StagesFor(r.stats.fixed_step));
+    EXPECT_GT(e.stage_applications, 0);
+    EXPECT_NEAR(e.cpu_seconds, e.nodes * e.steps * 11e-9 * (1 + 0.5 * e.stage_applications), 1e-12);
+    EXPECT_NE(e.what.find("applications of the split damping stage"), std::string::npos) << e.what;
+  }
 }
 
 // The --quiet limit names the factor that makes the shot large against the default shot, as the
@@ -158,6 +235,8 @@ TEST(ShotCost, QuietLimitNamesTheLargestFactor) {
   // The auto step is named by the key that sets its stability limit (as the step's floor does).
   EXPECT_EQ(key_of({"duration=20", "net.damping_ratio=100"}), "net.damping_ratio");
   EXPECT_EQ(key_of({"duration=20", "net.corner_thread_length=1e-5"}), "net.corner_thread_length");
+  // The split stage's work: named by the key that sets the damping of the fastest mode.
+  EXPECT_EQ(key_of(Physical({"duration=20", "net.first_natural_frequency=0.1"})), "net.first_natural_frequency");
   // Samples closer than the step force it down: a factor of the estimate, though never alone above
   // the limit (the memory guard keeps rows x nodes <= 1.8e8, ~4 s of steps at one per row).
   const ShotCost dense = EstimateShotCost(test::Config({"duration=0.01", "output.rate_hz=1e6"}));

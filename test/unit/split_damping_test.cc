@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -280,6 +281,36 @@ TEST(SplitDamping, AutoStepIsTheUndampedOneAndTheKeyIsValidated) {
     EXPECT_NE(std::string(e.what()).find("implicit"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("split"), std::string::npos) << e.what();
   }
+}
+
+// The stage's cost as the config check and the shot estimate count it (CountSplitStages,
+// SplitDampingLambdaMax, shot_cost.h) is the plan the stage runs: the same bound on M^-1 C and the
+// same stage count, for the nets and steps from the physical default to a 1e-9 m corner thread, and
+// 2 s x repeats applications per step.
+TEST(SplitDamping, CountedStagesAreThePlanTheStageRuns) {
+  for (const std::vector<std::string>& sets :
+       {kNylon, std::vector<std::string>{"net.damping_ratio=0.025", "net.first_natural_frequency=80", "solver.damping=split",
+                                         "net.corner_mass=0.25"},
+        {"net.damping_ratio=100", "net.first_natural_frequency=80", "solver.damping=split", "net.corner_mass=0.25"},
+        {"net.damping_ratio=0.025", "net.first_natural_frequency=80", "solver.damping=split", "net.corner_mass=0.25",
+         "net.corner_thread_length=1e-4"}}) {
+    const NetShotConfig c = test::Config(sets);
+    const NetModel m = BuildNetModel(c.net, c.gravity);
+    SplitDamping stage(m);
+    EXPECT_EQ(SplitDampingLambdaMax(m), stage.lambda_max());
+    const double h0 = AutoFixedStep(m, "symplectic-euler", true);
+    for (const double h : {h0, 0.3 * h0, 1e-3}) {
+      const SplitStageCount n = CountSplitStages(h, stage.lambda_max());
+      EXPECT_EQ(n.stages, stage.StagesFor(h)) << sets[1] << " h " << h;
+      EXPECT_GE(n.repeats, 1.0);
+      EXPECT_EQ(n.applications, 2.0 * n.stages * n.repeats);
+      std::printf("[ stage count ] %s %s: h %.3g s, h lambda %.3g, %d stages x %.0f repeats\n", sets[0].c_str(),
+                  sets.back().c_str(), h, h * stage.lambda_max(), n.stages, n.repeats);
+    }
+  }
+  // No dashpot: no work (Stage returns before the recurrence); an infinite X is counted, not cast.
+  EXPECT_EQ(CountSplitStages(1e-4, 0.0).applications, 0.0);
+  EXPECT_TRUE(std::isinf(CountSplitStages(1e-4, std::numeric_limits<double>::infinity()).applications));
 }
 
 // Node distance (largest over the nodes, RMS over the output times up to t_end) and the largest

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "netcatch/net/net_config.h"
+#include "netcatch/net/split_damping.h"
 
 namespace netcatch {
 
@@ -41,16 +42,28 @@ inline constexpr double kMaxScoredShotRateHz = 1e4;
 inline constexpr const char* kMaxScoredShotRateWhy =
     "a scored shot's samples need ~200 Hz; above 1e4 Hz they come closer than the net's explicit step";
 
+/// One application of the split damping stage's C (split_damping.h: the velocities of the impulses
+/// and the thread stretch rates, ~5.5 ns per node) in symplectic Euler steps of the same net (the
+/// kick's forces without the dashpot and the fused kick-drift, ~11 ns per node). Measured 2026-12-25
+/// (NetDynamics::ForcesSoA against ForcesSoA + SplitDamping::AddStageForces, 20,000 calls each, the
+/// physical net of air_250g.yaml, 365 nodes, release, load ~5, three rounds): 0.33-0.73, 1.9-2.9 us
+/// per application against 4.0-5.7 us per force evaluation, at 6 and at 60 applications per step.
+inline constexpr double kSplitStageApplicationCost = 0.5;
+
 struct ShotCost {
   bool predictable = false;  // solver.method explicit
   int nodes = 0;
   double steps = 0;          // fixed steps over `duration`
   double step = 0;           // s, the step taken (divides the output interval)
   double cpu_seconds = 0;    // predicted CPU of the net's integration
+  // solver.damping split (split_damping.h): C applications per step of the damping stage (0
+  // otherwise); each step then costs 1 + kSplitStageApplicationCost x this plain steps.
+  double stage_applications = 0;
   std::string what;          // "shot: N nodes x S steps of H s"
   // The factor that makes the shot large against the default shot (NetShotConfig{}): one of
   // "duration", "net.nodes_per_side", "solver.fixed_step", "net" (the auto step: its stability
-  // limit, set by the net's parameters), "output.rate_hz"; and its value as given.
+  // limit, set by the net's parameters), "solver.damping" (the split stage's work per step, set by
+  // the net's damping and stiffness), "output.rate_hz"; and its value as given.
   std::string factor, value;
 };
 
@@ -70,7 +83,15 @@ struct StepCause {
   std::vector<StepKey> keys;
   std::string why;
 };
-StepCause ExplicitStepCause(const NetShotConfig& cfg);
+/// split_stage: the cause of the split damping stage's work (split_damping.h CountSplitStages:
+/// X = h lambda_max = 4 zeta_max at the auto step) rather than of the step: the damping counts as
+/// it does for the force law's step, though the split's step itself ignores it.
+StepCause ExplicitStepCause(const NetShotConfig& cfg, bool split_stage = false);
+
+/// The split damping stage's work at the step the shot takes (solver.fixed_step or the auto step,
+/// divided into the output interval as DriveFixedSteps does); zero count unless
+/// UsesSplitDamping(cfg.solver). *h receives that step.
+SplitStageCount SplitStageWork(const NetShotConfig& cfg, double* h = nullptr);
 
 /// The keys a command's user set each factor with, when they are not the net shot's own keys
 /// (e.g. envelope validate: the shot's duration is validation.window, its net the table's).

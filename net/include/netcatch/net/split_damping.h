@@ -123,6 +123,28 @@ class SplitDamping final {
   void Stage(double h, const double* const r[3], const double* const v[3]);
 };
 
+/// The Gershgorin bound max_i 2 sum_{j at i} c_j / m_i on the eigenvalues of M^-1 C with every
+/// thread taut (1/s): SplitDamping::lambda_max() without building the stage.
+double SplitDampingLambdaMax(const NetModel& m);
+
+/// What the stage costs at step h on a net whose M^-1 C is bounded by lambda_max (the plan
+/// SplitDamping::Apply / AddStageForces run): s Chebyshev stages (the fewest that cover
+/// X = h lambda_max / repeats, at most 64), `repeats` passes of R = P^2 over h / repeats (1 unless
+/// X > ~16,000), so 2 s repeats applications of C per step (0 without a dashpot: lambda_max 0).
+/// X = h lambda_max is 4 zeta_max at the auto step (C = beta K: lambda_max = beta w^2, h = 2 / w),
+/// zeta_max the damping ratio of the net's fastest mode: the count grows as sqrt(zeta_max) up to
+/// zeta_max ~ 4,000 and linearly beyond (repeats ~ zeta_max / 4,000). A degenerate net
+/// (net.first_natural_frequency 1e-9 on the physical net: X = 2.6e12, 1.6e8 repeats, 2.1e10
+/// applications per step) would run for days: NetShotConfig::Validate refuses it up front
+/// (net_model.cc, the explicit step's floor counting the stage's work). repeats is a double: it
+/// need not fit an int (X infinite gives infinity).
+struct SplitStageCount {
+  int stages = 0;
+  double repeats = 0;
+  double applications = 0;  // 2 stages repeats
+};
+SplitStageCount CountSplitStages(double h, double lambda_max);
+
 /// Whether a solver config takes eq. (3)'s dashpot as the split stage: solver.damping = split with
 /// the explicit method's symplectic Euler (the other methods integrate the force law).
 bool UsesSplitDamping(const SolverParams& s);
