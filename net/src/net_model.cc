@@ -94,6 +94,16 @@ void CheckExplicitStep(const NetShotConfig& c) {
       throw ConfigError("solver.fixed_step", FormatValue(c.solver.fixed_step.value),
                         "is above the stability limit " + Num(h_auto) + " s and " + stage_text +
                             ": lower it (or auto), or use solver.damping force");
+    // A short fixed step on a net whose auto step passes (e.g. the floor's own 1e-8 s, whose stage
+    // adds 2 applications a step): the step is the fault, not the net.
+    NetShotConfig a = c;
+    a.solver.fixed_step = AutoDouble::Auto();
+    double h_a = 0;
+    const SplitStageCount at_auto = SplitStageWork(a, &h_a);
+    if (h_a / (1 + kSplitStageApplicationCost * at_auto.applications) >= kMinExplicitStep)
+      throw ConfigError("solver.fixed_step", FormatValue(c.solver.fixed_step.value),
+                        "(the step of the split damping stage too) " + stage_text + ": raise it to about " +
+                            Num(kMinExplicitStep * per_step) + " s or more, or auto (" + Num(h_a) + " s here)");
   }
   std::string key, value;
   const std::string why = cause_text(true, &key, &value);

@@ -148,6 +148,10 @@ TEST(ConfigSchema, ExplicitStepFloorCountsTheSplitStagesWork) {
               "net.first_natural_frequency", "split's stage");
   ExpectError(Physical({"net.first_natural_frequency=1e-4", "solver.fixed_step=1e-3", "output.rate_hz=100"}),
               "solver.fixed_step", "above the stability limit");
+  // A fixed step at the floor on a net whose auto step passes: the step is named (the stage's 2
+  // applications a step double its work).
+  ExpectError(Physical({"solver.fixed_step=1e-8"}), "solver.fixed_step", "raise it to about 2e-08 s");
+  EXPECT_NO_THROW(test::Config(Physical({"solver.fixed_step=3e-8"})));
   // The force law's step still has its own floor (the stage does not hide it).
   ExpectError(Physical({"net.first_natural_frequency=1e-9", "solver.damping=force"}), "net.first_natural_frequency",
               "puts the explicit step");
