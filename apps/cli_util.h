@@ -160,7 +160,7 @@ inline bool GuardShotCost(const char* cmd, const NetShotConfig& cfg, bool quiet,
   }
   const ShotCost c = EstimateShotCost(cfg);
   if (c.predictable && c.cpu_seconds > 10)
-    WarnLargeCost(cmd, c.what, c.cpu_seconds, "", "the default shot takes 0.06 s", "solver.timeout");
+    WarnLargeCost(cmd, c.what, c.cpu_seconds, "", "the default shot, 1 s in air, takes ~0.25 s", "solver.timeout");
   return true;
 }
 

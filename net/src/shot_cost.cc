@@ -175,7 +175,7 @@ void CheckQuietShotCost(const NetShotConfig& cfg, const ShotCostKeys& keys) {
   }
   char cost[300];
   std::snprintf(cost, sizeof cost,
-                ": about %.0f s of CPU, above the --quiet limit of %.0f s (the default shot takes 0.06 s); lower it, "
+                ": about %.0f s of CPU, above the --quiet limit of %.0f s (the default shot, 1 s in air, takes ~0.25 s); lower it, "
                 "or set solver.timeout (a wall limit) or drop --quiet (the estimate and progress are shown) to run it",
                 c.cpu_seconds, kQuietShotLimit);
   throw ConfigError(key, value, "makes a large " + what + cost);

@@ -28,7 +28,8 @@
 
 namespace netcatch {
 
-/// s of CPU for one shot: 1000x the default shot (0.06 s), ~1 min.
+/// s of CPU for one shot, ~1 min: 1000x the drag-free net's 1 s shot (0.06 s), ~240x the default net's in air
+/// (0.25 s, 2026-12-25).
 inline constexpr double kQuietShotLimit = 60;
 
 /// Upper bound (Hz) of a scored shot's output rate (validation.output_rate_hz, the loop's
