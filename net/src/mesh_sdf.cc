@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -185,7 +187,7 @@ MeshSdf::MeshSdf(const TriangleMesh& mesh, double cell, double band) : h_(cell),
   nx_ = static_cast<int>(g.n[0]);
   ny_ = static_cast<int>(g.n[1]);
   nz_ = static_cast<int>(g.n[2]);
-  phi_.assign(static_cast<std::size_t>(nodes), static_cast<float>(band));
+  std::vector<float> phi(static_cast<std::size_t>(nodes), static_cast<float>(band));
 
   // Per shell: nearest triangle feature within the band, then the sign of the nodes farther than
   // the band by a sweep along x.
@@ -294,11 +296,59 @@ MeshSdf::MeshSdf(const TriangleMesh& mesh, double cell, double band) : h_(cell),
         for (int i = 0; i < rn[0]; ++i) {
           const std::size_t r = rindex(i, j, k);
           const double v = sign[r] * std::min(std::sqrt(static_cast<double>(d2[r])), band);
-          float& out = phi_[(static_cast<std::size_t>(r0[2] + k) * ny_ + (r0[1] + j)) * nx_ + (r0[0] + i)];
+          float& out = phi[(static_cast<std::size_t>(r0[2] + k) * ny_ + (r0[1] + j)) * nx_ + (r0[0] + i)];
           out = std::min(out, static_cast<float>(v));
         }
   }
+  StoreBricks(phi);
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void MeshSdf::StoreBricks(const std::vector<float>& phi) {
+  // The cells in bricks of kBrick^3, each brick stored as its (kBrick + 1)^3 nodes (the faces it
+  // shares with its neighbours repeated), so the 8 corners of any cell lie in one brick within
+  // kBrickNodes^2 + kBrickNodes + 2 floats of each other (mesh_sdf.h). A brick whose nodes are all
+  // the same float (bit for bit: the clamped +-band away from the surface) points to one shared
+  // copy. The values are the grid's: Distance returns the same bits as from the plain grid.
+  xmax_ = nx_ - 1;
+  ymax_ = ny_ - 1;
+  zmax_ = nz_ - 1;
+  nbx_ = (nx_ - 1 + kBrick - 1) / kBrick;
+  nby_ = (ny_ - 1 + kBrick - 1) / kBrick;
+  const int nbz = (nz_ - 1 + kBrick - 1) / kBrick;
+  brick_.assign(static_cast<std::size_t>(nbx_) * nby_ * nbz, 0);
+  // Reserved for the worst case (no brick uniform), filled brick by brick: the pages never
+  // touched are never resident, and no reallocation copies the field.
+  bricks_.clear();
+  bricks_.reserve(brick_.size() * kBrickSize);
+  std::map<std::uint32_t, std::int32_t> uniform;  // bit pattern -> offset of its shared brick
+  float buf[kBrickSize];
+  for (int bk = 0; bk < nbz; ++bk)
+    for (int bj = 0; bj < nby_; ++bj)
+      for (int bi = 0; bi < nbx_; ++bi) {
+        for (int c = 0; c < kBrickNodes; ++c)
+          for (int b = 0; b < kBrickNodes; ++b)
+            for (int a = 0; a < kBrickNodes; ++a) {
+              // Nodes past the grid's last (the last brick of a row may overhang) are never read.
+              const int i = std::min(nx_ - 1, kBrick * bi + a), j = std::min(ny_ - 1, kBrick * bj + b),
+                        k = std::min(nz_ - 1, kBrick * bk + c);
+              buf[(c * kBrickNodes + b) * kBrickNodes + a] =
+                  phi[(static_cast<std::size_t>(k) * ny_ + j) * nx_ + i];
+            }
+        std::uint32_t bits0;
+        std::memcpy(&bits0, &buf[0], sizeof bits0);
+        bool same = true;
+        for (int q = 1; q < kBrickSize && same; ++q) same = std::memcmp(&buf[q], &buf[0], sizeof(float)) == 0;
+        std::int32_t offset;  // (< 2^31: at most kMaxNodes / 64 bricks of the grid + their faces, x 125)
+        if (same && uniform.count(bits0)) {
+          offset = uniform[bits0];
+        } else {
+          offset = static_cast<std::int32_t>(bricks_.size());
+          bricks_.insert(bricks_.end(), buf, buf + kBrickSize);
+          if (same) uniform[bits0] = offset;
+        }
+        brick_[(static_cast<std::size_t>(bk) * nby_ + bj) * nbx_ + bi] = offset;
+      }
 }
 
 double MeshSdf::ShellSigned(int s, const Vector3d& p) const {

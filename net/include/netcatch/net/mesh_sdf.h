@@ -9,7 +9,15 @@
 // nearest-triangle sign of the exact path can see an inner face, contact.h "Limits").
 // Grid nodes x_ijk = origin + h (i, j, k), h = `contact.sdf_cell`, cover the mesh's box grown by
 // band + h on every side; each stores phi(x_ijk) clamped to [-band, band] (float). Clamping and the
-// min keep phi 1-Lipschitz, which the bounds below use.
+// min keep phi 1-Lipschitz, which the bounds below use. Storage (issue 11, speed): the cells in
+// bricks of 4^3, each brick holding its own 5^3 nodes (faces shared with a neighbour repeated) so
+// that a cell's 8 corners lie within 32 floats (2-3 cache lines; in one x-y-z array they were 4
+// lines up to nx ny floats apart), a brick whose 125 values are one float (the clamped +-band away
+// from the surface) pointing to one shared copy. The values are the grid's: Distance returns the
+// same bits. Measured on the Mavic at h = 1 mm (2026-12-25): 97,004 of 200,291 bricks stored,
+// 48.5 MB against the plain grid's 36.6 MB; on the sdf/analytic centred capture's contact queries
+// (callgrind, cache simulation) 20 % fewer L1 data misses (13.6 M against 17.0 M) for 1.3 % more
+// instructions.
 //
 // Build (once per mesh, cell and band; MeshSdf::Shared caches it for the process): per shell,
 // in blocks of 8^3 nodes, the triangles whose exact distance from the block's centre is below
@@ -39,6 +47,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -59,7 +68,7 @@ class MeshSdf {
   static constexpr double kSlope = 1.0 + 1e-6;
   /// sqrt(3) (1 + 1e-6): the Lipschitz constant of phi_h in the Euclidean norm.
   static constexpr double kLipschitz = 1.7320508075688772 * (1.0 + 1e-6);
-  /// Largest grid (nodes) a field may have (256 MiB of floats).
+  /// Largest grid (nodes) a field may have (256 MiB of floats; stored in bricks, at most 1.95x that).
   static constexpr long kMaxNodes = 1L << 26;
 
   /// Builds the field of a closed, consistently outward-oriented mesh (each shell of positive
@@ -97,11 +106,20 @@ class MeshSdf {
     std::array<Eigen::Vector3d, 3> v;  // pseudo-normals of vertices a, b, c
   };
   double ShellSigned(int s, const Eigen::Vector3d& p) const;
+  void StoreBricks(const std::vector<float>& phi);
+
+  // Storage (issue 11, speed): the cells in bricks of kBrick^3 (StoreBricks).
+  static constexpr int kBrick = 4;
+  static constexpr int kBrickNodes = kBrick + 1;
+  static constexpr int kBrickSize = kBrickNodes * kBrickNodes * kBrickNodes;
 
   double h_ = 0, inv_h_ = 0, band_ = 0;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   int nx_ = 0, ny_ = 0, nz_ = 0;
-  std::vector<float> phi_;
+  double xmax_ = 0, ymax_ = 0, zmax_ = 0;  // nx_ - 1, ny_ - 1, nz_ - 1: the last cell's far side
+  int nbx_ = 0, nby_ = 0;                  // bricks along x, y
+  std::vector<std::int32_t> brick_;        // per brick (x fastest): offset of its nodes in bricks_
+  std::vector<float> bricks_;              // (kBrick + 1)^3 nodes per stored brick, x fastest
   std::vector<Tri> tri_;
   std::vector<int> shell_begin_;
   double build_seconds_ = 0;
@@ -112,14 +130,18 @@ class MeshSdf {
 // stepping loop 4.86 G -> 4.54 G). The arithmetic is unchanged: the shot's outputs are byte-identical.
 inline double MeshSdf::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
   const double x = (p[0] - origin_[0]) * inv_h_, y = (p[1] - origin_[1]) * inv_h_, z = (p[2] - origin_[2]) * inv_h_;
-  if (!(x >= 0 && y >= 0 && z >= 0 && x < nx_ - 1 && y < ny_ - 1 && z < nz_ - 1)) {
+  if (!(x >= 0 && y >= 0 && z >= 0 && x < xmax_ && y < ymax_ && z < zmax_)) {
     if (gradient) gradient->setZero();
     return band_;
   }
   const int i = static_cast<int>(x), j = static_cast<int>(y), k = static_cast<int>(z);
   const double fx = x - i, fy = y - j, fz = z - k;
-  const std::size_t sy = static_cast<std::size_t>(nx_), sz = sy * static_cast<std::size_t>(ny_);
-  const float* c = phi_.data() + (k * sz + j * sy + i);
+  // The cell's brick and its corner node in it (StoreBricks): i, j, k >= 0 here.
+  constexpr unsigned sy = kBrickNodes, sz = kBrickNodes * kBrickNodes;
+  const unsigned ui = static_cast<unsigned>(i), uj = static_cast<unsigned>(j), uk = static_cast<unsigned>(k);
+  const float* c = bricks_.data() +
+                   brick_[(static_cast<std::size_t>(uk / kBrick) * nby_ + uj / kBrick) * nbx_ + ui / kBrick] +
+                   ((uk % kBrick) * sz + (uj % kBrick) * sy + ui % kBrick);
   const double c000 = c[0], c100 = c[1], c010 = c[sy], c110 = c[sy + 1];
   const double c001 = c[sz], c101 = c[sz + 1], c011 = c[sz + sy], c111 = c[sz + sy + 1];
   const double dx00 = c100 - c000, dx10 = c110 - c010, dx01 = c101 - c001, dx11 = c111 - c011;
