@@ -180,6 +180,12 @@ int RunBenchShoot(const BenchShootArgs& a) {
                            s.contact_queries > 0 ? 1e6 * s.contact_seconds / static_cast<double>(s.contact_queries) : 0.0},
                           {"max_penetration", s.max_penetration},
                           {"multirate_active_nodes_per_step", active},
+                          // contact.stepping analytic: the steps taken in closed form, those redone
+                          // once in closed form, those rolled back to the substeps (ShotResult)
+                          {"multirate_steps", s.multirate_steps},
+                          {"analytic_steps", s.analytic_steps},
+                          {"analytic_redone", s.analytic_redone},
+                          {"analytic_rollbacks", s.analytic_rollbacks},
                           {"outcome", OutcomeName(s.verdict.outcome)}});
       }
     }
