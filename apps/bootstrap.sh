@@ -24,7 +24,7 @@
 #   NETCATCH_SKIP_ASAN=1     `test` without the sanitizer tree (the unit tests then run in the release tree)
 #   NETCATCH_RELEASE_UNIT_TESTS=1  build and run the unit tests in the release tree too
 #   NETCATCH_LONG=auto|1|0   the long validation sweeps (label long): when the phases before took at most
-#                            NETCATCH_LONG_IF_BEFORE s (default 1560; auto, the default), always, never
+#                            NETCATCH_LONG_IF_BEFORE s (default 1400; auto, the default), always, never
 #   NETCATCH_ASAN_LABELS     ctest labels of the sanitizer run (default 'unit|sanitize'; e.g. 'unit|regression|validation')
 # `test` prints the wall and CPU time of every phase in its summary (the CI budget: <= 30 min on 2 cores).
 # Relative paths are relative to the repository root.
@@ -42,7 +42,7 @@ MODE="$1"
 [[ "$MODE" == run || "$MODE" == test ]] || usage
 # The long sweeps' switch of `test` (section 4b), checked before any work is done.
 LONG_MODE="${NETCATCH_LONG:-auto}"
-LONG_IF_BEFORE="${NETCATCH_LONG_IF_BEFORE:-1560}"
+LONG_IF_BEFORE="${NETCATCH_LONG_IF_BEFORE:-1400}"
 [[ "$LONG_MODE" =~ ^(0|1|auto)$ ]] ||
   { echo "bootstrap: NETCATCH_LONG=$LONG_MODE: expected 0, 1 or auto" >&2; exit 2; }
 [[ "$LONG_IF_BEFORE" =~ ^[0-9]+$ ]] ||
@@ -287,12 +287,13 @@ if [[ "${NETCATCH_SKIP_ASAN:-0}" != 1 ]]; then
   fi
 fi
 
-# The long validation sweeps (label long: the 500-target boundary draw of the envelope's skill,
-# ~415 s of CPU, ~210 s of wall on 2 cores) run last, and by default only when they fit CI's budget:
-# NETCATCH_LONG=auto (the default) runs them when the phases before took at most
-# NETCATCH_LONG_IF_BEFORE seconds of wall time (default 1560 = 26 min: on a machine that slow they
-# end by ~30 min; the 2-core machine of 2026-12-24 takes ~1,490 s before them and ~1,700 s in all),
-# NETCATCH_LONG=1 always, =0 never.
+# The long validation sweeps (label long: the 500-target boundary draw of the envelope's skill)
+# run last, and by default only when they fit CI's budget: NETCATCH_LONG=auto (the default) runs them
+# when the phases before took at most NETCATCH_LONG_IF_BEFORE seconds of wall time (default 1400 =
+# 23.3 min: 30 min less the long draw's ~350 s on 2 cores and a margin). On the default net in air
+# (2026-12-25) the draw costs ~690 s of CPU (its 100-draw ctest took 167 s of CPU, the long one
+# 5x the draws and the same table build); on the drag-free net it was ~415 s of CPU / ~210 s of wall and
+# the gate 1560. NETCATCH_LONG=1 always, =0 never.
 # They judge the envelope on more draws; every check that guards correctness runs above, always.
 long_rc=0
 long_summary="skipped (NETCATCH_LONG=0)"
