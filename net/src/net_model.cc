@@ -37,7 +37,7 @@ std::string Num(double v) {
 // work (shot_cost.h kSplitStageApplicationCost), s <= 64 and repeats ~ zeta_max / 4,000 beyond
 // zeta_max ~ 4,000 (CountSplitStages). The floor counts that work: a step of h with A applications
 // costs 1 + 0.5 A steps, so it is refused when h / (1 + 0.5 A) < kMinExplicitStep, the same 1e8
-// steps' work per simulated second. On the physical net (air_250g.yaml, the default net of issue 9)
+// steps' work per simulated second. On the physical net (data/nets/default.yaml since 2026-12-25)
 // net.first_natural_frequency 1e-9 left the step at 7.6e-5 s with 1.6e8 repeats (2.1e10
 // applications per step), and net.corner_thread_length 1e-9 put the step at 1.03e-8 s, just above
 // the floor, with 1,900 applications: fuzz_cli.py cases #4192 and #5904 hung (> 30 s for 0.01 s of

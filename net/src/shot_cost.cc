@@ -75,7 +75,7 @@ StepCause ExplicitStepCause(const NetShotConfig& c, bool split_stage) {
   }
   std::stable_partition(s.keys.begin(), s.keys.end(),
                         [](const StepKey& k) { return k.value != k.default_value; });
-  // Both damping keys changed (a named net sets both, e.g. air_250g.yaml's 0.025 at 80 rad/s): the
+  // Both damping keys changed (a named net sets both, e.g. the default net's 0.025 at 80 rad/s): the
   // one further from its default (by the factor it puts on beta = 2 xi / omega_n1) first.
   if (s.keys.size() == 2 && s.keys[0].name == "net.damping_ratio" && s.keys[1].value != s.keys[1].default_value) {
     const double xi_factor = std::fabs(std::log(p.damping_ratio / d.damping_ratio));

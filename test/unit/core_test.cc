@@ -134,7 +134,7 @@ TEST(ConfigSchema, ExplicitStepFloorNamesTheKeysThatSetIt) {
   }
 }
 
-// The physical net of issue 9 (data/nets/air_250g.yaml, the default net on branch switch) as keys
+// The physical net of issue 9 (data/nets/default.yaml since 2026-12-25) as keys
 // over the in-class defaults, so that the test reads the same on either branch.
 const std::vector<std::string> kPhysicalNet = {
     "net.drag_model=air",       "net.drag_coefficient=1.0", "net.corner_mass=0.25",

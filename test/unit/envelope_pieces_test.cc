@@ -23,6 +23,7 @@
 #include "netcatch/net/envelope_validation.h"
 #include "netcatch/net/net_shot.h"
 #include "netcatch/net/shoot.h"
+#include "drag_free_table.h"
 #include "scratch.h"
 
 namespace netcatch {
@@ -35,23 +36,10 @@ std::string Slurp(const std::filesystem::path& path) {
   return ss.str();
 }
 
+using test::DragFreeTableConfig;  // drag_free_table.h
+
 // Two axes of two values: a decoding that swaps the axes or runs the first axis fastest puts
 // nodes 1 and 2 in each other's place.
-// The default table's build config with the drag-free net (net_drag_free.yaml: the default until
-// 2026-12-25, no wind axis): these tests are of the table's mechanics (decoding, interpolation,
-// hashing, the rim and sheet), not of the default net; their figures (the recoiled rim) were
-// measured on this net, and it builds 3x fewer nodes at ~1/3 of the air net's cost per shot.
-EnvelopeBuildConfig DragFreeTableConfig() {
-  EnvelopeBuildConfig cfg = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
-  const NetShotConfig d = LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_drag_free.yaml", {});
-  cfg.net = d.net;
-  cfg.launch.spread_angle_deg = d.launch.spread_angle_deg;
-  cfg.solver.damping = d.solver.damping;
-  cfg.table.wind_x = {0.0};
-  cfg.table.capture_fraction = 0.5;  // the drag-free net's calibration (2026-12-24)
-  return cfg;
-}
-
 EnvelopeBuildConfig TinySpec() {
   EnvelopeBuildConfig cfg = DragFreeTableConfig();
   cfg.table.shooter_vx = {0.0, 4.0};

@@ -21,6 +21,7 @@
 #include "netcatch/core/config.h"
 #include "netcatch/net/envelope_table.h"
 #include "netcatch/net/net_shot.h"
+#include "drag_free_table.h"
 #include "scratch.h"
 
 namespace netcatch {
@@ -28,20 +29,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-// The default table's build config with the drag-free net (net_drag_free.yaml: the default until
-// 2026-12-25, no wind axis): these tests are of the table's mechanics (decoding, interpolation,
-// hashing, the rim and sheet), not of the default net; their figures (the recoiled rim) were
-// measured on this net, and it builds 3x fewer nodes at ~1/3 of the air net's cost per shot.
-EnvelopeBuildConfig DragFreeTableConfig() {
-  EnvelopeBuildConfig cfg = LoadConfig<EnvelopeBuildConfig>(DataDir() + "/scenarios/envelope_default.yaml", {});
-  const NetShotConfig d = LoadConfig<NetShotConfig>(DataDir() + "/scenarios/net_drag_free.yaml", {});
-  cfg.net = d.net;
-  cfg.launch.spread_angle_deg = d.launch.spread_angle_deg;
-  cfg.solver.damping = d.solver.damping;
-  cfg.table.wind_x = {0.0};
-  cfg.table.capture_fraction = 0.5;  // the drag-free net's calibration (2026-12-24)
-  return cfg;
-}
+using test::DragFreeTableConfig;  // drag_free_table.h
 
 EnvelopeBuildConfig SmallSpec() {
   EnvelopeBuildConfig cfg = DragFreeTableConfig();

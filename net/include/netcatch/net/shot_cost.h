@@ -47,8 +47,8 @@ inline constexpr const char* kMaxScoredShotRateWhy =
 /// and the thread stretch rates, ~5.5 ns per node) in symplectic Euler steps of the same net (the
 /// kick's forces without the dashpot and the fused kick-drift, ~11 ns per node). Measured 2026-12-25
 /// (NetDynamics::ForcesSoA against ForcesSoA + SplitDamping::AddStageForces, 20,000 calls each, the
-/// physical net of air_250g.yaml, 365 nodes, release, load ~5, three rounds): 0.33-0.73, 1.9-2.9 us
-/// per application against 4.0-5.7 us per force evaluation, at 6 and at 60 applications per step.
+/// physical default net, data/nets/default.yaml, 365 nodes, release, load ~5, three rounds): 0.33-0.73,
+/// 1.9-2.9 us per application against 4.0-5.7 us per force evaluation, at 6 and at 60 applications per step.
 inline constexpr double kSplitStageApplicationCost = 0.5;
 
 struct ShotCost {

@@ -21,7 +21,8 @@
 // Sommeijer, Numer. Math. 57 (1990); eps = 0.05) with slope -1/2 at 0: P(x) = T_s(w0 - w1 x / 2) /
 // T_s(w0), |P| <= 1 on [0, X] for X <= 2 (1 + w0) / w1 ~ 3.9 s^2. The stage count s is the smallest
 // that covers X = h lambda_max, lambda_max the Gershgorin bound max_i 2 sum_{j at i} c_j / m_i
-// (damped.yaml at its step: X ~ 17, s = 3; air_250g.yaml: X ~ 37, s = 4): 2 s applications of C.
+// (damped.yaml at its step: X ~ 17, s = 3; the default net, data/nets/default.yaml: X ~ 37,
+// s = 4): 2 s applications of C.
 // (Beyond kMaxStages = 64, X > ~16,000, which only steps far above the stability limit or damping
 // ratios of ~100 give, the filter is applied `repeats` times over h / repeats.)
 // Why not a per-thread exact (or implicit) decay of each taut thread's stretch rate, one thread at a
@@ -30,8 +31,8 @@
 // momentum per step where the force law removes h c_j u: the slow breathing mode kept ~15 % of its
 // damping (the ring-down of ThreadDamping.* returned 1.002 of the weights' speed instead of 0.924),
 // and the exact-exponential form also froze the overdamped threads' creep (the spring's kick removed
-// every step; air_250g.yaml blew up at 0.13 s). A polynomial in the whole M^-1 C acts on the
-// net's modes, not on single threads.
+// every step; the default net, then air_250g.yaml, blew up at 0.13 s). A polynomial in the whole
+// M^-1 C acts on the net's modes, not on single threads.
 // Properties (test/unit/split_damping_test.cc checks each):
 //  - Momentum: the stage is carried as per-thread impulses g_j (on the first node along +e_j, on
 //    the second along -e_j: every application of C is), so sum m v is unchanged to rounding; the
