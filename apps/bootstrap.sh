@@ -290,10 +290,10 @@ fi
 # The long validation sweeps (label long: the 500-target boundary draw of the envelope's skill)
 # run last, and by default only when they fit CI's budget: NETCATCH_LONG=auto (the default) runs them
 # when the phases before took at most NETCATCH_LONG_IF_BEFORE seconds of wall time (default 1400 =
-# 23.3 min: 30 min less the long draw's ~350 s on 2 cores and a margin). On the default net in air
-# (2026-12-25) the draw costs ~690 s of CPU (its 100-draw ctest took 167 s of CPU, the long one
-# 5x the draws and the same table build); on the drag-free net it was ~415 s of CPU / ~210 s of wall and
-# the gate 1560. NETCATCH_LONG=1 always, =0 never.
+# 23.3 min: 30 min less the long draw's ~330 s on 2 cores and a margin). On the default net in air
+# (2026-12-25, fresh clone of b1bb2ce, load ~2) the draw took 326 s of wall, 618 s of CPU, after
+# 1,474 s of phases before it; on the drag-free net it was ~415 s of CPU / ~210 s of wall and the
+# gate 1560. NETCATCH_LONG=1 always, =0 never.
 # They judge the envelope on more draws; every check that guards correctness runs above, always.
 long_rc=0
 long_summary="skipped (NETCATCH_LONG=0)"
