@@ -24,19 +24,26 @@ except ImportError as e:  # pragma: no cover - depends on the environment
 import netcatch
 
 CLI = os.environ.get("NETCATCH_CLI")
+# The drag-free net (data/nets/drag_free.yaml and net_drag_free.yaml's spread over the default table's
+# config): what these tests check (every engine gives the same bytes) does not depend on the net, and
+# its shots cost a fraction of the default net's in air. The default net's validation path runs in
+# test_envelope.py and the C++ suite (EnvelopeValidation.*).
+DRAG_FREE = {"net.corner_mass": 0.05, "net.damping_ratio": 0.1, "net.first_natural_frequency": "auto",
+             "net.drag_model": "paper", "net.drag_coefficient": 0.0, "net.corner_radius": 0.0115,
+             "solver.damping": "force", "launch.spread_angle_deg": 25}
 # Two grid nodes (shooter_vx 0 and 3 m/s) of 0.35 s with a rim of 8 rays: every part of a node's data.
-BUILD = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0], "table.wind_x": [0.0],
+BUILD = {**DRAG_FREE, "table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0], "table.wind_x": [0.0],
          "duration": 0.35,
          "table.rim_angles": 8}
 # Four boundary draws (near the decision boundary: captures and misses) against a two-node table
-# of the default net with a rim and a sheet (built by the test: every outcome field of a draw
+# of the drag-free net with a rim and a sheet (built by the test: every outcome field of a draw
 # crosses the engine, draws.csv's rim / sheet columns included; the shipped loop table is 16 MB to
 # parse in every worker); the twin at the same step (half the cost of the default 0.5: ~1 s of CPU
 # per draw).
 DRAWS = 4
 VALIDATE = {"validation.draws": DRAWS, "validation.distribution": "boundary", "validation.bootstrap": 200,
             "validation.jobs": 2, "validation.twin_step_factor": 1.0}
-RIM_TABLE = {"table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0], "table.wind_x": [0.0],
+RIM_TABLE = {**DRAG_FREE, "table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0], "table.wind_x": [0.0],
              "table.rim_angles": 16, "table.rim_margin": 0.05}
 
 

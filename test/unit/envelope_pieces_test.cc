@@ -11,9 +11,11 @@
 //     conditions this test decodes from the row-major index), and Assemble puts it where the
 //     table's lookups find it (the track and t_open / t_close at the node's conditions);
 //   - Assemble and BuildNode refuse a wrong node count, wrong sizes, a node outside the grid.
-// Cost: 10 net shots of the grid and 8 truth shots (2 draws and their twins), ~2.5 s release.
+// Cost: 10 net shots of the grid, 4 for the validation's table and 8 truth shots (2 draws and their
+// twins), all on the drag-free net: ~2 s release, ~15 s under ASan.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -151,7 +153,13 @@ TEST(EnvelopePieces, DrawsShotApartAndScoredAreTheValidation) {
   cfg.validation.twin = true;
   cfg.validation.twin_step_factor = 1.0;  // the twin at the same step: half the cost of the default's
   cfg.validation.jobs = 2;  // the whole path's threads, in the sanitizer tree too
-  const EnvelopeTable table = EnvelopeTable::Load(ResolveDataPath(cfg.validation.table));
+  // The tiny drag-free table of the test above (4 nodes), not the shipped default: the truth shots
+  // fly the table's net, and what this test checks (the pieces give the whole run's bytes) does not
+  // depend on the net. On the default net in air its 8 truth shots cost 277 s under ASan (stop 29's
+  // slow fresh clone). The default net's validation path (air drag, the split stage, contact, twins)
+  // still runs under the sanitizers: EnvelopeValidation.SummaryCarriesSkillNoSkillRulesAndTheTruthFloor
+  // (envelope_validation_test.sanitize, 6 draws with twins on data/envelope/default.json).
+  const EnvelopeTable table = EnvelopeTable::Build(TinySpec());
   ValidationResult whole = ValidateEnvelope(cfg, table);
 
   // The client prepares; a "worker" prepares its own copy from the same config and seed, shoots the
@@ -169,6 +177,9 @@ TEST(EnvelopePieces, DrawsShotApartAndScoredAreTheValidation) {
   ScoreValidation(cfg, table, client);
 
   for (int i = 0; i < 2; ++i) {
+    std::printf("[ pieces ] draw %d: truth %d, first contact %.4f s, twin truth %d (0 missed, 1 grazed, 2 captured)\n", i,
+                static_cast<int>(client.draws[i].truth), client.draws[i].first_contact_time,
+                static_cast<int>(client.draws[i].twin_truth));
     EXPECT_EQ(client.draws[i].status, "complete") << i;
     EXPECT_TRUE(client.draws[i].has_twin) << i;
     EXPECT_EQ(client.draws[i].tof.size(), client.fractions.size()) << i;
