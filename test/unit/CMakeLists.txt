@@ -130,8 +130,13 @@ target_compile_definitions(mesh_test PRIVATE NETCATCH_MAKE_MESHES_EXE="$<TARGET_
 add_dependencies(mesh_test netcatch_make_meshes)
 netcatch_gtest(envelope_test unit envelope_test.cc WHOLE)
 # The full-net shots through an impact: release tree (label validation), see VALIDATION above.
+# Shoot.StiffenedSkinConservesMomentum (6 momentum shots, 46 s under ASan on stop 29's slow fresh clone)
+# too: the memory paths it takes run under the sanitizers in Shoot.AnalyticSteppingConservesMomentum
+# (analytic stepping, sdf, the skin on), Shoot.SplitDampingMissIsTheFreeFlightAndConservesMomentum
+# (substep and analytic, sdf) and Allocation.SdfContactAllocatesNothing (the skin's force beyond
+# stiff_depth, Compute and ComputeSubset).
 netcatch_gtest(shoot_test unit shoot_test.cc VALIDATION
-  "Shoot.CentredHitIsCaptured:Shoot.EdgeOrCornerThreadHitIsNotCaptured:Shoot.SdfNarrowPhaseAgreesWithExact:Shoot.TabulatedPathReplacesTheParabola:Shoot.MultirateMatchesRk4ThroughAnImpact:Shoot.MultirateVerdictsMatchSubsteps:Shoot.MissStopsEarlyWithTheSameVerdict:Shoot.CouplingConverges:Shoot.AnalyticPenetrationStaysInTheSkinOnFastShots:Shoot.StiffenedSkinKeepsTheTruthsPiercingDrawsInTheSkin:Shoot.SkinOffIsTheFormerLawBitForBit")
+  "Shoot.CentredHitIsCaptured:Shoot.EdgeOrCornerThreadHitIsNotCaptured:Shoot.SdfNarrowPhaseAgreesWithExact:Shoot.TabulatedPathReplacesTheParabola:Shoot.MultirateMatchesRk4ThroughAnImpact:Shoot.MultirateVerdictsMatchSubsteps:Shoot.MissStopsEarlyWithTheSameVerdict:Shoot.CouplingConverges:Shoot.AnalyticPenetrationStaysInTheSkinOnFastShots:Shoot.StiffenedSkinKeepsTheTruthsPiercingDrawsInTheSkin:Shoot.StiffenedSkinConservesMomentum:Shoot.SkinOffIsTheFormerLawBitForBit")
 netcatch_gtest(shoot_validation_test validation shoot_validation_test.cc)
 # The pursuit loop (issue 4): vehicles, control, formation, safety, modes, scenario checks.
 netcatch_gtest(pursuit_loop_test unit pursuit_loop_test.cc)
