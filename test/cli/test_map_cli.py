@@ -30,7 +30,7 @@ import math
 import numpy as np
 import pytest
 
-from cli_common import nc
+from cli_common import REPO, nc
 
 MAP_COLS = ["range_m", "offset_m", "height_m", "x_m", "y_m", "z_m", "x0_m", "y0_m", "z0_m", "t_arrival_s",
             "outcome", "first_contact_s", "contact_held", "enclosure_depth_m", "contact_time_s", "twins",
@@ -53,19 +53,38 @@ def resolved_target_position(folder):
     raise AssertionError("no target.position in config.resolved.yaml")
 
 
+# The maps of cli.map_good fly the drag-free shot (shoot_drag_free.yaml): what they check (the files,
+# the grid's positions, --jobs, the twins, the radius from the table) does not depend on the net, and
+# its shots cost less than half of the default net's in air (a 6-point map: 2.4 against 5.4 s of CPU).
+# At 7 m its +-0.5 m points miss, so the captured radius is computed with an uncaptured point (the air
+# net captures all six). cli.aim keeps the default net.
+SCENARIOS = REPO / "data" / "scenarios"
+DRAG_FREE_SHOT = SCENARIOS / "shoot_drag_free.yaml"
+
+
 # ----------------------------------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def free_flight(tmp_path_factory):
-    """`netcatch net` with shoot_default.yaml's net, launch and output rate: the free flight the shoot
-    command aims with (shoot_default.yaml = net_default.yaml + output.rate_hz 200 + the target)."""
+def centre_path(tmp_path_factory, *config):
+    """`netcatch net` with a shoot scenario's net, launch and output rate: the free flight the shoot
+    command aims with (shoot_default.yaml = net_default.yaml + output.rate_hz 200 + the target;
+    shoot_drag_free.yaml = net_drag_free.yaml + the same)."""
     out = tmp_path_factory.mktemp("net") / "free"
-    r = nc("net", "--set", "output.rate_hz=200", "--out", out, "--quiet")
+    r = nc("net", *config, "--set", "output.rate_hz=200", "--out", out, "--quiet")
     assert r.returncode == 0, r.stderr
     d = np.load(out / "nodes.npz")
     t, pos, m = d["t"], d["positions"], d["masses"]
     knots = pos.shape[1] - 4  # the last four nodes are the corner masses
     c = (pos[:, :knots, :] * m[None, :knots, None]).sum(axis=1) / m[:knots].sum()
     return t, c
+
+
+@pytest.fixture(scope="module")
+def free_flight(tmp_path_factory):
+    return centre_path(tmp_path_factory)  # the default shot's (net_default.yaml)
+
+
+@pytest.fixture(scope="module")
+def free_flight_drag_free(tmp_path_factory):
+    return centre_path(tmp_path_factory, SCENARIOS / "net_drag_free.yaml")
 
 
 def centre_at(free_flight, R):
@@ -147,12 +166,13 @@ GRID = ["--range", "5:7:2", "--offset", "-0.5:0.5:3", "--height", "0"]
 def small_map(tmp_path_factory):
     base = tmp_path_factory.mktemp("map")
     a, b = base / "jobs1", base / "jobs2"
-    ra = nc("shoot", "map", *GRID, "--jobs", 1, "--no-plots", "--out", a)
-    rb = nc("shoot", "map", *GRID, "--jobs", 2, "--out", b)
+    ra = nc("shoot", "map", DRAG_FREE_SHOT, *GRID, "--jobs", 1, "--no-plots", "--out", a)
+    rb = nc("shoot", "map", DRAG_FREE_SHOT, *GRID, "--jobs", 2, "--out", b)
     return ra, rb, a, b
 
 
-def test_map_good_files_and_columns(small_map, free_flight):
+def test_map_good_files_and_columns(small_map, free_flight_drag_free):
+    free_flight = free_flight_drag_free
     ra, rb, a, b = small_map
     assert ra.returncode == 0 and rb.returncode == 0, (ra.stderr, rb.stderr)
     for f in ("config.resolved.yaml", "map.csv", "ranges.csv", "map.json", "timing.json"):
@@ -213,7 +233,7 @@ def test_map_good_centre_point_is_the_aimed_shot(small_map, tmp_path):
     rows = [p for p in rows if (p["range_m"], p["offset_m"], p["height_m"]) == ("7", "0", "0")]
     assert len(rows) == 1
     out = tmp_path / "aim7"
-    r = nc("shoot", "--aim", 7, "--no-plots", "--out", out, "--quiet")
+    r = nc("shoot", DRAG_FREE_SHOT, "--aim", 7, "--no-plots", "--out", out, "--quiet")
     assert r.returncode == 0, r.stderr
     v = json.loads((out / "verdict.json").read_text())
     assert rows[0]["outcome"] == v["outcome"]
@@ -222,7 +242,7 @@ def test_map_good_centre_point_is_the_aimed_shot(small_map, tmp_path):
 
 
 def test_map_good_twins(tmp_path):
-    args = ["shoot", "map", "--range", 6, "--offset", "0:0.6:2", "--perturb", 2, "--jitter", 0.02, "--no-plots",
+    args = ["shoot", "map", DRAG_FREE_SHOT, "--range", 6, "--offset", "0:0.6:2", "--perturb", 2, "--jitter", 0.02, "--no-plots",
             "--jobs", 2, "--quiet", "--set", "duration=0.6"]
     a, b = tmp_path / "a", tmp_path / "b"
     assert nc(*args, "--out", a).returncode == 0
