@@ -8,7 +8,7 @@
 option(NETCATCH_UNIT_TESTS "Build and register the label-unit GoogleTest executables" ON)
 include(GoogleTest)
 # netcatch_gtest(name label sources... [WHOLE] [ENVIRONMENT env...] [VALIDATION gtest-filter]
-#                [SANITIZE gtest-filter])
+#                [SANITIZE gtest-filter] [SHARED_FIELD gtest-filter])
 # Each GoogleTest is its own ctest (a process of its own), except with WHOLE: one ctest runs the
 # whole executable, for suites whose tests share an expensive SetUpTestSuite (a net simulated once
 # instead of once per test: a minute of the sanitizer run for envelope_test).
@@ -24,6 +24,11 @@ include(GoogleTest)
 # `ctest -L 'unit|sanitize'` there (not the label validation). Their executables are the target
 # netcatch_sanitize_gtests. (One ctest, not one per test: gtest_discover_tests of CMake 3.25 cannot
 # give a test two labels.)
+# SHARED_FIELD (label-unit tests): the unit tests that match the filter run as one ctest,
+# <name>.shared_field (label unit), in one process: each builds the same target-mesh signed distance
+# field (the sdf narrow phase, net/mesh_sdf.h), which MeshSdf::Shared caches for the process only;
+# under ASan + UBSan that build is ~28 s of CPU (2 s in release), most of such a test's cost. The
+# others stay one ctest each.
 # The test programs share one precompiled header (cmake/NetcatchPch.cmake): its holder is compiled
 # with exactly the flags netcatch_gtest gives a test program (-fPIE, -O0 in the sanitizer tree).
 if(NETCATCH_PCH)
@@ -37,7 +42,22 @@ endif()
 set(_netcatch_unit_gtest_targets "")
 set(_netcatch_sanitize_gtest_targets "")
 function(netcatch_gtest name label)
-  cmake_parse_arguments(PARSE_ARGV 2 G "WHOLE" "VALIDATION;SANITIZE" "ENVIRONMENT")
+  cmake_parse_arguments(PARSE_ARGV 2 G "WHOLE" "VALIDATION;SANITIZE;SHARED_FIELD" "ENVIRONMENT")
+  if(G_SHARED_FIELD AND (NOT label STREQUAL "unit" OR G_WHOLE))
+    message(FATAL_ERROR "netcatch_gtest(${name}): SHARED_FIELD is for label-unit executables without WHOLE")
+  endif()
+  # The unit tests registered one by one: all but the validation and shared-field ones.
+  set(_unit_filter "")
+  if(G_VALIDATION AND label STREQUAL "unit")
+    set(_unit_filter "${G_VALIDATION}")
+  endif()
+  if(G_SHARED_FIELD)
+    if(_unit_filter)
+      set(_unit_filter "${_unit_filter}:${G_SHARED_FIELD}")
+    else()
+      set(_unit_filter "${G_SHARED_FIELD}")
+    endif()
+  endif()
   if(G_SANITIZE AND NOT label STREQUAL "validation")
     message(FATAL_ERROR "netcatch_gtest(${name}): SANITIZE is for label-validation executables")
   endif()
@@ -81,13 +101,22 @@ function(netcatch_gtest name label)
         set_tests_properties(${name} PROPERTIES ENVIRONMENT "${G_ENVIRONMENT}")
       endif()
     endif()
-  elseif(_validation)
-    gtest_discover_tests(${name} TEST_FILTER "${G_VALIDATION}" PROPERTIES LABELS validation ${_env} DISCOVERY_TIMEOUT 60)
-    if(_units)
-      gtest_discover_tests(${name} TEST_FILTER "-${G_VALIDATION}" PROPERTIES LABELS ${label} ${_env} DISCOVERY_TIMEOUT 60)
+  else()
+    if(_validation)
+      gtest_discover_tests(${name} TEST_FILTER "${G_VALIDATION}" PROPERTIES LABELS validation ${_env} DISCOVERY_TIMEOUT 60)
     endif()
-  elseif(_units)
-    gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${_env} DISCOVERY_TIMEOUT 60)
+    if(_units AND _unit_filter)
+      gtest_discover_tests(${name} TEST_FILTER "-${_unit_filter}" PROPERTIES LABELS ${label} ${_env} DISCOVERY_TIMEOUT 60)
+    elseif(_units)
+      gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${_env} DISCOVERY_TIMEOUT 60)
+    endif()
+    if(_units AND G_SHARED_FIELD)
+      add_test(NAME ${name}.shared_field COMMAND ${name} --gtest_filter=${G_SHARED_FIELD})
+      set_tests_properties(${name}.shared_field PROPERTIES LABELS ${label} TIMEOUT 1200)
+      if(G_ENVIRONMENT)
+        set_tests_properties(${name}.shared_field PROPERTIES ENVIRONMENT "${G_ENVIRONMENT}")
+      endif()
+    endif()
   endif()
   if(G_SANITIZE AND NETCATCH_SANITIZE)
     add_test(NAME ${name}.sanitize COMMAND ${name} --gtest_filter=${G_SANITIZE})
@@ -119,7 +148,9 @@ target_link_libraries(fast_kernels_test PRIVATE SUNDIALS::nvecserial)
 # Issue 13 D5: the scheme-against-scheme agreement and the rtol convergence also under the sanitizers.
 netcatch_gtest(integrators_test validation integrators_test.cc SANITIZE "Convergence.*:AllMethods/Agreement.*")
 netcatch_gtest(mesh_test unit mesh_test.cc)
-netcatch_gtest(contact_test unit contact_test.cc)
+# The two Mavic sdf tests share their field (SHARED_FIELD above): ASan 24.1 -> 15.7 s of CPU.
+netcatch_gtest(contact_test unit contact_test.cc
+  SHARED_FIELD "Contact.SdfMatchesExactOnDrapedNet:Contact.SdfSkipOfUntouchedThreadsSeesContactsInTime")
 # Issue 11: the normal contact over a step in closed form (contact_oscillator.h) against RK4.
 netcatch_gtest(contact_oscillator_test unit contact_oscillator_test.cc)
 # Issue 11: the target mesh's signed distance field against FCL, the winding number and thin parts.
@@ -130,13 +161,15 @@ target_compile_definitions(mesh_test PRIVATE NETCATCH_MAKE_MESHES_EXE="$<TARGET_
 add_dependencies(mesh_test netcatch_make_meshes)
 netcatch_gtest(envelope_test unit envelope_test.cc WHOLE)
 # The full-net shots through an impact: release tree (label validation), see VALIDATION above.
+# The unit tests of the sdf narrow phase share their field (SHARED_FIELD above): ASan 64.9 -> 35.7 s of CPU.
 # Shoot.StiffenedSkinConservesMomentum (6 momentum shots, 46 s under ASan on stop 29's slow fresh clone)
 # too: the memory paths it takes run under the sanitizers in Shoot.AnalyticSteppingConservesMomentum
 # (analytic stepping, sdf, the skin on), Shoot.SplitDampingMissIsTheFreeFlightAndConservesMomentum
 # (substep and analytic, sdf) and Allocation.SdfContactAllocatesNothing (the skin's force beyond
 # stiff_depth, Compute and ComputeSubset).
 netcatch_gtest(shoot_test unit shoot_test.cc VALIDATION
-  "Shoot.CentredHitIsCaptured:Shoot.EdgeOrCornerThreadHitIsNotCaptured:Shoot.SdfNarrowPhaseAgreesWithExact:Shoot.TabulatedPathReplacesTheParabola:Shoot.MultirateMatchesRk4ThroughAnImpact:Shoot.MultirateVerdictsMatchSubsteps:Shoot.MissStopsEarlyWithTheSameVerdict:Shoot.CouplingConverges:Shoot.AnalyticPenetrationStaysInTheSkinOnFastShots:Shoot.StiffenedSkinKeepsTheTruthsPiercingDrawsInTheSkin:Shoot.StiffenedSkinConservesMomentum:Shoot.SkinOffIsTheFormerLawBitForBit")
+  "Shoot.CentredHitIsCaptured:Shoot.EdgeOrCornerThreadHitIsNotCaptured:Shoot.SdfNarrowPhaseAgreesWithExact:Shoot.TabulatedPathReplacesTheParabola:Shoot.MultirateMatchesRk4ThroughAnImpact:Shoot.MultirateVerdictsMatchSubsteps:Shoot.MissStopsEarlyWithTheSameVerdict:Shoot.CouplingConverges:Shoot.AnalyticPenetrationStaysInTheSkinOnFastShots:Shoot.StiffenedSkinKeepsTheTruthsPiercingDrawsInTheSkin:Shoot.StiffenedSkinConservesMomentum:Shoot.SkinOffIsTheFormerLawBitForBit"
+  SHARED_FIELD "Shoot.AnalyticSteppingConservesMomentum:Shoot.SplitDampingMissIsTheFreeFlightAndConservesMomentum")
 netcatch_gtest(shoot_validation_test validation shoot_validation_test.cc)
 # The pursuit loop (issue 4): vehicles, control, formation, safety, modes, scenario checks.
 netcatch_gtest(pursuit_loop_test unit pursuit_loop_test.cc)
