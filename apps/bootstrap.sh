@@ -12,8 +12,8 @@
 # Phases: Debian packages (the install line of the project notes STACK.md; only the missing ones, apt
 # is skipped entirely when all are present) -> Python packages (PIP_PACKAGES below, for the python3 on
 # PATH, only the missing ones) -> configure (Ninja, Release, tests + python + bench; the unit tests
-# only when the sanitizer tree is skipped; precompiled headers in both trees, unity builds of the
-# libraries and the CLI in the release tree: cmake/NetcatchPch.cmake) ->
+# only when the sanitizer tree is skipped; precompiled headers and unity builds of the libraries and
+# the CLI in both trees: cmake/NetcatchPch.cmake) ->
 # build -> run | test. Every phase is idempotent: re-running only redoes what is out of date.
 #
 # Environment (all optional):
@@ -237,17 +237,19 @@ phase_done
 # test/unit/CMakeLists.txt SANITIZE). NETCATCH_ASAN_LABELS='unit|regression|validation' runs every
 # CLI and validation test there (minus the entries that only time things or rebuild a CMake project,
 # ASAN_EXCLUDE): ~1 h of CPU, beyond CI's budget (the full-net shots cost ~20x under ASan).
+# Unity builds there too (2026-12-25, uncached, the three targets below at -j2: 845 s of CPU against
+# 1,066 s without, load 3-5; cmake/NetcatchPch.cmake).
 ASAN_LABELS="${NETCATCH_ASAN_LABELS:-unit|sanitize}"
 ASAN_EXCLUDE='^(cli\.bench|cli\.vision_bench|cli\.vision_loop_bench|cli\.install_consumer)$'
 asan_rc=0
 asan_summary="skipped (NETCATCH_SKIP_ASAN=1)"
 if [[ "${NETCATCH_SKIP_ASAN:-0}" != 1 ]]; then
-  phase "configure $ASAN_DIR (ASan + UBSan, -O1 -g1, precompiled headers, python and benchmarks off)"
+  phase "configure $ASAN_DIR (ASan + UBSan, -O1 -g1, precompiled headers, unity builds, python and benchmarks off)"
   check_generator "$ASAN_DIR"
   cmake -S . -B "$ASAN_DIR" -G Ninja \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-    -DNETCATCH_SANITIZE=ON -DNETCATCH_PCH=ON \
+    -DNETCATCH_SANITIZE=ON -DNETCATCH_PCH=ON -DNETCATCH_UNITY=ON \
     -DNETCATCH_BUILD_TESTS=ON -DNETCATCH_UNIT_TESTS=ON -DNETCATCH_BUILD_PYTHON=OFF -DNETCATCH_BUILD_BENCH=OFF \
     -DPython_EXECUTABLE="$PYTHON" || asan_rc=$?
   phase_done

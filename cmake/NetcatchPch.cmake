@@ -56,15 +56,19 @@ function(netcatch_precompile_reuse target from)
   endif()
 endfunction()
 
-# Unity builds (NETCATCH_UNITY, default OFF; `bootstrap.sh` turns them on in its release tree, not
-# in its sanitizer tree, where they do not pay: netcatch_net's first batch of 8 sources under ASan +
-# UBSan at -O1 -g1, uncached, -j1, two interleaved rounds at load 4-8 (2026-12-25): 147.2 / 87.9 s
-# of CPU one by one against 88.7 / 87.4 s as one unit): the sources of each library and of the CLI are
+# Unity builds (NETCATCH_UNITY, default OFF; `bootstrap.sh` turns them on in its release and
+# sanitizer trees): the sources of each library and of the CLI are
 # compiled NETCATCH_UNITY_BATCH at a time as one translation unit (CMake's UNITY_BUILD), so the
 # templates they share (Eigen expressions, the net shot's types, std containers, nlohmann/yaml-cpp)
 # are instantiated, optimised and emitted once per batch instead of once per file.
 # Measured (2026-12-25, uncached release tree, whole `cmake --build` at -j2, user + sys CPU): 472 s
-# with (load 3-5) against 617 s without (load 4-7), the same sources.
+# with (load 3-5) against 617 s without (load 4-7), the same sources. The sanitizer tree (ASan +
+# UBSan, -O1 -g1, bootstrap's configure line and its three targets netcatch_unit_gtests
+# netcatch_sanitize_gtests netcatch, uncached, -j2, 2026-12-25): 845 s of CPU with against 1,066 s
+# without (-21 %; load 3-5 both). netcatch_net's first batch of 8 sources alone had shown no gain
+# there (87.9 s one by one against 87.4 s as one unit, -j1, load 4-8). In both builds two jobs ran
+# nearly all the time (.ninja_log): the fewer, larger units add no serial tail at -j2. The tests of
+# that tree pass with it (ctest -L 'unit|sanitize').
 # Not the Python module (its binding files reuse helper names across files with other overloads, an
 # error in one unit) nor the one-source test programs (nothing to share).
 # What it does not change: the code. Each file's anonymous-namespace names must be unique within its
