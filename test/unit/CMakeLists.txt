@@ -112,7 +112,22 @@ function(netcatch_gtest name label)
     endif()
     if(_units AND G_SHARED_FIELD)
       add_test(NAME ${name}.shared_field COMMAND ${name} --gtest_filter=${G_SHARED_FIELD})
-      set_tests_properties(${name}.shared_field PROPERTIES LABELS ${label} TIMEOUT 1200)
+      # Every name of the filter must run: a renamed test would otherwise leave both registrations
+      # silently (GoogleTest 1.12 passes a filter that selects nothing). "Running N tests" with any
+      # other N fails the ctest (N < 10 names).
+      string(REPLACE ":" ";" _names "${G_SHARED_FIELD}")
+      list(LENGTH _names _n)
+      if(_n GREATER 9)
+        message(FATAL_ERROR "netcatch_gtest(${name}): at most 9 names in SHARED_FIELD")
+      endif()
+      set(_other "")
+      foreach(_d RANGE 0 9)
+        if(NOT _d EQUAL _n)
+          string(APPEND _other "${_d}|")
+        endif()
+      endforeach()
+      set_tests_properties(${name}.shared_field PROPERTIES LABELS ${label} TIMEOUT 1200
+        FAIL_REGULAR_EXPRESSION "Running (${_other}[1-9][0-9]+) tests? from")
       if(G_ENVIRONMENT)
         set_tests_properties(${name}.shared_field PROPERTIES ENVIRONMENT "${G_ENVIRONMENT}")
       endif()
