@@ -13,8 +13,10 @@ import socket
 import subprocess
 import time
 import warnings
+from pathlib import Path
 
 import pytest
+import yaml
 
 try:
     from dask import distributed as dd
@@ -28,9 +30,19 @@ CLI = os.environ.get("NETCATCH_CLI")
 # config): what these tests check (every engine gives the same bytes) does not depend on the net, and
 # its shots cost a fraction of the default net's in air. The default net's validation path runs in
 # test_envelope.py and the C++ suite (EnvelopeValidation.*).
-DRAG_FREE = {"net.corner_mass": 0.05, "net.damping_ratio": 0.1, "net.first_natural_frequency": "auto",
-             "net.drag_model": "paper", "net.drag_coefficient": 0.0, "net.corner_radius": 0.0115,
-             "solver.damping": "force", "launch.spread_angle_deg": 25}
+# Read from those files (the keys where drag_free.yaml differs from default.yaml), not written again here.
+DATA = Path(__file__).resolve().parents[2] / "data"
+
+
+def drag_free_keys():
+    free, air = (yaml.safe_load((DATA / "nets" / f).read_text()) for f in ("drag_free.yaml", "default.yaml"))
+    keys = {f"{sec}.{k}": v for sec in ("net", "solver") for k, v in free[sec].items() if air[sec].get(k) != v}
+    keys["launch.spread_angle_deg"] = yaml.safe_load(
+        (DATA / "scenarios" / "net_drag_free.yaml").read_text())["launch"]["spread_angle_deg"]
+    return keys
+
+
+DRAG_FREE = drag_free_keys()
 # Two grid nodes (shooter_vx 0 and 3 m/s) of 0.35 s with a rim of 8 rays: every part of a node's data.
 BUILD = {**DRAG_FREE, "table.shooter_vx": [0.0, 3.0], "table.shooter_vy": [0.0], "table.shooter_vz": [0.0], "table.wind_x": [0.0],
          "duration": 0.35,
