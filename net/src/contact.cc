@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -138,6 +140,10 @@ struct NetTargetContact::Impl {
   Vector3d box_min, box_max;              // mesh bounds (m, body)
   Vector3d sphere_center;                 // bounding sphere (m, body)
   double sphere_radius = 0;
+  // Diagnosis (issue 11 D3): NETCATCH_CONTACT_DUMP=<depth, m> prints to stderr the deepest contact
+  // of every Compute call deeper than that (one comparison per call when unset; DumpDeepest).
+  double dump_depth = std::numeric_limits<double>::infinity();
+  long dump_calls = 0;
 
   fcl::BVHModel<Bv> bvh;
   fcl::Capsuled capsule{1, 1};
@@ -713,6 +719,7 @@ NetTargetContact::NetTargetContact(const NetModel& net, const TriangleMesh& mesh
   }
   const int nv = static_cast<int>(mesh.vertices.size());
   Impl& im = *impl_;
+  if (const char* dump = std::getenv("NETCATCH_CONTACT_DUMP")) im.dump_depth = std::strtod(dump, nullptr);
   std::vector<fcl::Vector3d> points(mesh.vertices.begin(), mesh.vertices.end());
   std::vector<fcl::Triangle> triangles;
   triangles.reserve(mesh.triangles.size());
@@ -839,6 +846,45 @@ void NetTargetContact::NearPrimitives(const double* r, const RigidPose& target, 
   }
 }
 
+// Grid steps from knot i to the nearest corner knot (-1 for a corner mass itself).
+static int CornerDistance(const NetModel& net, int i) {
+  if (i >= net.num_knots) return -1;
+  const int a = i / net.ns, b = i % net.ns, e = net.ns - 1;
+  return std::min(a, e - a) + std::min(b, e - b);
+}
+
+static void DumpDeepest(const NetModel& net, const std::vector<NetContact>& contacts_, long calls, const double* r,
+                        const double* v, const RigidPose& target, const ContactResult& res) {
+  const NetContact* deep = nullptr;
+  for (const NetContact& ct : contacts_)
+    if (!deep || ct.depth > deep->depth) deep = &ct;
+  if (!deep) return;
+  auto tension = [&](int j) {
+    const double len = (Eigen::Map<const Vector3d>(r + 3 * net.tj[j]) - Eigen::Map<const Vector3d>(r + 3 * net.ti[j])).norm();
+    return std::max(0.0, net.k[j] * (len - net.l0[j]));
+  };
+  auto max_tension_at = [&](int i) {
+    double tmax = 0;
+    for (int j = 0; j < net.num_threads(); ++j)
+      if (net.ti[j] == i || net.tj[j] == i) tmax = std::max(tmax, tension(j));
+    return tmax;
+  };
+  const NetContact& ct = *deep;
+  const int i = ct.node_i, j = ct.node_j;
+  Vector3d v_net = Eigen::Map<const Vector3d>(v + 3 * i);
+  if (j >= 0) v_net = (1 - ct.t) * v_net + ct.t * Eigen::Map<const Vector3d>(v + 3 * j);
+  const Vector3d v_rel = v_net - (target.v_WT + target.w_WT.cross(ct.point_W - target.p_WT));
+  std::fprintf(stderr,
+               "contact_dump call %ld contacts %d pierced %d deepest %s %d nodes %d %d masses_g %.4g %.4g "
+               "corner_dist %d %d t %.3f depth_mm %.4f m_eff_g %.4g fn_N %.5g vn_mps %.4g tension_N %.5g "
+               "max_tension_at_ends_N %.5g %.5g\n",
+               calls, res.num_contacts, res.pierced, ct.kind == NetContact::Kind::kThread ? "thread" : "node",
+               ct.index, i, j, 1e3 * net.mass[i], j >= 0 ? 1e3 * net.mass[j] : 0.0, CornerDistance(net, i),
+               j >= 0 ? CornerDistance(net, j) : -2, ct.t, 1e3 * ct.depth, 1e3 * ct.mass, ct.force_W.dot(ct.normal_W),
+               v_rel.dot(ct.normal_W), ct.kind == NetContact::Kind::kThread ? tension(ct.index) : 0.0,
+               max_tension_at(i), j >= 0 ? max_tension_at(j) : 0.0);
+}
+
 ContactResult NetTargetContact::ComputeImpl(const double* r, const double* v, const RigidPose& target,
                                             double* net_forces, const int* thread_list, int num_thread_list,
                                             const int* node_list, int num_node_list) {
@@ -945,6 +991,8 @@ ContactResult NetTargetContact::ComputeImpl(const double* r, const double* v, co
     for (int x = 0; x < 3; ++x) net_forces[3 * i + x] += ct.force_W[x];
     contacts_.push_back(ct);
   }
+  ++im.dump_calls;
+  if (res.max_penetration > im.dump_depth) DumpDeepest(net, contacts_, im.dump_calls, r, v, target, res);
   return res;
 }
 

@@ -491,6 +491,22 @@ void ShootConfig::Validate() const {
     throw ConfigError("solver.method", "bullet",
                       "explicit or a CVODE method (bdf-klu, bdf-dense, bdf-spgmr, adams): the Bullet backend "
                       "cannot take a target");
+  // The stiffened skin's own substeps (contact.h, shoot.h): symplectic Euler with the whole net
+  // substepped near the target, and a skin to resolve.
+  if (contact.stiff_step_fraction > 0) {
+    const std::string v = FormatValue(contact.stiff_step_fraction);
+    if (!(contact.stiffness_mass > 0))
+      throw ConfigError("contact.stiff_step_fraction", v,
+                        "0 while contact.stiffness_mass is 0 (no stiffened skin to substep)");
+    if (contact.stepping != "substep")
+      throw ConfigError("contact.stiff_step_fraction", v,
+                        "0 unless contact.stepping is substep (the stiffened skin's substeps are those of the "
+                        "whole-net substep stepping; got contact.stepping " + contact.stepping + ")");
+    if (!(solver.method == "explicit" && solver.explicit_scheme != "rk4"))
+      throw ConfigError("contact.stiff_step_fraction", v,
+                        "0 unless the solver is explicit symplectic Euler (solver.method explicit, "
+                        "solver.explicit_scheme not rk4)");
+  }
 }
 
 TriangleMesh LoadTargetMesh(const std::string& mesh, const std::string& key) {
@@ -694,10 +710,14 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     // the contact's stability bound h w sqrt(5) (1 + zeta) < 2 (contact.h) for any step_fraction.
     // With the stiffened skin (contact.h) the spring beyond stiff_depth is m_k w^2 on a node of
     // mass m >= the lightest, the damping unchanged: h w sqrt(5) (sqrt(q) + zeta) < 2, q = m_k / m.
+    // With contact.stiff_step_fraction the stiffened spring's bound applies to its own substeps
+    // only (stiff_fine below): a substep is split when its query holds a stiffened contact.
     const double stiff_q = std::max(1.0, cfg.contact.stiffness_mass / *std::min_element(m.mass.begin(), m.mass.end()));
+    const bool stiff_substeps = cfg.contact.stiff_step_fraction > 0;
+    const double stiff_stable = 2.0 / (std::sqrt(5.0) * (std::sqrt(stiff_q) + cfg.contact.damping_ratio));
     const double h_near =
         std::min({cfg.contact.step_fraction, 2.0 / (std::sqrt(5.0) * (1 + cfg.contact.damping_ratio)),
-                  2.0 / (std::sqrt(5.0) * (std::sqrt(stiff_q) + cfg.contact.damping_ratio))}) /
+                  stiff_substeps ? std::numeric_limits<double>::infinity() : stiff_stable}) /
         cfg.contact.frequency;
     // The broad phase of a free step of hh from here (shoot.h "Free steps"): the net's box grown by
     // how far any point of the net can move relative to the target's reach centre in the step.
@@ -1033,6 +1053,66 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       out.multirate_active += static_cast<long>(active.size());
       ++out.multirate_steps;
     };
+    // The stiffened skin's own substeps (contact.stiff_step_fraction > 0; shoot.h): beyond
+    // stiff_depth a contact point lighter than m_k is held by the spring m_k w^2, so the lightest
+    // node under it rings at w_k = w sqrt(q), q = m_k / m_min (contact.h). The step_fraction
+    // substep keeps that spring stable (h w sqrt(5) (sqrt(q) + zeta) < 2, h_near above) but not
+    // resolved: on the default net (m_k 8 g, m_min 0.154 g: h w_k = 0.72) the truth's pierced
+    // shots ring at the substep's period 2 (issue-11 notes of 2026-12-25). A substep of h_near
+    // whose query holds a stiffened contact is split into stiff_fine equal ones with
+    // h w_k <= stiff_step_fraction (split_substep); elsewhere the substeps are h_near.
+    const double h_stiff =
+        std::min(cfg.contact.stiff_step_fraction / std::sqrt(stiff_q), stiff_stable) / cfg.contact.frequency;
+    const long stiff_fine =
+        stiff_substeps ? std::max(1L, static_cast<long>(std::ceil(h_near / h_stiff - 1e-9))) : 1L;
+    auto stiffened_query = [&] {
+      const ContactResult& c = cc.last();
+      if (c.num_contacts == 0 || !(c.max_penetration > cfg.contact.stiff_depth)) return false;
+      for (const NetContact& ct : cc.contact().contacts())
+        if (ct.depth > cfg.contact.stiff_depth && ct.mass < cfg.contact.stiffness_mass) return true;
+      return false;
+    };
+    // One substep of hc as `substep` does, but its query at the start decides: when it holds a
+    // stiffened contact the substep is taken as stiff_fine equal ones, each with its own query
+    // and forces (Fp's forces at the start are reused only for a piece they were made for).
+    // Returns the pieces taken.
+    auto split_substep = [&](double hc, bool near, bool forces) -> long {
+      if (near) {
+        to_aos(r.data(), v.data());
+        cc.Compute(r.data(), v.data(), body.pose());
+      } else {
+        cc.Skip();
+      }
+      const long f = stiffened_query() ? stiff_fine : 1;
+      const double hh = hc / static_cast<double>(f);
+      for (long e = 0; e < f; ++e) {
+        if (e > 0) {
+          near = cc.MayTouch(Xc[0], Xc[1], Xc[2], 1, body.pose());
+          if (near) {
+            to_aos(r.data(), v.data());
+            cc.Compute(r.data(), v.data(), body.pose());
+          } else {
+            cc.Skip();
+          }
+        }
+        if (!(forces && e == 0 && (!stage || f == 1))) net_forces(hh);
+        const ContactResult& c = cc.last();
+        Vector3d Fc = Vector3d::Zero(), tau = Vector3d::Zero();
+        if (near && c.num_contacts > 0) {
+          const auto& fc = cc.forces();
+          for (int i = 0; i < N; ++i)
+            for (int d = 0; d < 3; ++d) Fp[d][i] += fc[3 * i + d];
+          cc.NoteFirstContact(t, v.data(), body.pose());
+          Fc = c.force_W;
+          tau = c.torque_W;
+        }
+        for (int d = 0; d < 3; ++d) SymplecticEulerSoA(N, hh, m.gravity[d], Fp[d], im, &X[d * N], &X[(3 + d) * N]);
+        body.Step(t, hh, Fc, tau);
+        out.target_impulse += hh * Fc;
+        t += hh;
+      }
+      return f;
+    };
     stepper.step = [&](double hh) {
       reuse_next = have_next;  // only the step right after an accepted closed-form step
       have_next = false;
@@ -1047,6 +1127,15 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
         return true;
       }
       // (The split stage's forces in Fp are an impulse over hh: a substep of hh / sub takes its own.)
+      if (stiff_substeps) {  // contact.stiff_step_fraction: a substep whose query is stiffened is split
+        long taken = 0;
+        for (long q = 0; q < sub; ++q)
+          taken += split_substep(hh / static_cast<double>(sub),
+                                 q == 0 || cc.MayTouch(Xc[0], Xc[1], Xc[2], 1, body.pose()),
+                                 q == 0 && (!stage || sub == 1));
+        out.near_substeps += taken;
+        return true;
+      }
       for (long q = 0; q < sub; ++q)
         substep(hh / static_cast<double>(sub), q == 0 || cc.MayTouch(Xc[0], Xc[1], Xc[2], 1, body.pose()),
                 q == 0 && (!stage || sub == 1));

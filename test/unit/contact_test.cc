@@ -236,13 +236,15 @@ TEST(Contact, ParamsSchema) {
   std::vector<FlatField> rows;
   Flattener flat(rows, "contact");
   p.Visit(flat);
-  ASSERT_EQ(rows.size(), 13u);
+  ASSERT_EQ(rows.size(), 14u);
   EXPECT_EQ(rows[0].key, "contact.frequency");
   EXPECT_EQ(rows[0].unit, "rad/s");
   EXPECT_EQ(rows[11].key, "contact.stiffness_mass");  // issue 11 D3, the stiffened skin (off: 0)
   EXPECT_EQ(rows[11].unit, "kg");
   EXPECT_EQ(rows[12].key, "contact.stiff_depth");
   EXPECT_EQ(rows[12].unit, "m");
+  EXPECT_EQ(rows[13].key, "contact.stiff_step_fraction");  // the stiffened skin's own substeps (off: 0)
+  EXPECT_EQ(p.stiff_step_fraction, 0.0);
   EXPECT_EQ(p.stiffness_mass, 0.008);  // the default contact since 2026-12-25: 8 g beyond 1.5 mm
   EXPECT_EQ(p.stiff_depth, 0.0015);
   YamlReader reader(YAML::Load("frequency: -1"), "contact");

@@ -451,11 +451,12 @@ struct MomentumRun {
 };
 MomentumRun MomentumShot(const std::string& stepping, const std::string& narrow_phase,
                          const std::string& damping = "force", double stiffness_mass = ContactParams{}.stiffness_mass,
-                         double stiff_depth = ContactParams{}.stiff_depth) {
+                         double stiff_depth = ContactParams{}.stiff_depth, double stiff_step_fraction = 0.0) {
   ShootConfig cfg = Shot(0.05, -0.2, "free");  // without gravity the net's centre stays at z ~ 0
   cfg.solver.damping = damping;
   cfg.contact.stiffness_mass = stiffness_mass;
   cfg.contact.stiff_depth = stiff_depth;
+  cfg.contact.stiff_step_fraction = stiff_step_fraction;
   cfg.gravity = {0, 0, 0};
   cfg.duration = kMomentumShotEnd;
   cfg.contact.stepping = stepping;
@@ -851,6 +852,16 @@ TEST(Shoot, BadInputNamesTheKey) {
   expect_key([&] { LoadTargetMesh("meshes/no_such_mesh.obj"); }, "target.mesh");
   expect_key([&] { LoadConfig<ShootConfig>(path, {"contact.stiffness_mass=-1e-3"}); }, "contact.stiffness_mass");
   expect_key([&] { LoadConfig<ShootConfig>(path, {"contact.stiffness_mass=0.5"}); }, "contact.stiffness_mass");
+  // The stiffened skin's own substeps (contact.stiff_step_fraction): a fraction in [0, 2], only
+  // with a skin to substep and with the whole-net substep stepping of symplectic Euler.
+  expect_key([&] { LoadConfig<ShootConfig>(path, {"contact.stiff_step_fraction=-0.5"}); }, "contact.stiff_step_fraction");
+  expect_key([&] { LoadConfig<ShootConfig>(path, {"contact.stiff_step_fraction=3"}); }, "contact.stiff_step_fraction");
+  expect_key([&] { LoadConfig<ShootConfig>(path, {"contact.stiff_step_fraction=1", "contact.stiffness_mass=0"}); },
+             "contact.stiff_step_fraction");
+  expect_key([&] { LoadConfig<ShootConfig>(path, {"contact.stiff_step_fraction=1", "contact.stepping=analytic"}); },
+             "contact.stiff_step_fraction");
+  expect_key([&] { LoadConfig<ShootConfig>(path, {"contact.stiff_step_fraction=1", "solver.explicit_scheme=rk4"}); },
+             "contact.stiff_step_fraction");
   expect_key([&] {  // the stiffened skin must start inside the contact radius R (5.5 mm)
     SimulateShot(LoadConfig<ShootConfig>(path, {"contact.stiffness_mass=0.008", "contact.stiff_depth=0.0055"}), Mavic());
   }, "contact.stiff_depth");
@@ -861,6 +872,117 @@ TEST(Shoot, BadInputNamesTheKey) {
   const std::string junk = (test::ScratchPath("junk_mesh.obj")).string();
   std::ofstream(junk) << "this is not a mesh\n";
   expect_key([&] { LoadTargetMesh(junk); }, "target.mesh");
+}
+
+// Issue 11 D3 on the default net (250 g weights, air drag; data/nets/default.yaml): the draws on
+// which the truth (fcl/substep) with the default contact (8 g beyond 1.5 mm) pierces: seed 1's
+// 2,000-draw calibration 518, 1976, 269, 631, 946 and seed 3's out-of-sample 991, 1541, each the
+// default shot with the draw's launch (45 degrees down, the shooter's velocity), wind and kinematic
+// target, as `netcatch envelope replay` resolves them, to the verdict (its config.resolved.yaml
+// differs from shoot_default.yaml in exactly these keys). Measured with the default contact
+// (2026-12-25, replays and this test planted): 7.20, 6.06, 5.50, 5.50, 5.50, 5.50, 5.50 mm, 132,
+// 448, 4, 20, 3, 11, 4 pierced queries: fails. With the skin law of contact.h (the stiffened
+// skin's substeps: stiffness_mass 0.04, stiff_step_fraction 1.0): 3.50, 2.62, 2.06, 1.54, 2.65,
+// 1.69, 2.73 mm, none pierced, the same 7 verdicts as the default contact (grazed, captured,
+// grazed, captured, captured, grazed, grazed). ~12 s of CPU in release.
+struct AirDraw {
+  int seed, draw;
+  double wind_x;
+  Vec3d shooter_velocity, target_position, target_velocity;
+  double target_yaw;
+};
+const AirDraw kAirPiercedDraws[] = {
+    {1, 518, 1.8273991404449523, {0.12935274040479383, 0.6644336051189295, -0.9058695816339748},
+     {1.234132550730855, -0.32276139714419316, -1.5923553362310237},
+     {-4.367274461627804, -0.8969215500543626, 1.9042789421352238}, 2.933638011339837},
+    {1, 1976, 1.7524753449717334, {2.890488220526149, -1.607845468213788, -1.3803091481400713},
+     {4.144933324504624, 1.3190631428633788, -4.510181401951353},
+     {1.4100687481803567, -2.949391655979348, 1.0319166120871002}, 2.8691038871470256},
+    {1, 269, -1.0059697243773549, {3.1201187289132415, 0.5589341535245613, -0.6967801133308458},
+     {5.965561446742951, 0.9307947663306795, -6.6350922143288615},
+     {-0.45714458581246364, 0.273493560746462, 2.3973543359371545}, 4.040282152787365},
+    {1, 631, 1.7826808354823598, {1.1230698949038582, -1.0315798075360045, 0.5754878857151065},
+     {4.692183366651874, 0.4044159812646564, -2.346739980082405},
+     {-5.859098176871656, 0.39560757415111053, 0.4537300006355296}, 2.1654179174988437},
+    {1, 946, -1.1103054822238525, {4.037288573799885, -0.5939754471639285, -0.9780907235387575},
+     {2.9625880053200286, 1.8012971200258114, -5.5334742455140855},
+     {4.4604004263999, -3.2744493555008933, 1.8721467366354752}, 0.018501055431294055},
+    {3, 991, -2.2644601173317915, {3.646152149870942, -0.013826495146522788, -1.1722240471726542},
+     {3.921370901108144, 0.05688255324525571, -3.480248370290205},
+     {-4.34470576522974, -2.891153292369037, -1.9496846810370103}, 5.357720854109999},
+    {3, 1541, 0.502390570856829, {4.828498207385143, 0.2731692813616573, -0.7198615425827462},
+     {7.396316182015041, 0.2654902033736457, -7.313502098734238},
+     {-0.177943532591409, -2.0333196987797604, -0.1068827769584029}, 6.246117042917892},
+};
+
+ShootConfig AirDrawShot(const AirDraw& d) {
+  ShootConfig cfg = LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {});
+  cfg.net.wind = {d.wind_x, 0.0, 0.0};
+  cfg.launch.direction = {0.7071067811865476, 0.0, -0.7071067811865475};
+  cfg.launch.shooter_velocity = d.shooter_velocity;
+  cfg.target.position = d.target_position;
+  cfg.target.velocity = d.target_velocity;
+  cfg.target.yaw = d.target_yaw;
+  return cfg;
+}
+
+// The skin law for 250 g weights (contact.h): the 40 g skin with its own substeps.
+void SetAirSkin(ShootConfig* cfg) {
+  cfg->contact.stiffness_mass = 0.04;
+  cfg->contact.stiff_step_fraction = 1.0;
+}
+
+TEST(Shoot, SkinSubstepsKeepTheAirNetsPiercedDrawsInTheSkin) {
+  ASSERT_EQ(LoadConfig<ShootConfig>(DataDir() + "/scenarios/shoot_default.yaml", {}).net.corner_mass, 0.25);
+  for (const AirDraw& d : kAirPiercedDraws) {
+    ShootConfig cfg = AirDrawShot(d);
+    SetAirSkin(&cfg);
+    ASSERT_EQ(cfg.contact.narrow_phase, "fcl");  // the truth
+    ASSERT_EQ(cfg.contact.stepping, "substep");
+    const ShotResult r = SimulateShot(cfg, Mavic());
+    ASSERT_TRUE(r.net.status.ok()) << r.net.status.message;
+    std::printf("[ skin ] seed %d draw %d: %s, first contact %.4f s, max penetration %.2f mm, %ld pierced queries, "
+                "%ld near substeps\n",
+                d.seed, d.draw, OutcomeName(r.verdict.outcome), r.verdict.first_contact_time, 1e3 * r.max_penetration,
+                r.pierced_queries, r.near_substeps);
+    EXPECT_GT(r.verdict.first_contact_time, 0.0) << d.draw << ": the shot must hit";
+    EXPECT_LT(r.max_penetration, cfg.contact.thickness) << "seed " << d.seed << " draw " << d.draw;
+    EXPECT_EQ(r.pierced_queries, 0) << "seed " << d.seed << " draw " << d.draw;
+  }
+}
+
+// The skin's substeps keep the pair's momentum (every substep applies the contact force equal and
+// opposite, whatever its length) and the shot is the same bytes when run again; they act: started
+// at 0.2 mm (this shot's contacts stay shallower than 1.5 mm) the substeps near the target are
+// more than those of the mass-proportional law alone (no contact stiffened, none split) and the
+// shot differs from the 40 g skin without its substeps (that one shortens every substep near the
+// target to its stability bound instead). Measured: 17,545 near substeps (mass-proportional 12,768,
+// 40 g without the key 23,142), |dp| / |p0| 9e-16. The impulse of the first 13 ms after contact
+// (this shot, 40 g beyond 0.2 mm) against the same law at step_fraction 0.0125 (97,356 substeps):
+// +2.7 % with the key at 1.0, +1.2 % at 0.5, +0.3 % at 0.25; -3.2 % for the 40 g skin without it
+// (its final target speed is not a convergent figure: 1.60-1.81 m/s over these schemes). ~1.6 s.
+TEST(Shoot, SkinSubstepsConserveMomentumAndRepeat) {
+  const MomentumRun plain = MomentumShot("substep", "fcl", "split", 0.0);
+  const MomentumRun global = MomentumShot("substep", "fcl", "split", 0.04, 2e-4);
+  const MomentumRun run = MomentumShot("substep", "fcl", "split", 0.04, 2e-4, 1.0);
+  const MomentumRun again = MomentumShot("substep", "fcl", "split", 0.04, 2e-4, 1.0);
+  ASSERT_TRUE(run.r.net.status.ok()) << run.r.net.status.message;
+  ASSERT_GE(run.r.verdict.first_contact_time, 0.0);
+  std::printf("[ skin ] momentum shot: target %.4f m/s (mass-proportional %.4f, 40 g global %.4f), max penetration "
+              "%.2f mm (%.2f, %.2f), near substeps %ld (%ld, %ld), |dp| / |p0| %.2e\n",
+              run.r.target.v.back().norm(), plain.r.target.v.back().norm(), global.r.target.v.back().norm(),
+              1e3 * run.r.max_penetration, 1e3 * plain.r.max_penetration, 1e3 * global.r.max_penetration,
+              run.r.near_substeps, plain.r.near_substeps, global.r.near_substeps,
+              (run.p1 - run.p0).norm() / run.p0.norm());
+  EXPECT_GT(run.r.target.v.back().norm(), 0.5);
+  EXPECT_LE((run.p1 - run.p0).norm(), 1e-9 * run.p0.norm()) << (run.p1 - run.p0).transpose();
+  EXPECT_GT(plain.r.max_penetration, 2e-4) << "the stiffened part must be reached";
+  EXPECT_GT(run.r.near_substeps, plain.r.near_substeps) << "stiffened contacts are substepped";
+  EXPECT_LT(run.r.near_substeps, global.r.near_substeps) << "only while a contact is stiffened";
+  EXPECT_NE(run.r.final_state, global.r.final_state);
+  EXPECT_EQ(run.r.final_state, again.r.final_state) << "same config, same bytes";
+  EXPECT_EQ(run.r.target.v.back(), again.r.target.v.back());
+  EXPECT_EQ(run.r.max_penetration, again.r.max_penetration);
 }
 
 }  // namespace

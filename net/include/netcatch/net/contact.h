@@ -54,6 +54,35 @@
 // while every stiffened contact of the step stays at or below d_s (at the step's start, its
 // closed-form peaks and the end query; shoot.h); other steps are substepped. stiff_depth must lie
 // below R when the skin is stiffened (a ConfigError naming contact.stiff_depth otherwise).
+// The stiffened skin's substeps (`stiff_step_fraction`, issue 11 D3 for the default net's 250 g
+// weights; 0 = off, the default: today's shots, the same code path). Diagnosis (2026-12-25,
+// NETCATCH_CONTACT_DUMP replays of the truth's pierced draws, fcl/substep, m_k 8 g): seed 1's
+// 518, 1976, 269, 631, 946 and seed 3's 991, 1541 pierce with knot-knot threads (m_eff 0.17-0.41 g)
+// or a knot's sphere, anywhere on the net (1-9 grid steps from a corner), not at a corner mass;
+// the pierced thread's tension is 47-1,540 N, which the 8 g skin holds at ~3 mm quasi-statically
+// (11,000 N at 5 mm), but the contact force there is 13,000-22,000 N and the contact point's
+// normal speed swings by 100-1,150 m/s from one substep to the next, or depth and t alternate at
+// the substep's period 2 (991): the 0.154 g knot rings on the stiff spring, resolved at
+// h w_k = h w sqrt(q) = 0.72 (q = m_k / m_min, step_fraction 0.1) only to stability, not to
+// accuracy. The same 8 g law at step_fraction 0.05 keeps all 7 inside (5.17 mm deepest); so does
+// m_k = 40 g (3.54 mm) mostly through the shorter substep its stability bound imposes on every
+// near-target step (h w 0.054, ~1.9x the substeps of every shot that comes near the target).
+// The law: with stiff_step_fraction > 0, the stiffened spring's bound no longer shortens the
+// near-target substep h_near; instead each substep whose query (at its start) holds a stiffened
+// contact (d > d_s on a contact point lighter than m_k) is split into f equal ones with
+// h w sqrt(q) <= stiff_step_fraction and h w sqrt(5) (sqrt(q) + zeta) < 2 (f = ceil(h_near / h)).
+// The force law is unchanged; only when it is integrated finer. Measured on those 7 shots (replays,
+// 2026-12-25): m_k 8 g: 0.25 (f = 3) all inside (4.38 mm) but 1.6-2.4x the near substeps; 0.5
+// (f = 2) pierces 518; 0.18 (f = 4) 1541 at 5.07 mm: chaotic, not monotone. m_k 25 g, 1.0
+// (f = 2): 518 at 5.16 mm (these with the split decided by the previous substep's query; since,
+// by the substep's own query at its start). **m_k 40 g (= 8 g x 250 / 50), 1.0 (f = 2, the
+// stability bound governs: h w_k = 0.81): all 7 inside, 3.50 mm deepest, none pierced, the same 7
+// verdicts, 1.45-1.76x today's near substeps on these deep-contact shots (0.84-0.93x the 40 g skin
+// without its substeps, which costs its ~2x on every shot that comes near the target) and 1x on
+// shots that hold no stiffened contact**; seed 3's near misses 625, 1623, 1608 (5.39, 5.29,
+// 4.97 mm today) 3.89, 1.60, 1.88 mm, verdicts unchanged. Shoot.SkinSubstepsKeepTheAirNetsPierced-
+// DrawsInTheSkin. Only with contact.stepping substep and symplectic Euler (a ConfigError naming
+// the key otherwise). Not the default: it moves the full-net verdicts the figures rest on.
 // A thread's force is split between its end nodes with linear weights (1 - t, t), t in [0, 1] the
 // contact point's position along the segment; v_net(s) = (1 - t) v_i + t v_j. For a thread lying
 // flat on a face (the closest point is not unique) t is the centroid of the penetration depth
@@ -146,6 +175,9 @@ struct ContactParams {
   double stiffness_mass = 0.008;      // kg, m_k of the stiffened skin beyond stiff_depth (0 = off:
                                       // the mass-proportional law alone, the default until 2026-12-25)
   double stiff_depth = 0.0015;        // m, d_s: depth where the stiffened skin starts
+  double stiff_step_fraction = 0.0;   // -, substeps of the stiffened skin (shoot.h): a substep whose
+                                      // query has a stiffened contact: h w sqrt(m_k / m_min) <= this
+                                      // (0 = off: the step_fraction substeps only, today's shots)
 
   template <class V>
   void Visit(V& v) {
@@ -174,6 +206,10 @@ struct ContactParams {
           0.05, "the corner mass of the default net (50 g): 280 times its lightest knot"));
     v("stiff_depth", stiff_depth, Field{"m", "depth where the stiffened skin starts"}.NonNegative().AtMost(
         0.1, "the largest contact.thickness"));
+    v("stiff_step_fraction", stiff_step_fraction,
+      Field{"-", "substeps while a contact is stiffened: h w sqrt(stiffness_mass / lightest node) <= this (0 = off)"}
+          .NonNegative()
+          .AtMost(2.0, "the explicit stability limit of the stiffened spring on the lightest node (h w_k = 2)"));
   }
 };
 

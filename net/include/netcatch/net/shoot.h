@@ -70,6 +70,11 @@
 //              an edge whose contacts' normals turned by 140-150 degrees over the step, dot -0.7
 //              to -0.9; contacts added from the straight path ending 0.5-2 mm deeper than their
 //              redo said), and two such steps took threads from 1.4-1.8 mm to the axis (5.5 mm).
+//              The stiffened skin's substeps (contact.stiff_step_fraction > 0, contact.h; stepping
+//              substep only): the substep near the target is h_near without the stiffened
+//              spring's bound, and a substep whose query holds a stiffened contact is split
+//              into f equal ones (f = ceil(h_near / h_stiff), h_stiff w sqrt(m_k / m_min) <= the
+//              key and within that spring's stability bound); near_substeps counts them all.
 //   CVODE      the state is [r; v] (6N) for a kinematic target, [r; v; p; v_T; q; w] (6N + 13)
 //              for a free one (q a unit quaternion, renormalised where it is read). The Newton
 //              matrix is the net's analytic Jacobian without the contact terms: a modified Newton
