@@ -25,7 +25,7 @@ Sections (README heading -> what runs; the full size is the README's, --quick a 
                 grid) built, then envelope validate on 500 boundary-focused draws each, seed 3, no twins
                 (quick: 6 draws each)
     margins     "The loop's margin from the estimate's error" (issue 10): paper_field / pursuit_default with
-                the rim test on the loop table at margins 0.20-0.45 m, 11 batches of 100 trials and the
+                the rim test on the loop table at margins 0.20-0.55 m, 11 batches of 100 trials and the
                 two pooled 200-trial rows (quick: 3 batches of 1 trial, one pooled row)
     fire_error  the estimate's error at the fires (issue 10): apps/study_fire_error.py on 3 x 40 runs
                 (quick: 3 x 2 runs)
@@ -486,17 +486,16 @@ def section_boundary(run, d, quick):
 
 # Issue 10: the loop's rim margin from the estimate's error (README "The loop's margin" table).
 MARGIN_ROWS = [  # (scenario, first seed or None for the scenario's own, fire.rim_margin)
-    ("paper_field", None, 0.20), ("paper_field", None, 0.30), ("paper_field", None, 0.40), ("paper_field", None, 0.44),
-    ("paper_field", None, 0.45), ("paper_field", 1100, 0.40), ("paper_field", 1100, 0.44),
+    ("paper_field", None, 0.20), ("paper_field", None, 0.30), ("paper_field", None, 0.40), ("paper_field", None, 0.45),
+    ("paper_field", None, 0.50), ("paper_field", None, 0.55), ("paper_field", 1100, 0.50), ("paper_field", 1100, 0.55),
     ("pursuit_default", None, 0.20), ("pursuit_default", None, 0.30), ("pursuit_default", None, 0.40),
-    ("pursuit_default", None, 0.44),
 ]
-MARGIN_POOLS = [(2, 5), (3, 6)]  # paper_field at 0.40 and 0.44 over both seed ranges
+MARGIN_POOLS = [(4, 6), (5, 7)]  # paper_field at 0.50 and 0.55 over both seed ranges (the air net's: README)
 
 
 def section_margins(run, d, quick, jobs):
     trials = 1 if quick else 100
-    picked = [3, 6, 7] if quick else range(len(MARGIN_ROWS))
+    picked = [5, 7, 8] if quick else range(len(MARGIN_ROWS))
     sums, rows = {}, []
 
     def row(ss, m):

@@ -10,7 +10,8 @@ duration: 1.0                   # s of flight per grid node
 output:
   rate_hz: 100                  # Hz, corner and rim samples stored (the hash includes it: as the default table)
 table:
-  shooter_vx: [-6, -3, 0, 3, 6] # m/s, heading frame: the loop's states span -4.8..5.3 (0.5-99.5 %)
+  shooter_vx: [-6, -3, 0, 3, 6, 9] # m/s, heading frame: the loop's states span -4.8..5.3 (0.5-99.5 %); the
+                                #   air net's loop reaches 8.1 (1.1 % of its states beyond 6, main 1a804ee)
   shooter_vy: [-6, -3, 0, 3, 6] # m/s: -4.7..4.9
   shooter_vz: [-1.5, 1.5]       # m/s: -1.0..0.7
   wind_x: [0]                   # m/s: the loop queries its tables at wind_x 0 (pursuit/src/autofire.cc

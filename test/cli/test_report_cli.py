@@ -193,19 +193,19 @@ def check_study_sections(out, md, has_py=True):
 
     # margins: each batch's counts; the pooled row is the sum of its two batches
     rows = md_table(md, "The loop's margin from the estimate's error")
-    bs = {i: json.loads((out / "margins" / f"batch{i}" / "summary.json").read_text()) for i in (3, 6, 7)}
+    bs = {i: json.loads((out / "margins" / f"batch{i}" / "summary.json").read_text()) for i in (5, 7, 8)}
     assert len(rows) == 4
-    for r, i in zip(rows, (3, 6, 7)):
+    for r, i in zip(rows, (5, 7, 8)):
         s = bs[i]
         seeds = [t["seed"] for t in s["per_trial"]]
-        assert r[0].endswith(f"(seeds {min(seeds)}-{max(seeds)}), {'0.20' if i == 7 else '0.44'}")
+        assert r[0].endswith(f"(seeds {min(seeds)}-{max(seeds)}), {'0.20' if i == 8 else '0.55'}")
         assert r[1].startswith(f"{s['captures']} / {s['valid_trials']} = ")
         assert r[3].startswith(f"{s['shots']['captured']} / {s['shots']['scored']} = ")
         cfg = (out / "margins" / f"batch{i}" / "config.resolved.yaml").read_text()
-        assert f"rim_margin: {0.2 if i == 7 else 0.44}" in cfg and "test: rim" in cfg
-    assert rows[3][0].endswith("0.44 (both)")
-    k = bs[3]["captures"] + bs[6]["captures"]
-    n = bs[3]["valid_trials"] + bs[6]["valid_trials"]
+        assert f"rim_margin: {0.2 if i == 8 else 0.55}" in cfg and "test: rim" in cfg
+    assert rows[3][0].endswith("0.55 (both)")
+    k = bs[5]["captures"] + bs[7]["captures"]
+    n = bs[5]["valid_trials"] + bs[7]["valid_trials"]
     assert rows[3][1].startswith(f"{k} / {n} = ")
 
     # fire_error: one row per run set and the pooled row, fires counted as the study's fires.csv has them
