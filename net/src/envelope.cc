@@ -86,10 +86,6 @@ bool ConvexPolytope::Contains(const Eigen::Vector3d& p, double margin) const {
 
 namespace {
 
-double QuadArea(const std::array<Eigen::Vector3d, 4>& c) {
-  return 0.5 * (c[2] - c[0]).cross(c[3] - c[1]).norm();  // half the cross product of the diagonals
-}
-
 std::vector<Eigen::Vector3d> Sample(const CornerTrack& tr, std::size_t k0, std::size_t k1, int samples) {
   std::vector<Eigen::Vector3d> pts;
   const std::size_t span = k1 - k0;
@@ -99,20 +95,6 @@ std::vector<Eigen::Vector3d> Sample(const CornerTrack& tr, std::size_t k0, std::
     for (const auto& c : tr.c[k]) pts.push_back(c);
   }
   return pts;
-}
-
-// 2D point-in-convex-quadrilateral on the quad's plane (corners in order round the quad).
-bool InsideQuad(const std::array<Eigen::Vector3d, 4>& c, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d nrm = (c[2] - c[0]).cross(c[3] - c[1]);
-  int sign = 0;
-  for (int i = 0; i < 4; ++i) {
-    const double s = (c[(i + 1) % 4] - c[i]).cross(p - c[i]).dot(nrm);
-    const int sg = s > 0 ? 1 : (s < 0 ? -1 : 0);
-    if (sg == 0) continue;
-    if (sign == 0) sign = sg;
-    if (sg != sign) return false;
-  }
-  return true;
 }
 
 }  // namespace

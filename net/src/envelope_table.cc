@@ -219,8 +219,6 @@ void SheetRadii(const QuadFrame& f, const double* x, int ns, int rays, double* o
   }
 }
 
-double QuadArea(const std::array<Vector3d, 4>& c) { return 0.5 * (c[2] - c[0]).cross(c[3] - c[1]).norm(); }
-
 }  // namespace
 
 void EnvelopeBuildConfig::Validate() const {
@@ -777,22 +775,6 @@ std::pair<double, double> EnvelopeTable::OpenCloseAt(const LaunchConditions& c) 
   return {o, cl};
 }
 
-namespace {
-// Point p in the convex quadrilateral q (same plane), all edge cross products one way.
-bool InsideQuad(const std::array<Vector3d, 4>& c, const Vector3d& p) {
-  const Vector3d nrm = (c[2] - c[0]).cross(c[3] - c[1]);
-  int sign = 0;
-  for (int i = 0; i < 4; ++i) {
-    const double s = (c[(i + 1) % 4] - c[i]).cross(p - c[i]).dot(nrm);
-    const int sg = s > 0 ? 1 : (s < 0 ? -1 : 0);
-    if (sg == 0) continue;
-    if (sign == 0) sign = sg;
-    if (sg != sign) return false;
-  }
-  return true;
-}
-}  // namespace
-
 double EnvelopeTable::CaptureFractionAt(double t) const {
   const auto& ts = config_.table.capture_fraction_times;
   const auto& ks = config_.table.capture_fractions;
@@ -1137,6 +1119,11 @@ inline RimCrossing CrossingOf(const CrossingData& d, std::size_t node0, const do
   FramePlane(q, fr);
   const Vector3d off = p0 + v * t - fr.c;
   double rho_lo = 0, rho_hi = INFINITY;
+  // A decision from bounds lo <= radius <= hi: 1 fire, 0 hold, -1 undecided (within rounding).
+  auto by_bounds = [&](double lo, double hi) {
+    const double slack = Slack(rho_hi + std::abs(d.margin) + std::abs(lo) + std::abs(hi));
+    return rho_hi + d.margin + slack < lo ? 1 : rho_lo + d.margin - slack > hi ? 0 : -1;
+  };
   if (d.decide_radii) {
     // A decision first from bounds: rho^2 = |off|^2 - (off . n)^2 up to ~1e-14 |off|^2 (e0, e1, n
     // orthonormal to rounding), and the radius, a convex combination of the cell's radii at
@@ -1152,14 +1139,8 @@ inline RimCrossing CrossingOf(const CrossingData& d, std::size_t node0, const do
       r_lo = std::min(r_lo, rr[0]);
       r_nhi = std::min(r_nhi, rr[1]);
     }
-    const double r_hi = -r_nhi;
-    const double slack = Slack(rho_hi + std::abs(d.margin) + std::abs(r_lo) + std::abs(r_hi));
-    if (rho_hi + d.margin + slack < r_lo) {
-      out.time = t;
-      return out;
-    }
-    if (rho_lo + d.margin - slack > r_hi) {
-      out.time = -1;
+    if (const int by = by_bounds(r_lo, -r_nhi); by >= 0) {
+      out.time = by ? t : -1.0;
       return out;
     }
   }
@@ -1175,14 +1156,8 @@ inline RimCrossing CrossingOf(const CrossingData& d, std::size_t node0, const do
     j_sec = SectorOf(d.ray_dir(), d.rays(), u, s);
     if (j_sec >= 0) {
       RaysAt<N>(d.decide_radii + pair_at, d.cell_pairs(), wt, j_sec, (j_sec + 1) % d.rays(), f, rs0, rs1);
-      const double lo = std::min(rs0, rs1), hi = std::max(rs0, rs1);
-      const double slack = Slack(rho_hi + std::abs(d.margin) + std::abs(lo) + std::abs(hi));
-      if (rho_hi + d.margin + slack < lo) {
-        out.time = t;
-        return out;
-      }
-      if (rho_lo + d.margin - slack > hi) {
-        out.time = -1;
+      if (const int by = by_bounds(std::min(rs0, rs1), std::max(rs0, rs1)); by >= 0) {
+        out.time = by ? t : -1.0;
         return out;
       }
     }

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "netcatch/net/net_config.h"
 #include "netcatch/net/net_shot.h"
@@ -48,6 +49,29 @@ Eigen::Matrix3d ShooterFrame(const LaunchParams& launch);
 
 /// Corner track of a full-net shot, in S (origin at launch.muzzle_position, inertial).
 CornerTrack CornerTrackFromShot(const NetShotResult& shot, const LaunchParams& launch);
+
+/// Area of the corner quadrilateral c0 c1 c2 c3 (corners in order round the net): half the norm of
+/// the cross product of its diagonals (exact for a planar quadrilateral; for a warped one, the area
+/// of its projection on the plane normal to that cross product). t_open / t_close use it.
+inline double QuadArea(const std::array<Eigen::Vector3d, 4>& c) {
+  return 0.5 * (c[2] - c[0]).cross(c[3] - c[1]).norm();
+}
+
+/// Point p inside the convex quadrilateral c (p on its plane; corners in order round it): every
+/// edge's cross product with p one way along the diagonals' normal (a zero one counts as inside).
+/// The time-of-flight test's crossing point (envelope.cc, envelope_table.cc).
+inline bool InsideQuad(const std::array<Eigen::Vector3d, 4>& c, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d nrm = (c[2] - c[0]).cross(c[3] - c[1]);
+  int sign = 0;
+  for (int i = 0; i < 4; ++i) {
+    const double s = (c[(i + 1) % 4] - c[i]).cross(p - c[i]).dot(nrm);
+    const int sg = s > 0 ? 1 : (s < 0 ? -1 : 0);
+    if (sg == 0) continue;
+    if (sign == 0) sign = sg;
+    if (sg != sign) return false;
+  }
+  return true;
+}
 
 /// A convex polytope as halfspaces n . x <= d (n unit).
 class ConvexPolytope {
