@@ -60,25 +60,36 @@ struct Case {
 int RunBenchShoot(const BenchShootArgs& a) {
   if (!a.json.empty() && !CheckOutFile("bench shoot", "--json", a.json)) return 2;
   const std::string path = DataDir() + "/scenarios/shoot_default.yaml";
-  const std::vector<Variant> variants = {{"fcl/substep", {"contact.narrow_phase=fcl", "contact.stepping=substep"}},
+  const std::vector<Variant> all_variants = {{"fcl/substep", {"contact.narrow_phase=fcl", "contact.stepping=substep"}},
                                          {"sdf/substep", {"contact.narrow_phase=sdf", "contact.stepping=substep"}},
                                          {"sdf/multirate", {"contact.narrow_phase=sdf", "contact.stepping=multirate"}},
                                          {"fcl/analytic", {"contact.narrow_phase=fcl", "contact.stepping=analytic"}},
                                          {"sdf/analytic", {"contact.narrow_phase=sdf", "contact.stepping=analytic"}}};
   std::vector<ShootConfig> configs;
+  std::vector<Variant> variants;  // those whose keys the overrides leave valid (the first must be)
+  std::vector<std::string> left_out;
   TriangleMesh mesh;
   try {
-    for (const Variant& v : variants) {
+    for (const Variant& v : all_variants) {
       std::vector<std::string> sets = {"output.nodes=false", "duration=1.0"};
       sets.insert(sets.end(), v.sets.begin(), v.sets.end());
       sets.insert(sets.end(), a.overrides.begin(), a.overrides.end());
-      configs.push_back(LoadConfig<ShootConfig>(path, sets));
+      try {
+        configs.push_back(LoadConfig<ShootConfig>(path, sets));
+        variants.push_back(v);
+      } catch (const ConfigError& e) {
+        // e.g. --set contact.stiff_step_fraction=1 (substep stepping only) leaves out the multirate
+        // and analytic variants; an override the reference variant rejects is bad input.
+        if (variants.empty() || a.overrides.empty()) throw;
+        left_out.push_back(v.label + " (" + e.what() + ")");
+      }
     }
     mesh = LoadTargetMesh(configs.front().target.mesh);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "netcatch bench shoot: config error: %s\n", e.what());
     return 2;
   }
+  for (const std::string& v : left_out) std::printf("variant left out by the overrides: %s\n", v.c_str());
   // The sdf narrow phase's field is built once per process (MeshSdf::Shared): build it here, not
   // inside the first timed shot (its build time is printed).
   for (const ShootConfig& c : configs) {

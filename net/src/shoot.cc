@@ -497,14 +497,14 @@ void ShootConfig::Validate() const {
     const std::string v = FormatValue(contact.stiff_step_fraction);
     if (!(contact.stiffness_mass > 0))
       throw ConfigError("contact.stiff_step_fraction", v,
-                        "0 while contact.stiffness_mass is 0 (no stiffened skin to substep)");
+                        "off (0) while contact.stiffness_mass is 0 (no stiffened skin to substep)");
     if (contact.stepping != "substep")
       throw ConfigError("contact.stiff_step_fraction", v,
-                        "0 unless contact.stepping is substep (the stiffened skin's substeps are those of the "
+                        "off (0) unless contact.stepping is substep (the stiffened skin's substeps are those of the "
                         "whole-net substep stepping; got contact.stepping " + contact.stepping + ")");
     if (!(solver.method == "explicit" && solver.explicit_scheme != "rk4"))
       throw ConfigError("contact.stiff_step_fraction", v,
-                        "0 unless the solver is explicit symplectic Euler (solver.method explicit, "
+                        "off (0) unless the solver is explicit symplectic Euler (solver.method explicit, "
                         "solver.explicit_scheme not rk4)");
   }
 }
