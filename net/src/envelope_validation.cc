@@ -3,6 +3,7 @@
 #include "netcatch/net/envelope_validation.h"
 
 #include <algorithm>
+#include <exception>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -828,14 +829,25 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
   const TriangleMesh mesh = LoadTargetMesh(cfg.target_mesh, "target_mesh");
   std::atomic<int> next{0}, done{0};
   std::mutex progress_mutex;
+  // The first exception of any worker (e.g. a ConfigError of the shot's contact, thrown when its
+  // model is built) stops the others and is rethrown here once all have joined: escaping a
+  // std::thread it would terminate the process (fuzz_cli case: contact.thickness 1e-300 puts the
+  // default stiff_depth beyond the contact radius: SIGABRT instead of exit 2).
+  std::exception_ptr error;
   auto worker = [&] {
-    for (int i = next++; i < n_draws; i = next++) {
-      ShootValidationDraw(cfg, table, mesh, res, res.draws[i]);
-      const int k = ++done;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(k, n_draws);
+    try {
+      for (int i = next++; i < n_draws; i = next++) {
+        ShootValidationDraw(cfg, table, mesh, res, res.draws[i]);
+        const int k = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(k, n_draws);
+        }
       }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      if (!error) error = std::current_exception();
+      next = n_draws;
     }
   };
   int jobs = cfg.validation.jobs > 0 ? cfg.validation.jobs
@@ -845,6 +857,7 @@ ValidationResult ValidateEnvelope(const ValidationConfig& cfg, const EnvelopeTab
   for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
   ScoreValidation(cfg, table, res);
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;

@@ -24,6 +24,10 @@
 
 namespace netcatch {
 
+// The most pieces contact.stiff_step_fraction may split a near-target substep into (ConfigError
+// beyond: 40 g on the default net's 0.154 g knots at the key 1.0 is 2, at 0.01 162).
+constexpr double kMaxStiffPieces = 1000.0;
+
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
@@ -1063,8 +1067,13 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     // h w_k <= stiff_step_fraction (split_substep); elsewhere the substeps are h_near.
     const double h_stiff =
         std::min(cfg.contact.stiff_step_fraction / std::sqrt(stiff_q), stiff_stable) / cfg.contact.frequency;
-    const long stiff_fine =
-        stiff_substeps ? std::max(1L, static_cast<long>(std::ceil(h_near / h_stiff - 1e-9))) : 1L;
+    const double stiff_pieces = stiff_substeps ? std::max(1.0, std::ceil(h_near / h_stiff - 1e-9)) : 1.0;
+    if (!(stiff_pieces <= kMaxStiffPieces))  // (a tiny key, or a net with a near-massless node)
+      throw ConfigError("contact.stiff_step_fraction", FormatValue(cfg.contact.stiff_step_fraction),
+                        "a value that splits a near-target substep into at most " + FormatValue(kMaxStiffPieces) +
+                            " (here " + FormatValue(stiff_pieces) + ": stiffness_mass / lightest node " +
+                            FormatValue(stiff_q) + ")");
+    const long stiff_fine = static_cast<long>(stiff_pieces);
     auto stiffened_query = [&] {
       const ContactResult& c = cc.last();
       if (c.num_contacts == 0 || !(c.max_penetration > cfg.contact.stiff_depth)) return false;

@@ -862,6 +862,9 @@ TEST(Shoot, BadInputNamesTheKey) {
              "contact.stiff_step_fraction");
   expect_key([&] { LoadConfig<ShootConfig>(path, {"contact.stiff_step_fraction=1", "solver.explicit_scheme=rk4"}); },
              "contact.stiff_step_fraction");
+  expect_key([&] {  // a tiny fraction would split a substep into 1.6e9 (fuzz_cli's 1e-9): refused before a step
+    SimulateShot(LoadConfig<ShootConfig>(path, {"contact.stiff_step_fraction=1e-9"}), Mavic());
+  }, "contact.stiff_step_fraction");
   expect_key([&] {  // the stiffened skin must start inside the contact radius R (5.5 mm)
     SimulateShot(LoadConfig<ShootConfig>(path, {"contact.stiffness_mass=0.008", "contact.stiff_depth=0.0055"}), Mavic());
   }, "contact.stiff_depth");
