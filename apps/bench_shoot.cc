@@ -109,7 +109,9 @@ int RunBenchShoot(const BenchShootArgs& a) {
                                    {"far (culled)", true, {8.0, 40.0, -0.75}, false},
                                    {"near miss", true, {8.0, 1.2, -0.75}, false},
                                    {"near miss, stop at verdict", true, {8.0, 1.2, -0.75}, true},
-                                   {"edge graze", true, {8.0, 0.65, -0.2}, false},
+                                   // (the default net in air, 2026-12-25: at y 0.65-0.8 m it captures, 0.85-0.95
+                                   // grazes, 1.0 misses; the drag-free net grazed at 0.65, the point until then)
+                                   {"edge graze", true, {8.0, 0.9, -0.2}, false},
                                    {"centred capture", true, {8.0, 0.02, -0.79}, false},
                                    {"centred capture, stop at verdict", true, {8.0, 0.02, -0.79}, true}};
   const std::vector<double> load_before = LoadAverages();

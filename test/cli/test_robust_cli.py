@@ -279,6 +279,9 @@ def test_bench_shoot_quick(tmp_path):
         assert c["outcome"] in ("captured", "grazed", "missed")
     assert cases["far (culled)"]["outcome"] == "missed" and cases["far (culled)"]["queries"] == 0
     assert cases["centred capture"]["outcome"] == "captured", "the centred case captures"
+    # each case is what its name says on the default net (the graze's point moved with the air net)
+    assert cases["near miss"]["outcome"] == "missed" and cases["near miss"]["queries"] > 0, cases["near miss"]
+    assert cases["edge graze"]["outcome"] == "grazed", cases["edge graze"]
     assert cases["centred capture, stop at verdict"]["simulated_s"] < cases["centred capture"]["simulated_s"]
     q = {x["variant"]: x for x in d["query"]}
     assert q[variant]["us_per_query"] > 0 and q[variant]["states"] > 0
