@@ -218,8 +218,9 @@ netcatch_gtest(envelope_validation_test validation envelope_validation_test.cc S
 # ~210 s of wall on 2 cores; tof recall 0.84 [0.79, 0.88], MCC 0.67 [0.61, 0.73] against the floors 0.4 / 0.3. It was
 # 1,000 targets (~1,000 s of CPU, ~510 s of wall): CI never reached it (issue 13); 500 keep the intervals within +-0.05
 # of recall and +-0.07 of MCC, 5x the power of the 100-draw validation test (seed 2).
-# Not measured since the default net flies in air (2026-12-25): its truth costs ~2.8x the CPU per box draw (a miss is
-# no longer ended early), and the 100-draw validation test took 298 s of wall at load ~8 (45 s before, quieter).
+# On the default net in air (2026-12-25, fresh clones of b1bb2ce and d36ac7b: the same figures): 566-618 s of CPU,
+# 297-326 s of wall; tof recall 0.949 [0.920, 0.968], MCC 0.793 [0.738, 0.849] (its truth costs ~2.8x the CPU per box
+# draw of the drag-free net's: a miss is no longer ended early).
 add_test(NAME envelope_validation_full COMMAND envelope_validation_test --gtest_filter=*TofHasSkill*)
 set_tests_properties(envelope_validation_full PROPERTIES LABELS long ENVIRONMENT NETCATCH_VALIDATION_DRAWS=500 TIMEOUT 1800)
 # render/: the renderer (both backends), detector, neighbour elimination, bearing pipeline.
