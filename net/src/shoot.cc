@@ -685,31 +685,6 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
       if (stage) stage->AddStageForces(hh, Xc, Fp);
     };
     FixedStepper stepper;
-    // One symplectic Euler step of the coupled system; `near`: the broad phase passed; `forces`:
-    // Fp already holds the net's forces at this state (the step's start, stepper.step below).
-    auto substep = [&](double hh, bool near, bool forces) {
-      if (!forces) net_forces(hh);
-      const RigidPose& pose = body.pose();
-      Vector3d Fc = Vector3d::Zero(), tau = Vector3d::Zero();
-      if (near) {
-        to_aos(r.data(), v.data());
-        const ContactResult& c = cc.Compute(r.data(), v.data(), pose);
-        if (c.num_contacts > 0) {
-          const auto& f = cc.forces();
-          for (int i = 0; i < N; ++i)
-            for (int d = 0; d < 3; ++d) Fp[d][i] += f[3 * i + d];
-          cc.NoteFirstContact(t, v.data(), pose);
-        }
-        Fc = c.force_W;
-        tau = c.torque_W;
-      } else {
-        cc.Skip();
-      }
-      for (int d = 0; d < 3; ++d) SymplecticEulerSoA(N, hh, m.gravity[d], Fp[d], im, &X[d * N], &X[(3 + d) * N]);
-      body.Step(t, hh, Fc, tau);
-      out.target_impulse += hh * Fc;
-      t += hh;
-    };
     // Near the target the step is split so that h w_contact <= contact.step_fraction, and within
     // the contact's stability bound h w sqrt(5) (1 + zeta) < 2 (contact.h) for any step_fraction.
     // With the stiffened skin (contact.h) the spring beyond stiff_depth is m_k w^2 on a node of
@@ -1064,7 +1039,7 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
     // resolved: on the default net (m_k 8 g, m_min 0.154 g: h w_k = 0.72) the truth's pierced
     // shots ring at the substep's period 2 (issue-11 notes of 2026-12-25). A substep of h_near
     // whose query holds a stiffened contact is split into stiff_fine equal ones with
-    // h w_k <= stiff_step_fraction (split_substep); elsewhere the substeps are h_near.
+    // h w_k <= stiff_step_fraction (substep below); elsewhere the substeps are h_near.
     const double h_stiff =
         std::min(cfg.contact.stiff_step_fraction / std::sqrt(stiff_q), stiff_stable) / cfg.contact.frequency;
     const double stiff_pieces = stiff_substeps ? std::max(1.0, std::ceil(h_near / h_stiff - 1e-9)) : 1.0;
@@ -1081,18 +1056,20 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
         if (ct.depth > cfg.contact.stiff_depth && ct.mass < cfg.contact.stiffness_mass) return true;
       return false;
     };
-    // One substep of hc as `substep` does, but its query at the start decides: when it holds a
+    // One symplectic Euler substep of hc of the coupled system; `near`: the broad phase passed;
+    // `forces`: Fp already holds the net's forces at this state (the step's start, stepper.step
+    // below). With contact.stiff_step_fraction its query at the start decides: when it holds a
     // stiffened contact the substep is taken as stiff_fine equal ones, each with its own query
     // and forces (Fp's forces at the start are reused only for a piece they were made for).
-    // Returns the pieces taken.
-    auto split_substep = [&](double hc, bool near, bool forces) -> long {
+    // Returns the pieces taken (1 with the key off).
+    auto substep = [&](double hc, bool near, bool forces) -> long {
       if (near) {
         to_aos(r.data(), v.data());
         cc.Compute(r.data(), v.data(), body.pose());
       } else {
         cc.Skip();
       }
-      const long f = stiffened_query() ? stiff_fine : 1;
+      const long f = stiff_substeps && stiffened_query() ? stiff_fine : 1;
       const double hh = hc / static_cast<double>(f);
       for (long e = 0; e < f; ++e) {
         if (e > 0) {
@@ -1135,20 +1112,12 @@ ShotResult SimulateShot(const ShootConfig& cfg, const TriangleMesh& mesh, const 
         multirate_step(hh, sub);
         return true;
       }
-      // (The split stage's forces in Fp are an impulse over hh: a substep of hh / sub takes its own.)
-      if (stiff_substeps) {  // contact.stiff_step_fraction: a substep whose query is stiffened is split
-        long taken = 0;
-        for (long q = 0; q < sub; ++q)
-          taken += split_substep(hh / static_cast<double>(sub),
-                                 q == 0 || cc.MayTouch(Xc[0], Xc[1], Xc[2], 1, body.pose()),
-                                 q == 0 && (!stage || sub == 1));
-        out.near_substeps += taken;
-        return true;
-      }
+      // (The split stage's forces in Fp are an impulse over hh: a substep of hh / sub takes its own;
+      // with contact.stiff_step_fraction a substep whose query is stiffened is split: pieces counted.)
       for (long q = 0; q < sub; ++q)
-        substep(hh / static_cast<double>(sub), q == 0 || cc.MayTouch(Xc[0], Xc[1], Xc[2], 1, body.pose()),
-                q == 0 && (!stage || sub == 1));
-      out.near_substeps += sub;
+        out.near_substeps += substep(hh / static_cast<double>(sub),
+                                     q == 0 || cc.MayTouch(Xc[0], Xc[1], Xc[2], 1, body.pose()),
+                                     q == 0 && (!stage || sub == 1));
       return true;
     };
     stepper.finite = [&] { return StateBounded(X.data(), X.size()) && StateBounded(body.pose().p_WT.data(), 3); };
